@@ -1,0 +1,74 @@
+// The spec's rules, applied pulse by pulse in constant memory.
+//   pulse-width  width outside [min − tolerance, max + tolerance]
+//   period       rise-to-rise outside [period.min, period.max]
+//   frame-gap    no rising edge for longer than max_gap (a rise-to-rise this
+//                long is a frame-gap, not also a period violation)
+//   end-dwell    a run of consecutive pulses inside the end zone of one end
+//                lasting longer than max_dwell: from the first such rise to
+//                the rise that leaves the zone, or to the last such fall when
+//                the signal stops (gap or end of capture)
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "servoscope/pulse.hpp"
+#include "servoscope/spec.hpp"
+
+namespace servoscope {
+
+enum class Rule : std::uint8_t { pulse_width, period, frame_gap, end_dwell };
+inline constexpr std::size_t kRuleCount = 4;
+std::string_view rule_name(Rule r);
+
+struct Violation {
+  Rule rule = Rule::pulse_width;
+  Tick at = 0;           // the rise concerned, or where the gap or run starts
+  Tick measured = 0;     // ticks
+  Femtos limit = 0;
+  char relation = '>';   // measured `relation` limit
+  std::uint32_t line = 0;  // source line of `at`
+};
+
+// Every violation counted, the first `cap` kept (0 = keep all).
+class ViolationLog {
+ public:
+  explicit ViolationLog(std::size_t cap = 1000) : cap_(cap) {}
+  void add(const Violation& v);
+  const std::vector<Violation>& kept() const { return kept_; }
+  std::uint64_t count(Rule r) const { return counts_[static_cast<std::size_t>(r)]; }
+  std::uint64_t total() const;
+
+ private:
+  std::size_t cap_;
+  std::vector<Violation> kept_;
+  std::array<std::uint64_t, kRuleCount> counts_{};
+};
+
+class Checker final : public PulseSink {
+ public:
+  Checker(const Spec& spec, Timescale ts, ViolationLog& log);
+  bool enabled(Rule r) const { return enabled_[static_cast<std::size_t>(r)]; }
+  void begin(Tick start) { start_ = start; }
+  void on_pulse(const Pulse& p) override;
+  void end(Tick end);
+
+ private:
+  void close_run(Tick end);
+
+  const Spec& spec_;
+  ViolationLog& log_;
+  std::array<bool, kRuleCount> enabled_{};
+  // limits in ticks of this capture (exact: see Timescale::floor_ticks)
+  Tick width_lo_, width_hi_, period_lo_ = 0, period_hi_ = 0, gap_ = 0, zone_lo_ = 0, zone_hi_ = 0, dwell_ = 0;
+  Tick start_ = 0;
+  bool have_rise_ = false;
+  Tick last_rise_ = 0;
+  std::uint32_t last_line_ = 0;
+  int run_end_ = 0;  // -1 low end, +1 high end, 0 none
+  Tick run_start_ = 0, run_last_fall_ = 0;
+  std::uint32_t run_line_ = 0;
+};
+
+}  // namespace servoscope

@@ -1,0 +1,52 @@
+// Report writers: human text, JSON and JUnit XML. They format ticks as
+// seconds; nothing else in the library does.
+#pragma once
+#include <cstdio>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "servoscope/analysis.hpp"
+
+namespace servoscope {
+
+// The outcome of one file of a run: a result, or the error that stopped it.
+struct FileOutcome {
+  std::string file;
+  std::optional<FileResult> result;
+  std::string error;  // "file:line:col: error: …" when result is empty
+};
+
+// "file:123: violation: pulse-width 2.503 ms > 2.020 ms at 1.900030 s"
+std::string violation_line(const FileResult& r, const Violation& v);
+
+void write_measure_text(std::ostream& out, const FileResult& r);
+void write_spec_text(std::ostream& out, const Spec& spec);
+// `max_lines` violation lines per rule and file are printed (0 = all).
+void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcomes, std::size_t max_lines);
+
+// JSON object of one file (keys in seconds); see README for the schema.
+std::string json_result(const FileResult& r, bool with_checks);
+// An array when there are several results, the object itself for one.
+std::string json_results(const std::vector<FileOutcome>& outcomes, bool with_checks);
+
+// Streams `"pulses":[…]` inside a measure JSON object, pulse by pulse.
+class JsonPulseWriter final : public PulseListener {
+ public:
+  JsonPulseWriter(std::FILE* out, std::string file) : out_(out), file_(std::move(file)) {}
+  void on_start(const std::string& signal, Timescale ts) override;
+  void on_pulse(const Pulse& p) override;
+  // Writes the summary keys and closes the object.
+  void finish(const FileResult& r);
+
+ private:
+  std::FILE* out_;
+  std::string file_;
+  Timescale ts_;
+  bool first_ = true;
+};
+
+void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& spec);
+
+}  // namespace servoscope

@@ -1,0 +1,115 @@
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "commands.hpp"
+#include "common.hpp"
+#include "output_file.hpp"
+#include "servoscope/report.hpp"
+
+namespace servoscope::cli {
+namespace {
+
+struct CheckOptions {
+  std::vector<std::string> files;
+  std::string spec;
+  CaptureOptions capture;
+  std::string json, junit;
+  unsigned jobs = 0;
+  std::size_t max_violations = 1000;
+  std::size_t max_lines = 10;
+  bool quiet = false;
+};
+
+// Checks every file, several at once; outcomes keep the order of the files.
+std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions& a) {
+  std::vector<FileOutcome> out(o.files.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i; (i = next++) < o.files.size();) {
+      out[i].file = o.files[i];
+      try {
+        out[i].result = analyse(o.files[i], a);
+      } catch (const InputError& e) {
+        out[i].error = e.what();
+      } catch (const std::exception& e) {
+        out[i].error = fmt::format("{}: error: {}", o.files[i], e.what());
+      }
+    }
+  };
+  unsigned n = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  n = static_cast<unsigned>(std::min<std::size_t>(n, o.files.size()));
+  std::vector<std::thread> pool;
+  for (unsigned k = 1; k < n; ++k) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  return out;
+}
+
+int run(const CheckOptions& o) {
+  const Spec spec = load_spec(o.spec);
+  OutputFile json, junit;
+  if (!o.json.empty()) json = OutputFile(o.json);
+  if (!o.junit.empty()) junit = OutputFile(o.junit);
+  AnalysisOptions a = analysis_options(o.capture);
+  a.spec = &spec;
+  a.max_violations = o.max_violations;
+
+  std::vector<FileOutcome> outcomes = check_all(o, a);
+  bool errors = false, failed = false;
+  for (auto& oc : outcomes) {
+    if (!oc.result) {
+      print_error(oc.error);
+      errors = true;
+    } else if (!oc.result->passed()) {
+      failed = true;
+    }
+  }
+  if (!json.is_stdout() && !o.quiet) {
+    write_spec_text(std::cout, spec);
+    write_check_text(std::cout, outcomes, o.max_lines);
+  }
+  // Reports are written only for a complete run: never half of one.
+  if (!errors) {
+    if (json.is_open()) {
+      json.write(json_results(outcomes, true) + "\n");
+      json.commit();
+    }
+    if (junit.is_open()) {
+      std::ostringstream x;
+      write_junit(x, outcomes, spec);
+      junit.write(x.str());
+      junit.commit();
+    }
+  }
+  return errors ? 2 : failed ? 1 : 0;
+}
+
+}  // namespace
+
+Run setup_check(CLI::App& app) {
+  auto o = std::make_shared<CheckOptions>();
+  app.add_option("FILE", o->files, "Captures to check (several are checked in parallel).")->required();
+  app.add_option("--spec", o->spec, "Spec file (TOML): the servo's timing, see specs/README.md.")->required();
+  add_capture_options(app, o->capture);
+  app.add_option("--json", o->json, "Write the results as JSON to this file (- for standard output).");
+  app.add_option("--junit", o->junit, "Write JUnit XML for the CI's test report (one testcase per file and rule).");
+  app.add_option("--jobs,-j", o->jobs, "Files checked at once (default: all cores).");
+  app.add_option("--max-violations", o->max_violations,
+                 "Violations kept per file for the reports; all are counted (0 = keep all).")
+      ->capture_default_str();
+  app.add_option("--max-lines", o->max_lines, "Violation lines printed per rule and file (0 = all).")
+      ->capture_default_str();
+  app.add_flag("--quiet,-q", o->quiet, "Print nothing but errors; the exit status tells the verdict.");
+  app.footer(
+      "Rules: pulse-width, period, frame-gap, end-dwell (see specs/README.md).\n"
+      "Example:\n  servoscope check captures/simavr/sweep.vcd --spec specs/hobby-servo-180.toml --junit servo.xml\n"
+      "Exit status: 0 every file passes, 1 a violation was found, 2 a file or the spec could not be read.");
+  return [o] { return run(*o); };
+}
+
+}  // namespace servoscope::cli

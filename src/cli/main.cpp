@@ -1,0 +1,55 @@
+// servoscope: checks servo signals against their manufacturer's timing.
+#include <cstdio>
+#include <exception>
+#include <map>
+
+#include "commands.hpp"
+#include "servoscope/diagnostic.hpp"
+
+int main(int argc, char** argv) {
+  using namespace servoscope::cli;
+  CLI::App app{
+      "servoscope — measures every servo pulse in a capture and checks it against the servo's timing spec.\n"
+      "\n"
+      "  servoscope measure capture.vcd                      width, period, duty of every pulse\n"
+      "  servoscope check capture.vcd --spec specs/hobby-servo-180.toml --junit report.xml\n"
+      "  servoscope signals capture.vcd                      what the capture holds\n"
+      "\n"
+      "Exit status: 0 all checks pass, 1 a violation was found, 2 bad input or usage.",
+      "servoscope"};
+  app.set_version_flag("--version", "servoscope 0.1.0");
+  app.require_subcommand(1);
+  app.fallthrough();
+  std::map<CLI::App*, Run> runs;
+  auto add = [&](const char* name, const char* help, Run (*setup)(CLI::App&)) {
+    CLI::App* sub = app.add_subcommand(name, help);
+    runs[sub] = setup(*sub);
+  };
+  add("measure", "Measure every pulse of one signal: width, period, duty, frequency.", setup_measure);
+  add("check", "Check captures against a spec file; text, JSON and JUnit reports.", setup_check);
+  add("signals", "List the signals a capture declares, with the names --signal accepts.", setup_signals);
+  add("formats", "List the capture formats servoscope reads.", setup_formats);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  try {
+    for (auto& [sub, run] : runs)
+      if (sub->parsed()) return run();
+  } catch (const servoscope::InputError& e) {
+    print_error(e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    print_error(std::string("servoscope: error: ") + e.what());
+    return 2;
+  }
+  return 2;
+}

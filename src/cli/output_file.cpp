@@ -1,0 +1,78 @@
+#include "output_file.hpp"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fmt/format.h>
+#include <stdexcept>
+
+namespace servoscope::cli {
+
+OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
+  if (path_ == "-") {
+    f_ = std::tmpfile();
+    if (!f_) throw std::runtime_error(fmt::format("cannot buffer standard output: {}", std::strerror(errno)));
+    return;
+  }
+  tmp_ = path_ + ".tmp-XXXXXX";
+  int fd = ::mkstemp(tmp_.data());
+  if (fd < 0) throw std::runtime_error(fmt::format("{}: error: cannot write: {}", path_, std::strerror(errno)));
+  // mkstemp makes the file 0600; a report should get the usual permissions.
+  mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd, 0666 & ~mask);
+  f_ = ::fdopen(fd, "w");
+}
+
+OutputFile::OutputFile(OutputFile&& o) noexcept : path_(std::move(o.path_)), tmp_(std::move(o.tmp_)), f_(o.f_) {
+  o.f_ = nullptr;
+}
+
+OutputFile& OutputFile::operator=(OutputFile&& o) noexcept {
+  if (this != &o) {
+    discard();
+    path_ = std::move(o.path_);
+    tmp_ = std::move(o.tmp_);
+    f_ = o.f_;
+    o.f_ = nullptr;
+  }
+  return *this;
+}
+
+OutputFile::~OutputFile() { discard(); }
+
+void OutputFile::discard() {
+  if (!f_) return;
+  std::fclose(f_);
+  f_ = nullptr;
+  if (!tmp_.empty()) ::unlink(tmp_.c_str());
+}
+
+void OutputFile::write(const std::string& s) { std::fwrite(s.data(), 1, s.size(), f_); }
+
+void OutputFile::commit() {
+  if (!f_) return;
+  if (is_stdout()) {
+    std::fflush(f_);
+    std::rewind(f_);
+    char buf[1 << 16];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, f_)) > 0) std::fwrite(buf, 1, n, stdout);
+    std::fflush(stdout);
+    std::fclose(f_);
+    f_ = nullptr;
+    return;
+  }
+  bool ok = std::fflush(f_) == 0 && std::ferror(f_) == 0;
+  ok = (std::fclose(f_) == 0) && ok;
+  f_ = nullptr;
+  if (!ok || std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    std::string why = std::strerror(errno);
+    ::unlink(tmp_.c_str());
+    throw std::runtime_error(fmt::format("{}: error: cannot write: {}", path_, why));
+  }
+}
+
+}  // namespace servoscope::cli

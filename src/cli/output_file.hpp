@@ -1,0 +1,34 @@
+// An output the CLI writes only when the run has succeeded: a temporary file
+// beside the target, renamed into place on commit and removed otherwise, so
+// no report is ever left half-written. "-" is standard output (buffered in a
+// temporary file until commit). Opening early makes a bad path fail before
+// any work is done.
+#pragma once
+#include <cstdio>
+#include <string>
+
+namespace servoscope::cli {
+
+class OutputFile {
+ public:
+  OutputFile() = default;
+  explicit OutputFile(std::string path);  // throws std::runtime_error
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+  OutputFile(OutputFile&& o) noexcept;
+  OutputFile& operator=(OutputFile&& o) noexcept;
+  ~OutputFile();
+
+  bool is_open() const { return f_ != nullptr; }
+  bool is_stdout() const { return path_ == "-"; }
+  std::FILE* stream() { return f_; }
+  void write(const std::string& s);
+  void commit();  // throws std::runtime_error
+
+ private:
+  void discard();
+  std::string path_, tmp_;
+  std::FILE* f_ = nullptr;
+};
+
+}  // namespace servoscope::cli

@@ -1,0 +1,112 @@
+#include <fmt/format.h>
+
+#include "servoscope/report.hpp"
+
+namespace servoscope {
+namespace {
+
+std::string dur(const FileResult& r, double s) { return format_duration(s, r.timescale.tick_seconds()); }
+
+std::string stats_row(const FileResult& r, const char* label, const DurationStats& d) {
+  if (d.count() == 0) return fmt::format("  {:<8} {:>8}\n", label, 0);
+  const auto& ts = r.timescale;
+  return fmt::format("  {:<8} {:>8}  {:>14} {:>14} {:>14} {:>14}\n", label, d.count(), dur(r, ts.seconds(d.min())),
+                     dur(r, ts.seconds_f(d.mean())), dur(r, ts.seconds(d.max())),
+                     dur(r, ts.seconds_f(d.stddev())));
+}
+
+std::string header_line(const FileResult& r) {
+  return fmt::format("signal {}, {}, timescale {}, {} captured", r.signal, r.format, r.timescale.to_string(),
+                     format_duration(r.timescale.seconds(r.end - r.start), r.timescale.tick_seconds()));
+}
+
+}  // namespace
+
+std::string violation_line(const FileResult& r, const Violation& v) {
+  const double res = r.timescale.tick_seconds();
+  std::string where = v.line ? fmt::format("{}:{}", r.file, v.line) : r.file;
+  return fmt::format("{}: violation: {} {} {} {} at {}", where, rule_name(v.rule),
+                     format_duration(r.timescale.seconds(v.measured), res), v.relation,
+                     format_duration(seconds_from_femtos(v.limit), res), format_instant(r.timescale.seconds(v.at), res));
+}
+
+void write_measure_text(std::ostream& out, const FileResult& r) {
+  out << r.file << ": " << header_line(r) << "\n";
+  out << fmt::format("  {:<8} {:>8}  {:>14} {:>14} {:>14} {:>14}\n", "", "count", "min", "mean", "max", "stddev");
+  out << stats_row(r, "width", r.width) << stats_row(r, "period", r.period);
+  if (r.period.count() > 0 && r.period.mean() > 0) {
+    const double mean_period_s = r.timescale.seconds_f(r.period.mean());
+    out << fmt::format("  duty {:.3f} %   frequency {} (mean width / mean period, 1 / mean period)\n",
+                       100.0 * r.width.mean() / r.period.mean(), format_frequency(1.0 / mean_period_s));
+  }
+  for (auto& w : r.warnings.list()) out << w.to_string() << "\n";
+}
+
+void write_spec_text(std::ostream& out, const Spec& s) {
+  auto ms = [](Femtos f) { return fmt::format("{:g} ms", seconds_from_femtos(f) * 1e3); };
+  out << fmt::format("spec {} ({})\n", s.name.empty() ? "(unnamed)" : "\"" + s.name + "\"", s.path);
+  out << fmt::format("  pulse-width  {} … {} ± {:g} µs\n", ms(s.pulse_min), ms(s.pulse_max),
+                     seconds_from_femtos(s.tolerance) * 1e6);
+  if (s.has_period) out << fmt::format("  period       {} … {}\n", ms(s.period_min), ms(s.period_max));
+  if (s.has_gap) out << fmt::format("  frame-gap    ≤ {} without a rising edge\n", ms(s.max_gap));
+  if (s.has_end_dwell)
+    out << fmt::format("  end-dwell    ≤ {:g} s within {:g}° of {:g}° or {:g}°\n", seconds_from_femtos(s.max_dwell),
+                       s.zone_deg, s.angle_min, s.angle_max);
+}
+
+void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcomes, std::size_t max_lines) {
+  std::size_t passed = 0, failed = 0, errors = 0;
+  std::array<std::uint64_t, kRuleCount> totals{};
+  for (auto& o : outcomes) {
+    out << "\n";
+    if (!o.result) {
+      ++errors;
+      out << o.file << ": ERROR (see the error above)\n";
+      continue;
+    }
+    const FileResult& r = *o.result;
+    (r.passed() ? passed : failed) += 1;
+    out << fmt::format("{}: {}  {}\n", r.file, r.passed() ? "PASS" : "FAIL", header_line(r));
+    out << fmt::format("  {:<8} {:>8}  {:>14} {:>14} {:>14} {:>14}\n", "", "count", "min", "mean", "max", "stddev");
+    out << stats_row(r, "width", r.width) << stats_row(r, "period", r.period);
+    for (std::size_t i = 0; i < kRuleCount; ++i) {
+      const Rule rule = static_cast<Rule>(i);
+      std::string verdict = !r.checked[i] ? "not in spec"
+                            : r.violations.count(rule) == 0
+                                ? "pass"
+                                : fmt::format("FAIL ({} violation{})", r.violations.count(rule),
+                                              r.violations.count(rule) == 1 ? "" : "s");
+      out << fmt::format("  {:<12} {}\n", rule_name(rule), verdict);
+      totals[i] += r.violations.count(rule);
+    }
+    for (auto& w : r.warnings.list()) out << w.to_string() << "\n";
+    if (r.warnings.dropped()) out << fmt::format("{}: … {} more warnings\n", r.file, r.warnings.dropped());
+    std::array<std::size_t, kRuleCount> shown{};
+    for (auto& v : r.violations.kept()) {
+      auto& n = shown[static_cast<std::size_t>(v.rule)];
+      if (max_lines && n >= max_lines) continue;
+      ++n;
+      out << violation_line(r, v) << "\n";
+    }
+    for (std::size_t i = 0; i < kRuleCount; ++i) {
+      const auto all = r.violations.count(static_cast<Rule>(i));
+      if (all > shown[i])
+        out << fmt::format("{}: … {} more {} violations (all are in --json)\n", r.file, all - shown[i],
+                           rule_name(static_cast<Rule>(i)));
+    }
+  }
+  std::string counts;
+  std::uint64_t total = 0;
+  for (std::size_t i = 0; i < kRuleCount; ++i) {
+    if (!totals[i]) continue;
+    counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", rule_name(static_cast<Rule>(i)), totals[i]);
+    total += totals[i];
+  }
+  out << fmt::format("\n{} file{}: {} passed, {} failed", outcomes.size(), outcomes.size() == 1 ? "" : "s", passed,
+                     failed);
+  if (errors) out << fmt::format(", {} unreadable", errors);
+  if (total) out << fmt::format(" ({} violation{}: {})", total, total == 1 ? "" : "s", counts);
+  out << "\n";
+}
+
+}  // namespace servoscope

@@ -1,0 +1,162 @@
+#include "servoscope/spec.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <initializer_list>
+#include <string_view>
+#include <toml++/toml.h>
+
+#include "servoscope/diagnostic.hpp"
+
+namespace servoscope {
+namespace {
+
+class SpecReader {
+ public:
+  explicit SpecReader(const std::string& path) : path_(path) {}
+
+  [[noreturn]] void fail(const toml::node* n, const std::string& msg) const {
+    std::uint32_t line = n ? static_cast<std::uint32_t>(n->source().begin.line) : 0;
+    std::uint32_t col = n ? static_cast<std::uint32_t>(n->source().begin.column) : 0;
+    throw InputError({path_, line, col}, msg);
+  }
+
+  // Rejects keys the schema does not know, so a typo is never ignored.
+  void only(const toml::table& t, std::string_view where, std::initializer_list<std::string_view> keys) const {
+    for (auto&& [k, v] : t) {
+      bool ok = false;
+      for (auto key : keys) ok = ok || k.str() == key;
+      if (!ok) {
+        std::string list;
+        for (auto key : keys) list += (list.empty() ? "" : ", ") + std::string(key);
+        fail(&v, fmt::format("unknown key '{}'{}; expected one of: {}", k.str(),
+                             where.empty() ? std::string() : fmt::format(" in [{}]", where), list));
+      }
+    }
+  }
+
+  const toml::table* section(const toml::table& root, std::string_view name, bool required) const {
+    const toml::node* n = root.get(name);
+    if (!n) {
+      if (required) fail(nullptr, fmt::format("missing section [{}]", name));
+      return nullptr;
+    }
+    if (!n->is_table()) fail(n, fmt::format("'{}' must be a table: [{}]", name, name));
+    return n->as_table();
+  }
+
+  std::optional<double> number(const toml::table& t, std::string_view section, std::string_view key,
+                               bool required) const {
+    const toml::node* n = t.get(key);
+    if (!n) {
+      if (required) fail(&t, fmt::format("[{}] needs '{}'", section, key));
+      return std::nullopt;
+    }
+    double v = 0;
+    if (auto i = n->as_integer()) v = static_cast<double>(i->get());
+    else if (auto f = n->as_floating_point()) v = f->get();
+    else fail(n, fmt::format("{}.{} must be a number", section, key));
+    if (!std::isfinite(v)) fail(n, fmt::format("{}.{} must be finite", section, key));
+    last_ = n;
+    return v;
+  }
+
+  // A duration key: value × unit seconds, positive and below 9000 s.
+  std::optional<Femtos> duration(const toml::table& t, std::string_view section, std::string_view key, double unit,
+                                 bool required, bool allow_zero = false) const {
+    auto v = number(t, section, key, required);
+    if (!v) return std::nullopt;
+    if (*v < 0 || (*v == 0 && !allow_zero) || *v * unit > 9000)
+      fail(last_, fmt::format("{}.{} = {} is out of range (must be {} and below 9000 s)", section, key, *v,
+                              allow_zero ? "≥ 0" : "> 0"));
+    return femtos_from_seconds(*v * unit);
+  }
+
+  const toml::node* last() const { return last_; }
+
+ private:
+  std::string path_;
+  mutable const toml::node* last_ = nullptr;
+};
+
+}  // namespace
+
+Spec load_spec(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    std::string d(e.description());
+    if (b.line == 0) throw InputError({path, 0, 0}, "cannot read spec: " + d);
+    throw InputError({path, static_cast<std::uint32_t>(b.line), static_cast<std::uint32_t>(b.column)}, d);
+  }
+  SpecReader r(path);
+  Spec s;
+  s.path = path;
+  r.only(root, "", {"name", "description", "manufacturer", "pulse", "period", "angle", "end_angle"});
+  if (auto* n = root.get("name")) {
+    if (!n->is_string()) r.fail(n, "name must be a string");
+    s.name = n->as_string()->get();
+  }
+
+  const toml::table& pulse = *r.section(root, "pulse", true);
+  r.only(pulse, "pulse", {"min_ms", "max_ms", "tolerance_us"});
+  s.pulse_min = *r.duration(pulse, "pulse", "min_ms", 1e-3, true);
+  s.pulse_max = *r.duration(pulse, "pulse", "max_ms", 1e-3, true);
+  if (s.pulse_max <= s.pulse_min) r.fail(r.last(), "pulse.max_ms must be greater than pulse.min_ms");
+  s.tolerance = r.duration(pulse, "pulse", "tolerance_us", 1e-6, false, true).value_or(0);
+  if (s.tolerance >= s.pulse_min) r.fail(r.last(), "pulse.tolerance_us must be smaller than pulse.min_ms");
+
+  if (auto* period = r.section(root, "period", false)) {
+    r.only(*period, "period", {"nominal_ms", "min_ms", "max_ms", "max_gap_ms"});
+    auto mn = r.duration(*period, "period", "min_ms", 1e-3, false);
+    auto mx = r.duration(*period, "period", "max_ms", 1e-3, false);
+    auto nom = r.duration(*period, "period", "nominal_ms", 1e-3, false);
+    if (mn || mx) {
+      if (!mn || !mx) r.fail(period, "[period] needs both min_ms and max_ms");
+      if (*mx < *mn) r.fail(period, "period.max_ms must not be below period.min_ms");
+      if (nom && (*nom < *mn || *nom > *mx)) r.fail(period, "period.nominal_ms must lie within min_ms..max_ms");
+      if (*mn <= s.pulse_max) r.fail(period, "period.min_ms must be longer than pulse.max_ms");
+      s.has_period = true;
+      s.period_min = *mn;
+      s.period_max = *mx;
+      s.period_nominal = nom.value_or((*mn + *mx) / 2);
+    }
+    if (auto gap = r.duration(*period, "period", "max_gap_ms", 1e-3, false)) {
+      if (s.has_period && *gap < s.period_max) r.fail(r.last(), "period.max_gap_ms must not be below period.max_ms");
+      s.has_gap = true;
+      s.max_gap = *gap;
+    }
+  }
+
+  if (auto* angle = r.section(root, "angle", false)) {
+    r.only(*angle, "angle", {"min_deg", "max_deg"});
+    s.angle_min = r.number(*angle, "angle", "min_deg", false).value_or(0.0);
+    s.angle_max = r.number(*angle, "angle", "max_deg", false).value_or(180.0);
+    if (s.angle_max == s.angle_min) r.fail(angle, "angle.min_deg and angle.max_deg must differ");
+  }
+
+  if (auto* end = r.section(root, "end_angle", false)) {
+    r.only(*end, "end_angle", {"zone_deg", "max_dwell_s"});
+    s.zone_deg = *r.number(*end, "end_angle", "zone_deg", true);
+    if (s.zone_deg < 0 || s.zone_deg * 2 >= std::fabs(s.angle_max - s.angle_min))
+      r.fail(r.last(), "end_angle.zone_deg must be ≥ 0 and less than half the angle range");
+    s.max_dwell = *r.duration(*end, "end_angle", "max_dwell_s", 1.0, true);
+    s.has_end_dwell = true;
+  }
+  return s;
+}
+
+double Spec::angle_of(double width_s) const {
+  const double lo = seconds_from_femtos(pulse_min), hi = seconds_from_femtos(pulse_max);
+  return angle_min + (width_s - lo) / (hi - lo) * (angle_max - angle_min);
+}
+
+Femtos Spec::end_zone_width() const {
+  const double frac = zone_deg / std::fabs(angle_max - angle_min);
+  return static_cast<Femtos>(std::llround(frac * static_cast<double>(pulse_max - pulse_min)));
+}
+
+}  // namespace servoscope

@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per module; all share the helpers in support.hpp.
+function(servoscope_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE servoscope_core GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_compile_definitions(${name} PRIVATE
+    SERVOSCOPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SERVOSCOPE_BINARY="$<TARGET_FILE:servoscope>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+servoscope_test(test_time)
+servoscope_test(test_vcd_reader)
+servoscope_test(test_signal_select)
+servoscope_test(test_pulse)
+servoscope_test(test_spec)
+servoscope_test(test_checker)
+servoscope_test(test_cli)
+add_dependencies(test_cli servoscope)
+
+# Firmware in the loop: avr-gcc + simavr regenerate the committed capture.
+add_test(NAME simavr.sweep_capture_reproduces
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/simavr_capture.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
+set_tests_properties(simavr.sweep_capture_reproduces PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

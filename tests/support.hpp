@@ -1,0 +1,68 @@
+// Helpers shared by the tests: temporary files, running the binary, the
+// shared real captures (absent in some checkouts: tests then skip).
+#pragma once
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "servoscope/capture.hpp"
+
+namespace servoscope::test {
+
+inline std::filesystem::path temp_dir() {
+  static const std::filesystem::path dir = [] {
+    std::string tmpl = (std::filesystem::temp_directory_path() / "servoscope-test-XXXXXX").string();
+    if (!::mkdtemp(tmpl.data())) std::abort();
+    return std::filesystem::path(tmpl);
+  }();
+  return dir;
+}
+
+inline std::string write_file(const std::string& name, const std::string& content) {
+  auto p = temp_dir() / name;
+  std::filesystem::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary) << content;
+  return p.string();
+}
+
+inline std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// ../shared/real-captures beside the checkout, or "" when it is absent.
+inline std::string real_captures() {
+  std::filesystem::path p = std::filesystem::path(SERVOSCOPE_SOURCE_DIR) / ".." / "shared" / "real-captures";
+  return std::filesystem::is_directory(p) ? p.lexically_normal().string() : std::string();
+}
+
+inline std::string source_path(const std::string& rel) {
+  return (std::filesystem::path(SERVOSCOPE_SOURCE_DIR) / rel).string();
+}
+
+struct RunResult {
+  int status = -1;
+  std::string out, err;
+};
+
+// Runs the servoscope binary with `args` (a shell word list) in `cwd`.
+inline RunResult run_servoscope(const std::string& args, const std::string& cwd = SERVOSCOPE_SOURCE_DIR) {
+  static int n = 0;
+  auto out = temp_dir() / ("run" + std::to_string(++n) + ".out");
+  auto err = temp_dir() / ("run" + std::to_string(n) + ".err");
+  std::string cmd = "cd '" + cwd + "' && '" SERVOSCOPE_BINARY "' " + args + " >'" + out.string() + "' 2>'" +
+                    err.string() + "' </dev/null";
+  int rc = std::system(cmd.c_str());
+  RunResult r;
+  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  r.out = read_file(out.string());
+  r.err = read_file(err.string());
+  return r;
+}
+
+}  // namespace servoscope::test

@@ -1,0 +1,210 @@
+// The binary as a user runs it: exit statuses, messages, and golden reports.
+// Regenerate the golden files with SERVOSCOPE_UPDATE_GOLDEN=1 after a
+// deliberate change of a report, and review the diff.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "support.hpp"
+
+using namespace servoscope;
+using test::run_servoscope;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A servo train at 1 µs ticks with one fault of each kind, written by the test
+// so its truth is known: a 2.503 ms pulse, a 25 ms frame, a 100 ms loss of
+// signal, and 1.2 s held at 180°.
+std::string faults_vcd() {
+  std::string s = "$timescale 1 us $end\n$scope module bench $end\n$var wire 1 ! servo $end\n$upscope $end\n"
+                  "$enddefinitions $end\n#0\n0!\n";
+  long t = 1000;
+  auto pulse = [&](long width, long period) {
+    s += fmt::format("#{}\n1!\n#{}\n0!\n", t, t + width);
+    t += period;
+  };
+  for (int i = 0; i < 10; ++i) pulse(1500, 20000);
+  pulse(2503, 20000);                             // pulse-width
+  pulse(1500, 25000);                             // period
+  pulse(1500, 100000);                            // frame-gap
+  for (int i = 0; i < 60; ++i) pulse(2000, 20000);  // end-dwell: 1.2 s at 180°
+  for (int i = 0; i < 5; ++i) pulse(1500, 20000);
+  return s;
+}
+
+struct Fixture : ::testing::Test {
+  static inline std::string dir;
+  static void SetUpTestSuite() {
+    dir = (test::temp_dir() / "cli").string();
+    fs::create_directories(dir);
+    test::write_file("cli/faults.vcd", faults_vcd());
+    fs::copy_file(test::source_path("captures/simavr/sweep.vcd"), dir + "/sweep.vcd", fs::copy_options::overwrite_existing);
+    fs::copy_file(test::source_path("specs/hobby-servo-180.toml"), dir + "/hobby.toml", fs::copy_options::overwrite_existing);
+  }
+  static test::RunResult run(const std::string& args) { return run_servoscope(args, dir); }
+  static std::string file(const std::string& name) { return test::read_file(dir + "/" + name); }
+};
+
+void golden(const std::string& name, const std::string& actual) {
+  const std::string path = test::source_path("tests/golden/" + name);
+  if (std::getenv("SERVOSCOPE_UPDATE_GOLDEN")) {
+    test::write_file("golden-tmp", actual);
+    fs::copy_file(test::temp_dir() / "golden-tmp", path, fs::copy_options::overwrite_existing);
+    return;
+  }
+  ASSERT_TRUE(fs::exists(path)) << "missing golden file " << path << " (run with SERVOSCOPE_UPDATE_GOLDEN=1)";
+  EXPECT_EQ(actual, test::read_file(path)) << "report differs from " << path;
+}
+
+}  // namespace
+
+using Cli = Fixture;
+
+TEST_F(Cli, UsageErrorsExit2) {
+  auto r = run("");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("A subcommand is required"), std::string::npos) << r.err;
+  EXPECT_EQ(run("measure").status, 2);
+  EXPECT_EQ(run("check sweep.vcd").status, 2);  // --spec is required
+  EXPECT_EQ(run("measure sweep.vcd --bogus").status, 2);
+  EXPECT_EQ(run("measure sweep.vcd --polarity sideways").status, 2);
+}
+
+TEST_F(Cli, HelpTeachesAndExits0) {
+  auto r = run("--help");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("Exit status: 0 all checks pass"), std::string::npos);
+  auto c = run("check --help");
+  EXPECT_EQ(c.status, 0);
+  EXPECT_NE(c.out.find("--junit"), std::string::npos);
+  EXPECT_NE(c.out.find("Rules: pulse-width, period, frame-gap, end-dwell"), std::string::npos);
+}
+
+TEST_F(Cli, MeasureSweepGolden) {
+  auto r = run("measure sweep.vcd");
+  EXPECT_EQ(r.status, 0) << r.err;
+  golden("measure-sweep.txt", r.out);
+}
+
+TEST_F(Cli, CheckSweepPasses) {
+  auto r = run("check sweep.vcd --spec hobby.toml --json sweep.json --junit sweep.xml");
+  EXPECT_EQ(r.status, 0) << r.err;
+  golden("check-sweep.txt", r.out);
+  golden("check-sweep.json", file("sweep.json"));
+  golden("check-sweep.junit.xml", file("sweep.xml"));
+}
+
+TEST_F(Cli, CheckFaultsFindsEveryRule) {
+  auto r = run("check faults.vcd --spec hobby.toml --json faults.json --junit faults.xml");
+  EXPECT_EQ(r.status, 1) << r.err;
+  golden("check-faults.txt", r.out);
+  golden("check-faults.json", file("faults.json"));
+  golden("check-faults.junit.xml", file("faults.xml"));
+  auto j = nlohmann::json::parse(file("faults.json"));
+  EXPECT_EQ(j["verdict"], "fail");
+  EXPECT_EQ(j["violation_counts"]["pulse-width"], 1);
+  EXPECT_EQ(j["violation_counts"]["period"], 1);
+  EXPECT_EQ(j["violation_counts"]["frame-gap"], 1);
+  EXPECT_EQ(j["violation_counts"]["end-dwell"], 1);
+  EXPECT_DOUBLE_EQ(j["violations"][0]["measured"].get<double>(), 2.503e-3);
+  EXPECT_EQ(j["violations"][0]["line"], 49);  // the "1!" of the 11th pulse
+}
+
+TEST_F(Cli, JsonToStdoutReplacesText) {
+  auto r = run("check faults.vcd --spec hobby.toml --json -");
+  EXPECT_EQ(r.status, 1);
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["file"], "faults.vcd");
+  EXPECT_EQ(j["count"], 78);
+}
+
+TEST_F(Cli, SeveralFilesInParallelKeepTheirOrder) {
+  auto r = run("check sweep.vcd faults.vcd sweep.vcd --spec hobby.toml --json all.json -j 3");
+  EXPECT_EQ(r.status, 1);
+  auto j = nlohmann::json::parse(file("all.json"));
+  ASSERT_EQ(j.size(), 3u);
+  EXPECT_EQ(j[0]["verdict"], "pass");
+  EXPECT_EQ(j[1]["verdict"], "fail");
+  EXPECT_EQ(j[2]["file"], "sweep.vcd");
+  EXPECT_NE(r.out.find("3 files: 2 passed, 1 failed"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, PulsesJsonStreamsEveryPulse) {
+  auto r = run("measure faults.vcd --pulses --json -");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["pulses"].size(), 78u);
+  EXPECT_EQ(j["count"], 78);
+  EXPECT_DOUBLE_EQ(j["pulses"][10]["width_s"].get<double>(), 2.503e-3);
+  EXPECT_DOUBLE_EQ(j["pulses"][0]["period_s"].get<double>(), 0.02);
+  EXPECT_TRUE(j["pulses"][77]["period_s"].is_null());
+  EXPECT_EQ(j["signal"], "bench.servo");
+}
+
+TEST_F(Cli, BadInputExits2WithLocationAndWritesNothing) {
+  test::write_file("cli/empty.vcd", "");
+  test::write_file("cli/trunc.vcd", "$timescale 1 us $end\n$var wire 1 ! a $end\n$enddefinitions $end\n#0 b10");
+  test::write_file("cli/back.vcd", "$timescale 1 us $end\n$var wire 1 ! a $end\n$enddefinitions $end\n#9 1!\n#3 0!\n");
+  fs::create_directories(dir + "/adir");
+  struct Case {
+    std::string args, error;
+  } cases[] = {
+      {"check empty.vcd --spec hobby.toml --json out.json", "empty.vcd: error: empty file: nothing to read"},
+      {"check trunc.vcd --spec hobby.toml --json out.json",
+       "trunc.vcd:4: error: file ends in the middle of a value change (truncated file?)"},
+      {"check back.vcd --spec hobby.toml --json out.json", "back.vcd:5:1: error: time goes backwards: #3 after #9"},
+      {"check adir --spec hobby.toml --json out.json", "adir: error: is a directory, not a capture file"},
+      {"check missing.vcd --spec hobby.toml --json out.json", "missing.vcd: error: cannot open: No such file or directory"},
+      {"check sweep.vcd faults.vcd back.vcd --spec hobby.toml --json out.json", "back.vcd:5:1: error: time goes backwards"},
+      {"measure hobby.toml", "hobby.toml:1:1: error: not a capture servoscope can read"},
+  };
+  for (auto& c : cases) {
+    auto r = run(c.args);
+    EXPECT_EQ(r.status, 2) << c.args;
+    EXPECT_EQ(r.err.rfind(c.error, 0), 0u) << c.args << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(dir + "/out.json")) << c.args;
+  }
+  for (auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos);
+}
+
+TEST_F(Cli, BadSpecExits2WithItsLine) {
+  test::write_file("cli/bad.toml", "[pulse]\nmin_ms = 1\nmax_ms = 2\ntolerence_us = 5\n");
+  auto r = run("check sweep.vcd --spec bad.toml");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err.rfind("bad.toml:4:16: error: unknown key 'tolerence_us' in [pulse]", 0), 0u) << r.err;
+}
+
+TEST_F(Cli, SignalChoiceErrorsListCandidates) {
+  auto r = run("measure sweep.vcd --signal PORTD");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("'PORTD' is 8 bits wide; choose one bit, e.g. --signal 'PORTD[0]'"), std::string::npos) << r.err;
+  auto n = run("measure sweep.vcd --signal nope");
+  EXPECT_EQ(n.status, 2);
+  EXPECT_NE(n.err.find("logic.OC1A id:!"), std::string::npos);
+  auto b = run("measure sweep.vcd --signal 'PORTD[0]'");
+  EXPECT_EQ(b.status, 0) << b.err;
+  EXPECT_NE(b.out.find("signal logic.PORTD[0]"), std::string::npos);
+}
+
+TEST_F(Cli, SignalsListsTheHeader) {
+  auto r = run("signals sweep.vcd");
+  EXPECT_EQ(r.status, 0);
+  golden("signals-sweep.txt", r.out);
+}
+
+TEST_F(Cli, UnwritableReportFailsBeforeWork) {
+  auto r = run("check sweep.vcd --spec hobby.toml --junit /nonexistent-dir/x.xml");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("/nonexistent-dir/x.xml: error: cannot write"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, LowPolarityMeasuresTheLowTime) {
+  auto r = run("measure faults.vcd --polarity low --json -");
+  ASSERT_EQ(r.status, 0);
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["width_s"]["max"].get<double>(), 0.0985);  // the 100 ms gap less its 1.5 ms pulse
+}

@@ -1,0 +1,76 @@
+#include <gtest/gtest.h>
+
+#include "servoscope/diagnostic.hpp"
+#include "servoscope/spec.hpp"
+#include "support.hpp"
+
+using namespace servoscope;
+namespace test = servoscope::test;
+
+TEST(Spec, LoadsTheShippedHobbyServo) {
+  Spec s = load_spec(test::source_path("specs/hobby-servo-180.toml"));
+  EXPECT_EQ(s.name, "Generic hobby servo, 180°");
+  EXPECT_EQ(s.pulse_min, 1'000'000'000'000);
+  EXPECT_EQ(s.pulse_max, 2'000'000'000'000);
+  EXPECT_EQ(s.tolerance, 20'000'000'000);
+  EXPECT_TRUE(s.has_period);
+  EXPECT_EQ(s.period_min, 18'000'000'000'000);
+  EXPECT_EQ(s.period_max, 22'000'000'000'000);
+  EXPECT_EQ(s.max_gap, 60'000'000'000'000);
+  EXPECT_TRUE(s.has_end_dwell);
+  EXPECT_EQ(s.max_dwell, 1'000'000'000'000'000);
+  EXPECT_DOUBLE_EQ(s.angle_of(1.5e-3), 90.0);
+  // 2° of 180° over 1 ms = 11.111 µs
+  EXPECT_EQ(s.end_zone_width(), 11'111'111'111);
+}
+
+TEST(Spec, OnlyPulseIsRequired) {
+  Spec s = load_spec(test::write_file("minimal.toml", "[pulse]\nmin_ms = 1\nmax_ms = 2\n"));
+  EXPECT_FALSE(s.has_period);
+  EXPECT_FALSE(s.has_gap);
+  EXPECT_FALSE(s.has_end_dwell);
+  EXPECT_EQ(s.tolerance, 0);
+}
+
+struct SpecCase {
+  const char* name;
+  const char* text;
+  const char* error;
+};
+class SpecBad : public ::testing::TestWithParam<SpecCase> {};
+
+TEST_P(SpecBad, NamesTheLine) {
+  std::string path = test::write_file(std::string("bad-") + GetParam().name + ".toml", GetParam().text);
+  try {
+    load_spec(path);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), path + GetParam().error);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, SpecBad,
+    ::testing::Values(
+        SpecCase{"syntax", "[pulse]\nmin_ms = = 1\n", ":2:10: error: Error while parsing value: could not determine value type"},
+        SpecCase{"type", "[pulse]\nmin_ms = \"one\"\nmax_ms = 2\n", ":2:10: error: pulse.min_ms must be a number"},
+        SpecCase{"typo", "[pulse]\nmin_ms = 1\nmax_ms = 2\ntolerence_us = 5\n",
+                 ":4:16: error: unknown key 'tolerence_us' in [pulse]; expected one of: min_ms, max_ms, tolerance_us"},
+        SpecCase{"missing_pulse", "name = \"x\"\n", ": error: missing section [pulse]"},
+        SpecCase{"missing_key", "[pulse]\nmin_ms = 1\n", ":1:1: error: [pulse] needs 'max_ms'"},
+        SpecCase{"order", "[pulse]\nmin_ms = 2\nmax_ms = 1\n", ":3:10: error: pulse.max_ms must be greater than pulse.min_ms"},
+        SpecCase{"negative", "[pulse]\nmin_ms = -1\nmax_ms = 1\n",
+                 ":2:10: error: pulse.min_ms = -1 is out of range (must be > 0 and below 9000 s)"},
+        SpecCase{"period_half", "[pulse]\nmin_ms = 1\nmax_ms = 2\n[period]\nmin_ms = 18\n",
+                 ":4:1: error: [period] needs both min_ms and max_ms"},
+        SpecCase{"gap_short", "[pulse]\nmin_ms = 1\nmax_ms = 2\n[period]\nmin_ms = 18\nmax_ms = 22\nmax_gap_ms = 20\n",
+                 ":7:14: error: period.max_gap_ms must not be below period.max_ms"},
+        SpecCase{"zone_big", "[pulse]\nmin_ms = 1\nmax_ms = 2\n[end_angle]\nzone_deg = 90\nmax_dwell_s = 1\n",
+                 ":5:12: error: end_angle.zone_deg must be ≥ 0 and less than half the angle range"},
+        SpecCase{"unknown_section", "[pulse]\nmin_ms = 1\nmax_ms = 2\n[servo]\nx = 1\n",
+                 ":4:1: error: unknown key 'servo'; expected one of: name, description, manufacturer, pulse, period, angle, end_angle"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Spec, MissingFileIsAnError) {
+  EXPECT_THROW(load_spec("/nonexistent/spec.toml"), InputError);
+}

@@ -1,0 +1,47 @@
+#include <gtest/gtest.h>
+
+#include "servoscope/time.hpp"
+
+using namespace servoscope;
+
+TEST(Timescale, ParsesEveryMagnitudeAndUnit) {
+  EXPECT_EQ(parse_timescale("1", "s")->fs_per_tick, 1'000'000'000'000'000);
+  EXPECT_EQ(parse_timescale("100", "ps")->fs_per_tick, 100'000);
+  EXPECT_EQ(parse_timescale("10", "ns")->fs_per_tick, 10'000'000);
+  EXPECT_EQ(parse_timescale("1", "fs")->fs_per_tick, 1);
+  EXPECT_EQ(parse_timescale("100", "s")->fs_per_tick, 100'000'000'000'000'000);
+  EXPECT_FALSE(parse_timescale("2", "ns"));
+  EXPECT_FALSE(parse_timescale("1", "min"));
+  EXPECT_FALSE(parse_timescale("", "ns"));
+}
+
+TEST(Timescale, PrintsAsVcdWritesIt) {
+  EXPECT_EQ(parse_timescale("10", "ns")->to_string(), "10 ns");
+  EXPECT_EQ(parse_timescale("100", "ps")->to_string(), "100 ps");
+  EXPECT_EQ(parse_timescale("1", "s")->to_string(), "1 s");
+}
+
+TEST(Timescale, ThresholdsAreExactInTicks) {
+  Timescale ts{10'000'000};  // 10 ns
+  // 2.02 ms = 202000 ticks exactly
+  EXPECT_EQ(ts.floor_ticks(femtos_from_seconds(2.02e-3)), 202000);
+  EXPECT_EQ(ts.ceil_ticks(femtos_from_seconds(2.02e-3)), 202000);
+  // 15 ns is 1.5 ticks
+  EXPECT_EQ(ts.floor_ticks(15'000'000), 1);
+  EXPECT_EQ(ts.ceil_ticks(15'000'000), 2);
+  Timescale us{1'000'000'000};
+  EXPECT_EQ(us.floor_ticks(femtos_from_seconds(0.98e-3)), 980);
+}
+
+TEST(Format, DurationPicksUnitAndKeepsTickDigits) {
+  EXPECT_EQ(format_duration(2.503e-3, 1e-8), "2.503 ms");
+  EXPECT_EQ(format_duration(2.50312e-3, 1e-8), "2.50312 ms");
+  EXPECT_EQ(format_duration(18e-6, 1e-7), "18.000 µs");
+  EXPECT_EQ(format_duration(1.5, 1e-6), "1.500 s");
+  EXPECT_EQ(format_duration(999.93e-6, 1e-8), "999.930 µs");
+}
+
+TEST(Format, InstantHasFixedDigitsForTheResolution) {
+  EXPECT_EQ(format_instant(1.90003, 1e-6), "1.900030 s");
+  EXPECT_EQ(format_instant(0.52002, 1e-8), "0.52002000 s");
+}
