@@ -13,8 +13,8 @@ std::string_view rule_name(Rule r) {
 }
 
 void ViolationLog::add(const Violation& v) {
+  if (cap_ == 0 || counts_[static_cast<std::size_t>(v.rule)] < cap_) kept_.push_back(v);
   ++counts_[static_cast<std::size_t>(v.rule)];
-  if (cap_ == 0 || kept_.size() < cap_) kept_.push_back(v);
 }
 
 std::uint64_t ViolationLog::total() const {

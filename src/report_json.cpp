@@ -75,24 +75,73 @@ std::string json_results(const std::vector<FileOutcome>& outcomes, bool with_che
   return (all.size() == 1 ? all[0] : all).dump(2);
 }
 
+void append_seconds(std::string& out, Tick ticks, Timescale ts) {
+  constexpr std::uint64_t kFsPerSecond = 1'000'000'000'000'000;
+  std::uint64_t whole, frac;
+  Femtos fs;
+  if (ticks >= 0 && !__builtin_mul_overflow(ticks, ts.fs_per_tick, &fs)) {  // the usual case: 64-bit arithmetic
+    whole = static_cast<std::uint64_t>(fs) / kFsPerSecond;
+    frac = static_cast<std::uint64_t>(fs) % kFsPerSecond;
+  } else {
+    __int128 wide = static_cast<__int128>(ticks) * ts.fs_per_tick;
+    if (wide < 0) {
+      out.push_back('-');
+      wide = -wide;
+    }
+    whole = static_cast<std::uint64_t>(wide / kFsPerSecond);
+    frac = static_cast<std::uint64_t>(wide % kFsPerSecond);
+  }
+  char digits[40];
+  auto end = fmt::format_to(digits, "{}", whole);
+  out.append(digits, end);
+  if (frac == 0) return;
+  for (int i = 14; i >= 0; --i) {
+    digits[i] = static_cast<char>('0' + frac % 10);
+    frac /= 10;
+  }
+  int n = 15;
+  while (digits[n - 1] == '0') --n;
+  out.push_back('.');
+  out.append(digits, static_cast<std::size_t>(n));
+}
+
+JsonPulseWriter::~JsonPulseWriter() { flush(); }
+
+void JsonPulseWriter::flush() {
+  if (!buf_.empty()) std::fwrite(buf_.data(), 1, buf_.size(), out_);
+  buf_.clear();
+}
+
 void JsonPulseWriter::on_start(const std::string& signal, Timescale ts) {
   ts_ = ts;
   fmt::print(out_, "{{\n  \"file\": {},\n  \"signal\": {},\n  \"pulses\": [", json(file_).dump(), json(signal).dump());
 }
 
 void JsonPulseWriter::on_pulse(const Pulse& p) {
-  const double rise = ts_.seconds(p.rise), fall = ts_.seconds(p.fall), width = ts_.seconds(p.width());
-  if (p.period >= 0)
-    fmt::print(out_, "{}\n    {{\"rise_s\":{},\"fall_s\":{},\"width_s\":{},\"period_s\":{},\"duty\":{},\"line\":{}}}",
-               first_ ? "" : ",", rise, fall, width, ts_.seconds(p.period),
-               static_cast<double>(p.width()) / static_cast<double>(p.period), p.line);
-  else
-    fmt::print(out_, "{}\n    {{\"rise_s\":{},\"fall_s\":{},\"width_s\":{},\"period_s\":null,\"duty\":null,\"line\":{}}}",
-               first_ ? "" : ",", rise, fall, width, p.line);
+  buf_ += first_ ? "\n    {\"rise_s\":" : ",\n    {\"rise_s\":";
+  append_seconds(buf_, p.rise, ts_);
+  buf_ += ",\"fall_s\":";
+  append_seconds(buf_, p.fall, ts_);
+  buf_ += ",\"width_s\":";
+  append_seconds(buf_, p.width(), ts_);
+  buf_ += ",\"period_s\":";
+  if (p.period >= 0) {
+    append_seconds(buf_, p.period, ts_);
+    // duty as an exact ratio to 9 decimals
+    const auto ppb = p.width() < (Tick{1} << 33)
+                         ? static_cast<std::uint64_t>(p.width() * 1'000'000'000 / p.period)
+                         : static_cast<std::uint64_t>(static_cast<__int128>(p.width()) * 1'000'000'000 / p.period);
+    fmt::format_to(std::back_inserter(buf_), ",\"duty\":{}.{:09d}", ppb / 1'000'000'000, ppb % 1'000'000'000);
+  } else {
+    buf_ += "null,\"duty\":null";
+  }
+  fmt::format_to(std::back_inserter(buf_), ",\"line\":{}}}", p.line);
   first_ = false;
+  if (buf_.size() > (1u << 16)) flush();
 }
 
 void JsonPulseWriter::finish(const FileResult& r) {
+  flush();
   json j = result_json(r, false);
   j.erase("file");
   j.erase("signal");

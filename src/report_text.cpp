@@ -91,8 +91,12 @@ void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcome
     for (std::size_t i = 0; i < kRuleCount; ++i) {
       const auto all = r.violations.count(static_cast<Rule>(i));
       if (all > shown[i])
-        out << fmt::format("{}: … {} more {} violations (all are in --json)\n", r.file, all - shown[i],
-                           rule_name(static_cast<Rule>(i)));
+        out << fmt::format("{}: … {} more {} violation{} ({})\n", r.file, all - shown[i],
+                           rule_name(static_cast<Rule>(i)), all - shown[i] == 1 ? "" : "s",
+                           r.violations.complete()
+                               ? "all are in --json"
+                               : fmt::format("--json keeps the first {} of each rule; --max-violations 0 keeps all",
+                                             r.violations.cap()));
     }
   }
   std::string counts;

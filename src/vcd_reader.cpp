@@ -123,6 +123,7 @@ class VcdReader final : public Reader {
   void process(const char* p, const char* end) {
     line_start_ = p;
     while (true) {
+      if (mode_ == Mode::body && body_ == Body::normal) p = fast_body(p, end);
       while (p < end) {
         const char c = *p;
         if (c == '\n') {
@@ -148,6 +149,54 @@ class VcdReader final : public Reader {
   }
 
   // ---- body: the hot path --------------------------------------------------
+  // The lines that make up nearly every VCD body — "#123", "1!", "b0101 !"
+  // with one-character ids — handled without tokenising. Anything else, and
+  // anything wrong, is left at `p` for the general path to handle or explain.
+  const char* fast_body(const char* p, const char* end) {
+    while (p < end) {
+      const char c = *p;
+      if (c == '\n') {
+        ++line_;
+        line_start_ = ++p;
+      } else if (c == '#') {
+        const char* q = p + 1;
+        std::uint64_t v = 0;
+        for (unsigned d; (d = static_cast<unsigned>(*q) - '0') < 10; ++q) v = v * 10 + d;
+        if (q == p + 1 || q - p > 18 || static_cast<unsigned char>(*q) > ' ') return p;
+        const Tick now = static_cast<Tick>(v);
+        if (!have_time_ || now < time_) return p;
+        time_ = now;
+        p = q;
+      } else if (c == '0' || c == '1') {
+        if (static_cast<unsigned char>(p[1]) <= ' ' || static_cast<unsigned char>(p[2]) > ' ') return p;
+        const std::int32_t head = fast1_[static_cast<unsigned char>(p[1])];
+        if (head < -1 || !have_time_) return p;
+        if (head >= 0) deliver(head, p, p + 1);
+        p += 2;
+      } else if (c == 'b') {
+        const char* q = p + 1;
+        while (kBit[static_cast<unsigned char>(*q)]) ++q;
+        if (q == p + 1 || *q != ' ' || static_cast<unsigned char>(q[1]) <= ' ' ||
+            static_cast<unsigned char>(q[2]) > ' ')
+          return p;
+        const std::int32_t head = fast1_[static_cast<unsigned char>(q[1])];
+        if (head < -1 || !have_time_) return p;
+        if (head >= 0) deliver(head, p + 1, q);
+        p = q + 2;
+      } else if (c == ' ' || c == '\t' || c == '\r') {
+        ++p;
+      } else {
+        return p;
+      }
+    }
+    return p;
+  }
+
+  void deliver(std::int32_t head, const char* vb, const char* ve) {
+    for (std::int32_t k = head; k >= 0; k = probe_next_[static_cast<std::size_t>(k)])
+      sink_.on_value(static_cast<std::size_t>(k), time_, decode_bits(vb, ve, probes_[static_cast<std::size_t>(k)].bit), line_);
+  }
+
   // Handles the token [t, e) and returns where scanning resumes.
   const char* body_token(const char* t, const char* e) {
     if (body_ != Body::normal) {
@@ -233,8 +282,7 @@ class VcdReader final : public Reader {
       fail(ib, fmt::format("unknown identifier code '{}' (no $var declares it)",
                            printable(std::string_view(ib, static_cast<std::size_t>(ie - ib)))));
     if (!have_time_) first_value_before_time();
-    for (std::int32_t k = probe_head_[static_cast<std::size_t>(sig)]; k >= 0; k = probe_next_[static_cast<std::size_t>(k)])
-      sink_.on_value(static_cast<std::size_t>(k), time_, decode_bits(vb, ve, probes_[static_cast<std::size_t>(k)].bit), line_);
+    deliver(probe_head_[static_cast<std::size_t>(sig)], vb, ve);
   }
 
   // Values before the first time stamp (simavr writes no #0) are at time 0.
@@ -439,6 +487,10 @@ class VcdReader final : public Reader {
       probe_next_[k] = probe_head_[s];
       probe_head_[s] = static_cast<std::int32_t>(k);
     }
+    // one-character ids: probe list head, -1 when not followed, -2 undeclared
+    fast1_.fill(-2);
+    for (std::size_t c = 0; c < 256; ++c)
+      if (id1_[c] >= 0) fast1_[c] = probe_head_[static_cast<std::size_t>(id1_[c])];
     if (probes_.empty()) done_ = true;
   }
 
@@ -460,6 +512,7 @@ class VcdReader final : public Reader {
   std::vector<std::string> scopes_;
   CaptureHeader header_;
   std::array<std::int32_t, 256> id1_;
+  std::array<std::int32_t, 256> fast1_;
   std::unordered_map<std::string, std::int32_t, StringHash, std::equal_to<>> ids_;
   std::vector<std::uint32_t> signal_width_;
 

@@ -143,10 +143,13 @@ TEST(Checker, CountsMatchTheRulesOnRandomTrains) {
   }
 }
 
-TEST(ViolationLog, CountsAllKeepsTheFirst) {
+TEST(ViolationLog, CountsAllKeepsTheFirstOfEachRule) {
   ViolationLog log(3);
   for (int i = 0; i < 10; ++i) log.add({Rule::period, i, 0, 0, '>', 0});
+  log.add({Rule::frame_gap, 11, 0, 0, '>', 0});
   EXPECT_EQ(log.count(Rule::period), 10u);
-  EXPECT_EQ(log.kept().size(), 3u);
-  EXPECT_EQ(log.total(), 10u);
+  ASSERT_EQ(log.kept().size(), 4u);
+  EXPECT_EQ(log.kept()[3].rule, Rule::frame_gap);  // not hidden by the flood of period violations
+  EXPECT_EQ(log.total(), 11u);
+  EXPECT_FALSE(log.complete());
 }

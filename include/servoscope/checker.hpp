@@ -31,7 +31,8 @@ struct Violation {
   std::uint32_t line = 0;  // source line of `at`
 };
 
-// Every violation counted, the first `cap` kept (0 = keep all).
+// Every violation counted; the first `cap` of each rule kept, in the order
+// found (0 = keep all), so that a flood of one rule never hides another.
 class ViolationLog {
  public:
   explicit ViolationLog(std::size_t cap = 1000) : cap_(cap) {}
@@ -39,6 +40,8 @@ class ViolationLog {
   const std::vector<Violation>& kept() const { return kept_; }
   std::uint64_t count(Rule r) const { return counts_[static_cast<std::size_t>(r)]; }
   std::uint64_t total() const;
+  bool complete() const { return kept_.size() == total(); }
+  std::size_t cap() const { return cap_; }
 
  private:
   std::size_t cap_;

@@ -31,20 +31,28 @@ std::string json_result(const FileResult& r, bool with_checks);
 // An array when there are several results, the object itself for one.
 std::string json_results(const std::vector<FileOutcome>& outcomes, bool with_checks);
 
-// Streams `"pulses":[…]` inside a measure JSON object, pulse by pulse.
+// Appends ticks as exact decimal seconds ("0.00046649"): integer arithmetic,
+// no rounding, and several times faster than printing a double.
+void append_seconds(std::string& out, Tick ticks, Timescale ts);
+
+// Streams `"pulses":[…]` inside a measure JSON object, pulse by pulse, in
+// constant memory.
 class JsonPulseWriter final : public PulseListener {
  public:
   JsonPulseWriter(std::FILE* out, std::string file) : out_(out), file_(std::move(file)) {}
+  ~JsonPulseWriter() override;
   void on_start(const std::string& signal, Timescale ts) override;
   void on_pulse(const Pulse& p) override;
   // Writes the summary keys and closes the object.
   void finish(const FileResult& r);
 
  private:
+  void flush();
   std::FILE* out_;
   std::string file_;
   Timescale ts_;
   bool first_ = true;
+  std::string buf_;
 };
 
 void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& spec);
