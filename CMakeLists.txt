@@ -38,8 +38,11 @@ add_library(servoscope_core STATIC
   src/vcd_reader.cpp
   src/signal_select.cpp
   src/pulse_detector.cpp
+  src/para.cpp
   src/spec.cpp
+  src/sensor_log.cpp
   src/checker.cpp
+  src/states.cpp
   src/analysis.cpp
   src/report_text.cpp
   src/report_json.cpp
@@ -54,9 +57,10 @@ add_executable(servoscope
   src/cli/measure_command.cpp
   src/cli/check_command.cpp
   src/cli/signals_command.cpp
+  src/cli/para_command.cpp
   src/cli/output_file.cpp
 )
-target_link_libraries(servoscope PRIVATE servoscope_core CLI11::CLI11 Threads::Threads)
+target_link_libraries(servoscope PRIVATE servoscope_core CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)
 set_target_properties(servoscope PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # Benchmark input generator (scripts/bench); never part of the tool.

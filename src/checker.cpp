@@ -8,6 +8,9 @@ std::string_view rule_name(Rule r) {
     case Rule::period: return "period";
     case Rule::frame_gap: return "frame-gap";
     case Rule::end_dwell: return "end-dwell";
+    case Rule::state_width: return "state-width";
+    case Rule::state_latency: return "state-latency";
+    case Rule::para_state: return "para-state";
   }
   return "?";
 }
@@ -15,6 +18,13 @@ std::string_view rule_name(Rule r) {
 void ViolationLog::add(const Violation& v) {
   if (cap_ == 0 || counts_[static_cast<std::size_t>(v.rule)] < cap_) kept_.push_back(v);
   ++counts_[static_cast<std::size_t>(v.rule)];
+  if (v.state >= 0 && v.state <= 12) ++by_state_[static_cast<std::size_t>(v.state)][static_cast<std::size_t>(v.rule)];
+}
+
+std::uint64_t ViolationLog::count_in_state(int s) const {
+  std::uint64_t n = 0;
+  for (auto c : by_state_[static_cast<std::size_t>(s)]) n += c;
+  return n;
 }
 
 std::uint64_t ViolationLog::total() const {
@@ -47,22 +57,24 @@ Checker::Checker(const Spec& spec, Timescale ts, ViolationLog& log)
 
 void Checker::close_run(Tick end) {
   if (run_end_ != 0 && end - run_start_ > dwell_)
-    log_.add({Rule::end_dwell, run_start_, end - run_start_, spec_.max_dwell, '>', run_line_});
+    log_.add({Rule::end_dwell, run_start_, end - run_start_, spec_.max_dwell, '>', run_line_, run_state_});
   run_end_ = 0;
 }
 
 void Checker::on_pulse(const Pulse& p) {
   const Tick w = p.width();
-  if (w < width_lo_) log_.add({Rule::pulse_width, p.rise, w, spec_.pulse_min - spec_.tolerance, '<', p.line});
-  else if (w > width_hi_) log_.add({Rule::pulse_width, p.rise, w, spec_.pulse_max + spec_.tolerance, '>', p.line});
+  if (w < width_lo_) log_.add({Rule::pulse_width, p.rise, w, spec_.pulse_min - spec_.tolerance, '<', p.line, state_});
+  else if (w > width_hi_) log_.add({Rule::pulse_width, p.rise, w, spec_.pulse_max + spec_.tolerance, '>', p.line, state_});
 
   const Tick from = have_rise_ ? last_rise_ : start_;
   const bool gap = spec_.has_gap && p.rise - from > gap_;
-  if (gap) log_.add({Rule::frame_gap, from, p.rise - from, spec_.max_gap, '>', have_rise_ ? last_line_ : p.line});
+  if (gap)
+    log_.add({Rule::frame_gap, from, p.rise - from, spec_.max_gap, '>', have_rise_ ? last_line_ : p.line,
+              have_rise_ ? last_state_ : state_});
 
   if (spec_.has_period && p.period >= 0 && !(spec_.has_gap && p.period > gap_)) {
-    if (p.period < period_lo_) log_.add({Rule::period, p.rise, p.period, spec_.period_min, '<', p.line});
-    else if (p.period > period_hi_) log_.add({Rule::period, p.rise, p.period, spec_.period_max, '>', p.line});
+    if (p.period < period_lo_) log_.add({Rule::period, p.rise, p.period, spec_.period_min, '<', p.line, state_});
+    else if (p.period > period_hi_) log_.add({Rule::period, p.rise, p.period, spec_.period_max, '>', p.line, state_});
   }
 
   if (spec_.has_end_dwell) {
@@ -74,6 +86,7 @@ void Checker::on_pulse(const Pulse& p) {
         run_end_ = zone;
         run_start_ = p.rise;
         run_line_ = p.line;
+        run_state_ = state_;
       }
     }
     run_last_fall_ = p.fall;
@@ -81,12 +94,13 @@ void Checker::on_pulse(const Pulse& p) {
   have_rise_ = true;
   last_rise_ = p.rise;
   last_line_ = p.line;
+  last_state_ = state_;
 }
 
 void Checker::end(Tick end) {
   const Tick from = have_rise_ ? last_rise_ : start_;
   if (spec_.has_gap && end - from > gap_)
-    log_.add({Rule::frame_gap, from, end - from, spec_.max_gap, '>', have_rise_ ? last_line_ : 0});
+    log_.add({Rule::frame_gap, from, end - from, spec_.max_gap, '>', have_rise_ ? last_line_ : 0, last_state_});
   if (spec_.has_end_dwell) close_run(run_last_fall_);
 }
 

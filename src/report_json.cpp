@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "servoscope/para.hpp"
 #include "servoscope/report.hpp"
 
 namespace servoscope {
@@ -18,7 +19,9 @@ json stats_json(const FileResult& r, const DurationStats& d) {
               {"stddev", r.timescale.seconds_f(d.stddev())}};
 }
 
-json result_json(const FileResult& r, bool with_checks) {
+bool v_expected_needed(const FileResult& r) { return r.violations.count(Rule::para_state) > 0; }
+
+json result_json(const FileResult& r, const Spec* spec) {
   const double tick = r.timescale.tick_seconds();
   json j{{"file", r.file},
          {"format", r.format},
@@ -40,13 +43,13 @@ json result_json(const FileResult& r, bool with_checks) {
   json warnings = json::array();
   for (auto& w : r.warnings.list()) warnings.push_back({{"line", w.at.line}, {"message", w.message}});
   j["warnings"] = warnings;
-  if (!with_checks) return j;
+  if (!spec) return j;
   j["verdict"] = r.passed() ? "pass" : "fail";
   json rules = json::array(), counts = json::object(), list = json::array();
   for (std::size_t i = 0; i < kRuleCount; ++i) {
     const Rule rule = static_cast<Rule>(i);
     if (r.checked[i]) rules.push_back(rule_name(rule));
-    counts[std::string(rule_name(rule))] = r.violations.count(rule);
+    if (r.checked[i] || !is_state_rule(rule)) counts[std::string(rule_name(rule))] = r.violations.count(rule);
   }
   for (auto& v : r.violations.kept())
     list.push_back({{"rule", rule_name(v.rule)},
@@ -54,22 +57,49 @@ json result_json(const FileResult& r, bool with_checks) {
                     {"measured", r.timescale.seconds(v.measured)},
                     {"limit", seconds_from_femtos(v.limit)},
                     {"relation", std::string(1, v.relation)},
-                    {"line", v.line ? json(v.line) : json(nullptr)}});
+                    {"line", v.line ? json(v.line) : json(nullptr)},
+                    {"state", v.state >= 0 ? json(v.state) : json(nullptr)}});
+  if (v_expected_needed(r)) {
+    std::size_t k = 0;
+    for (auto& v : r.violations.kept()) {
+      if (v.rule == Rule::para_state) list[k]["expected_state"] = v.expected;
+      ++k;
+    }
+  }
   j["rules"] = rules;
   j["violations"] = list;
   j["violation_counts"] = counts;
   j["violations_truncated"] = list.size() < r.violations.total();
+  if (r.state_source.empty()) return j;
+  j["state_source"] = r.state_source;
+  json states = json::array();
+  for (int s = 0; s <= 12; ++s) {
+    const DurationStats& d = r.state_widths[static_cast<std::size_t>(s)];
+    const StateSpec* st = spec->state(s);
+    if (d.count() == 0 && !st) continue;
+    json e{{"id", s},
+           {"name", para::state_name(s)},
+           {"symbol", para::state_symbol(s)},
+           {"action", st ? json(st->action) : json(nullptr)},
+           {"pulses", d.count()},
+           {"width_s", stats_json(r, d)},
+           {"window_s", st ? json::array({seconds_from_femtos(st->lo()), seconds_from_femtos(st->hi())}) : json(nullptr)},
+           {"violations", r.violations.count_in_state(s)},
+           {"verdict", r.violations.count_in_state(s) ? "fail" : d.count() ? "pass" : "not seen"}};
+    states.push_back(e);
+  }
+  j["states"] = states;
   return j;
 }
 
 }  // namespace
 
-std::string json_result(const FileResult& r, bool with_checks) { return result_json(r, with_checks).dump(2); }
+std::string json_result(const FileResult& r, const Spec* spec) { return result_json(r, spec).dump(2); }
 
-std::string json_results(const std::vector<FileOutcome>& outcomes, bool with_checks) {
+std::string json_results(const std::vector<FileOutcome>& outcomes, const Spec* spec) {
   json all = json::array();
   for (auto& o : outcomes) {
-    if (o.result) all.push_back(result_json(*o.result, with_checks));
+    if (o.result) all.push_back(result_json(*o.result, spec));
     else all.push_back({{"file", o.file}, {"error", o.error}, {"verdict", "error"}});
   }
   return (all.size() == 1 ? all[0] : all).dump(2);
@@ -142,7 +172,7 @@ void JsonPulseWriter::on_pulse(const Pulse& p) {
 
 void JsonPulseWriter::finish(const FileResult& r) {
   flush();
-  json j = result_json(r, false);
+  json j = result_json(r, nullptr);
   j.erase("file");
   j.erase("signal");
   std::string rest = j.dump(2);  // "{\n  \"count\": …\n}"

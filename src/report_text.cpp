@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include "servoscope/para.hpp"
 #include "servoscope/report.hpp"
 
 namespace servoscope {
@@ -22,12 +23,45 @@ std::string header_line(const FileResult& r) {
 
 }  // namespace
 
+std::string state_label(int s) { return fmt::format("state {} {}", s, para::state_symbol(s)); }
+
 std::string violation_line(const FileResult& r, const Violation& v) {
   const double res = r.timescale.tick_seconds();
-  std::string where = v.line ? fmt::format("{}:{}", r.file, v.line) : r.file;
-  return fmt::format("{}: violation: {} {} {} {} at {}", where, rule_name(v.rule),
-                     format_duration(r.timescale.seconds(v.measured), res), v.relation,
-                     format_duration(seconds_from_femtos(v.limit), res), format_instant(r.timescale.seconds(v.at), res));
+  const std::string where = v.line ? fmt::format("{}:{}", r.file, v.line) : r.file;
+  const std::string at = format_instant(r.timescale.seconds(v.at), res);
+  const std::string measured = format_duration(r.timescale.seconds(v.measured), res);
+  std::string what;
+  if (v.rule == Rule::para_state)
+    what = fmt::format("logged {}, the Para-analyzer gives {}", state_label(v.state), state_label(v.expected));
+  else if (v.relation == '!')
+    what = fmt::format("{} fits no state's window", measured);
+  else
+    what = fmt::format("{} {} {}", measured, v.relation, format_duration(seconds_from_femtos(v.limit), res));
+  std::string tail = v.state >= 0 && v.rule != Rule::para_state ? " (" + state_label(v.state) + ")" : "";
+  return fmt::format("{}: violation: {} {} at {}{}", where, rule_name(v.rule), what, at, tail);
+}
+
+void write_state_table(std::ostream& out, const FileResult& r, const Spec& spec) {
+  out << fmt::format("  states ({}):\n", r.state_source);
+  out << fmt::format("  {:>5} {:<6} {:>7}  {:>12} {:>12} {:>12}  {:<25} {}\n", "state", "", "pulses", "min", "mean",
+                     "max", "window", "verdict");
+  for (int s = 0; s <= 12; ++s) {
+    const DurationStats& d = r.state_widths[static_cast<std::size_t>(s)];
+    const StateSpec* st = spec.state(s);
+    if (d.count() == 0 && !st) continue;
+    const auto& ts = r.timescale;
+    const double res = ts.tick_seconds();
+    std::string window = st ? fmt::format("{} … {}", format_duration(seconds_from_femtos(st->lo()), res),
+                                          format_duration(seconds_from_femtos(st->hi()), res))
+                            : "manufacturer's";
+    std::string stats = d.count() ? fmt::format("{:>12} {:>12} {:>12}", dur(r, ts.seconds(d.min())),
+                                                dur(r, ts.seconds_f(d.mean())), dur(r, ts.seconds(d.max())))
+                                  : fmt::format("{:>12} {:>12} {:>12}", "-", "-", "-");
+    const auto bad = r.violations.count_in_state(s);
+    std::string verdict = bad ? fmt::format("FAIL ({})", bad) : d.count() ? "pass" : "not seen";
+    out << fmt::format("  {:>5} {:<6} {:>7}  {}  {:<25} {}\n", s, para::state_symbol(s), d.count(), stats, window,
+                       verdict);
+  }
 }
 
 void write_measure_text(std::ostream& out, const FileResult& r) {
@@ -54,7 +88,8 @@ void write_spec_text(std::ostream& out, const Spec& s) {
                        s.zone_deg, s.angle_min, s.angle_max);
 }
 
-void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcomes, std::size_t max_lines) {
+void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& spec,
+                      std::size_t max_lines) {
   std::size_t passed = 0, failed = 0, errors = 0;
   std::array<std::uint64_t, kRuleCount> totals{};
   for (auto& o : outcomes) {
@@ -71,14 +106,16 @@ void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcome
     out << stats_row(r, "width", r.width) << stats_row(r, "period", r.period);
     for (std::size_t i = 0; i < kRuleCount; ++i) {
       const Rule rule = static_cast<Rule>(i);
+      if (is_state_rule(rule) && !r.checked[i]) continue;
       std::string verdict = !r.checked[i] ? "not in spec"
                             : r.violations.count(rule) == 0
                                 ? "pass"
                                 : fmt::format("FAIL ({} violation{})", r.violations.count(rule),
                                               r.violations.count(rule) == 1 ? "" : "s");
-      out << fmt::format("  {:<12} {}\n", rule_name(rule), verdict);
+      out << fmt::format("  {:<14}{}\n", rule_name(rule), verdict);
       totals[i] += r.violations.count(rule);
     }
+    if (!r.state_source.empty()) write_state_table(out, r, spec);
     for (auto& w : r.warnings.list()) out << w.to_string() << "\n";
     if (r.warnings.dropped()) out << fmt::format("{}: … {} more warnings\n", r.file, r.warnings.dropped());
     std::array<std::size_t, kRuleCount> shown{};

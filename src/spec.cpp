@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <string_view>
@@ -95,7 +96,8 @@ Spec load_spec(const std::string& path) {
   SpecReader r(path);
   Spec s;
   s.path = path;
-  r.only(root, "", {"name", "description", "manufacturer", "pulse", "period", "angle", "end_angle"});
+  r.only(root, "", {"name", "description", "manufacturer", "pulse", "period", "angle", "end_angle", "para", "evidence",
+                    "state"});
   if (auto* n = root.get("name")) {
     if (!n->is_string()) r.fail(n, "name must be a string");
     s.name = n->as_string()->get();
@@ -146,7 +148,104 @@ Spec load_spec(const std::string& path) {
     s.max_dwell = *r.duration(*end, "end_angle", "max_dwell_s", 1.0, true);
     s.has_end_dwell = true;
   }
+
+  if (auto* pa = r.section(root, "para", false)) {
+    r.only(*pa, "para", {"upper_certainty", "lower_certainty", "upper_contradiction", "lower_contradiction", "chain",
+                         "latency_periods"});
+    auto control = [&](std::string_view key, int16_t& out) {
+      if (auto v = r.number(*pa, "para", key, false)) {
+        if (*v < -1 || *v > 1) r.fail(r.last(), fmt::format("para.{} = {} is outside [-1, 1]", key, *v));
+        out = static_cast<int16_t>(std::lround(*v * 1000));
+        if (std::fabs(*v * 1000 - out) > 1e-6) r.fail(r.last(), fmt::format("para.{} has more than 3 decimals", key));
+      }
+    };
+    control("upper_certainty", s.control.c1);
+    control("lower_certainty", s.control.c2);
+    control("upper_contradiction", s.control.c3);
+    control("lower_contradiction", s.control.c4);
+    if (s.control.c2 >= s.control.c1 || s.control.c4 >= s.control.c3)
+      r.fail(pa, "[para] needs lower_certainty < upper_certainty and lower_contradiction < upper_contradiction");
+    if (auto* n = pa->get("chain")) {
+      auto v = n->value<std::string>();
+      if (v == "canonical") s.chain = para::Chain::canonical;
+      else if (v == "seed") s.chain = para::Chain::seed;
+      else r.fail(n, "para.chain must be \"canonical\" or \"seed\"");
+    }
+    if (auto v = r.number(*pa, "para", "latency_periods", false)) {
+      if (*v < 0 || *v > 100 || *v != std::floor(*v)) r.fail(r.last(), "para.latency_periods must be a whole number 0..100");
+      s.latency_periods = static_cast<int>(*v);
+    }
+  }
+
+  if (auto* ev = r.section(root, "evidence", false)) {
+    r.only(*ev, "evidence", {"proposition", "right", "left", "min_range", "max_range", "unit", "combine"});
+    if (auto* n = ev->get("proposition")) s.evidence.proposition = n->value<std::string>().value_or("");
+    auto names = [&](std::string_view key, std::vector<std::string>& out) {
+      const toml::node* n = ev->get(key);
+      if (!n) return;
+      const toml::array* a = n->as_array();
+      if (!a || a->empty()) r.fail(n, fmt::format("evidence.{} must be a list of sensor column names", key));
+      for (auto& e : *a) {
+        if (!e.is_string()) r.fail(&e, fmt::format("evidence.{} must list names as strings", key));
+        out.push_back(e.as_string()->get());
+      }
+    };
+    names("right", s.evidence.right);
+    names("left", s.evidence.left);
+    if (s.evidence.right.empty() != s.evidence.left.empty()) r.fail(ev, "[evidence] needs both right and left, or neither");
+    if (auto v = r.number(*ev, "evidence", "min_range", false)) s.evidence.min_range = std::llround(*v * 1000);
+    if (auto v = r.number(*ev, "evidence", "max_range", false)) s.evidence.max_range = std::llround(*v * 1000);
+    if (s.evidence.min_range < 0 || s.evidence.max_range <= s.evidence.min_range)
+      r.fail(ev, "[evidence] needs 0 <= min_range < max_range");
+    if (auto* n = ev->get("unit")) s.evidence.unit = n->value<std::string>().value_or("cm");
+    if (auto* n = ev->get("combine")) {
+      auto v = n->value<std::string>();
+      if (v == "min") s.evidence.mean = false;
+      else if (v == "mean") s.evidence.mean = true;
+      else r.fail(n, "evidence.combine must be \"min\" or \"mean\"");
+    }
+  }
+
+  if (const toml::node* st = root.get("state")) {
+    const toml::array* arr = st->as_array();
+    if (!arr) r.fail(st, "state entries are written [[state]]");
+    for (auto& e : *arr) {
+      const toml::table* t = e.as_table();
+      if (!t) r.fail(&e, "state entries are written [[state]]");
+      r.only(*t, "[state]", {"id", "action", "angle_deg", "width_ms", "tolerance_us"});
+      StateSpec ss;
+      ss.line = static_cast<std::uint32_t>(t->source().begin.line);
+      auto id = r.number(*t, "[state]", "id", true);
+      if (*id < 1 || *id > 12 || *id != std::floor(*id)) r.fail(r.last(), fmt::format("state id {} is not 1..12", *id));
+      ss.id = static_cast<int>(*id);
+      if (s.state(ss.id)) r.fail(r.last(), fmt::format("state {} is defined twice", ss.id));
+      if (auto* n = t->get("action")) ss.action = n->value<std::string>().value_or("");
+      auto angle = r.number(*t, "[state]", "angle_deg", false);
+      auto width = r.duration(*t, "[state]", "width_ms", 1e-3, false);
+      if (angle.has_value() == width.has_value()) r.fail(t, fmt::format("state {} needs angle_deg or width_ms (one of them)", ss.id));
+      if (angle) {
+        ss.angle_deg = *angle;
+        const double frac = (*angle - s.angle_min) / (s.angle_max - s.angle_min);
+        ss.width = s.pulse_min + static_cast<Femtos>(std::llround(frac * static_cast<double>(s.pulse_max - s.pulse_min)));
+      } else {
+        ss.width = *width;
+      }
+      ss.tolerance = r.duration(*t, "[state]", "tolerance_us", 1e-6, false, true).value_or(s.tolerance);
+      if (ss.width < s.pulse_min || ss.width > s.pulse_max)
+        r.fail(t, fmt::format("state {} asks for {:g} ms, outside the manufacturer's {:g}..{:g} ms", ss.id,
+                              seconds_from_femtos(ss.width) * 1e3, seconds_from_femtos(s.pulse_min) * 1e3,
+                              seconds_from_femtos(s.pulse_max) * 1e3));
+      s.states.push_back(ss);
+    }
+    std::sort(s.states.begin(), s.states.end(), [](auto& a, auto& b) { return a.id < b.id; });
+  }
   return s;
+}
+
+const StateSpec* Spec::state(int id) const {
+  for (auto& st : states)
+    if (st.id == id) return &st;
+  return nullptr;
 }
 
 double Spec::angle_of(double width_s) const {

@@ -24,3 +24,5 @@ add_dependencies(test_cli servoscope)
 add_test(NAME simavr.sweep_capture_reproduces
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/simavr_capture.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
 set_tests_properties(simavr.sweep_capture_reproduces PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+servoscope_test(test_para)
+servoscope_test(test_states)

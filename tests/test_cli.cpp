@@ -208,3 +208,89 @@ TEST_F(Cli, LowPolarityMeasuresTheLowTime) {
   auto j = nlohmann::json::parse(r.out);
   EXPECT_DOUBLE_EQ(j["width_s"]["max"].get<double>(), 0.0985);  // the 100 ms gap less its 1.5 ms pulse
 }
+
+// ---- the Para-analyzer and per-state checks --------------------------------
+
+TEST_F(Cli, ParaEvaluatesOnePointWithTheSpecsAction) {
+  auto r = run("para 0.7 0.4 --spec " + test::source_path("specs/corridor-robot.toml"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  golden("para-point.txt", r.out);
+  auto j = run("para 0.07 0.57 --json -");
+  ASSERT_EQ(j.status, 0);
+  auto js = nlohmann::json::parse(j.out);
+  EXPECT_EQ(js["state"], 2);  // exactly -0.5: false, not the 0.49999999999999994 of a double
+  EXPECT_EQ(js["name"], "false");
+  EXPECT_DOUBLE_EQ(js["gc"].get<double>(), -0.5);
+}
+
+TEST_F(Cli, ParaGridShowsTheSeedErrata) {
+  auto r = run("para --grid 0.01 --chain seed");
+  EXPECT_EQ(r.status, 0);
+  golden("para-grid-seed.txt", r.out);
+  auto j = nlohmann::json::parse(run("para --grid 0.01 --json -").out);
+  EXPECT_EQ(j["points"], 10201);
+  EXPECT_EQ(j["none"], 0);
+  auto s = nlohmann::json::parse(run("para --grid 0.01 --chain seed --json -").out);
+  EXPECT_EQ(s["none"], 1777);
+}
+
+TEST_F(Cli, ParaRejectsBadArguments) {
+  for (const char* args : {"para", "para 0.5", "para 1.5 0.2", "para 0.1234 0.5", "para 0.5 0.5 --control 0.5,-0.5,0.5",
+                           "para 0.5 0.5 --control 2,-0.5,0.5,-0.5", "para --grid 0.03", "para --sensors x.csv"}) {
+    auto r = run(args);
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_FALSE(r.err.empty()) << args;
+  }
+  test::write_file("cli/badcontrol.toml", "[pulse]\nmin_ms = 1\nmax_ms = 2\n[para]\nupper_certainty = 1.5\n");
+  auto r = run("para 0.5 0.5 --spec badcontrol.toml");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err.rfind("badcontrol.toml:5:19: error: para.upper_certainty = 1.5 is outside [-1, 1]", 0), 0u) << r.err;
+}
+
+TEST_F(Cli, ParaOverASensorLog) {
+  test::write_file("cli/corridor.csv",
+                   "time_s,s1,s2,s3,s4,s5,s6\n0.0,300,300,300,300,300,300\n0.5,30,40,50,300,250,200\n"
+                   "1.0,300,250,200,30,40,50\n1.5,10,12,15,12,10,11\n");
+  auto r = run("para --sensors corridor.csv --spec " + test::source_path("specs/corridor-robot.toml"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  golden("para-sensors.txt", r.out);
+}
+
+TEST_F(Cli, CheckAgainstAStateSignal) {
+  // state 1 for 0.6 s, then state 5 whose width never arrives: 1.7 ms instead of 1.889
+  std::string v = "$timescale 1 us $end\n$scope module logic $end\n$var wire 1 ! OC1A $end\n"
+                  "$var wire 8 \" PORTD $end\n$upscope $end\n$enddefinitions $end\n#0\n0!\nb00000001 \"\n";
+  long t = 1000;
+  for (int f = 0; f < 60; ++f) {
+    if (f == 30) v += fmt::format("#{}\nb00000101 \"\n", t - 500);
+    v += fmt::format("#{}\n1!\n#{}\n0!\n", t, t + (f <= 30 ? 1500 : 1700));
+    t += 20000;
+  }
+  test::write_file("cli/states.vcd", v);
+  fs::copy_file(test::source_path("specs/corridor-robot.toml"), dir + "/corridor.toml", fs::copy_options::overwrite_existing);
+  auto r = run("check states.vcd --spec corridor.toml --state-signal PORTD --json states.json --junit states.xml --max-lines 2");
+  EXPECT_EQ(r.status, 1) << r.err;
+  golden("check-states.txt", r.out);
+  golden("check-states.junit.xml", file("states.xml"));
+  auto j = nlohmann::json::parse(file("states.json"));
+  EXPECT_EQ(j["violation_counts"]["state-width"], 28);
+  EXPECT_EQ(j["violation_counts"]["state-latency"], 1);
+  ASSERT_EQ(j["states"].size(), 12u);  // the spec's states; state 0 only when seen
+  EXPECT_EQ(j["states"][0]["id"], 1);
+  EXPECT_EQ(j["states"][0]["verdict"], "pass");
+  EXPECT_EQ(j["states"][4]["id"], 5);
+  EXPECT_EQ(j["states"][4]["verdict"], "fail");
+  EXPECT_EQ(j["states"][4]["pulses"], 30);
+  EXPECT_EQ(j["states"][5]["verdict"], "not seen");
+  EXPECT_EQ(j["violations"][0]["state"], 5);
+  // the same capture, states inferred from the widths: 1.7 ms fits no state
+  auto inf = run("check states.vcd --spec corridor.toml --infer-states --json -");
+  EXPECT_EQ(inf.status, 1);
+  EXPECT_EQ(nlohmann::json::parse(inf.out)["violation_counts"]["state-width"], 29);
+  // a state signal that is not there, and two state sources at once
+  auto missing = run("check states.vcd --spec corridor.toml --state-signal PORTB");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("no signal 'PORTB'"), std::string::npos) << missing.err;
+  EXPECT_EQ(run("check states.vcd --spec corridor.toml --state-signal PORTD --infer-states").status, 2);
+  EXPECT_EQ(run("check states.vcd --spec hobby.toml --infer-states").status, 2);  // no [[state]]
+}

@@ -10,6 +10,7 @@
 #include "servoscope/diagnostic.hpp"
 #include "servoscope/pulse.hpp"
 #include "servoscope/spec.hpp"
+#include "servoscope/states.hpp"
 
 namespace servoscope {
 
@@ -26,6 +27,13 @@ struct AnalysisOptions {
   const Spec* spec = nullptr;          // no spec: measure only
   std::size_t max_violations = 1000;   // kept in full; all are counted
   PulseListener* listener = nullptr;
+
+  // Where the Para-analyzer state comes from (at most one of the first three;
+  // sensors may also come with a state signal or log, to check para-state):
+  std::string state_signal;  // a signal of the capture: vector, bit, or "B0,B1,B2,B3" (LSB first)
+  std::string states_log;    // CSV time_s,state
+  bool infer_states = false; // classify each pulse by its width
+  std::string sensors_log;   // CSV time_s + six distances: states computed here
 };
 
 struct FileResult {
@@ -36,6 +44,9 @@ struct FileResult {
   ViolationLog violations;
   std::array<bool, kRuleCount> checked{};  // rules the spec enables
   Warnings warnings;
+
+  std::string state_source;  // how states were known ("" = not at all)
+  std::array<DurationStats, 13> state_widths;  // pulse widths by state 0..12
 
   std::uint64_t pulses() const { return width.count(); }
   bool passed() const { return violations.total() == 0; }

@@ -7,6 +7,8 @@
 //                lasting longer than max_dwell: from the first such rise to
 //                the rise that leaves the zone, or to the last such fall when
 //                the signal stops (gap or end of capture)
+// The state rules (state-width, state-latency, para-state) live in
+// states.hpp; every violation carries the Para-analyzer state in force.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -18,9 +20,11 @@
 
 namespace servoscope {
 
-enum class Rule : std::uint8_t { pulse_width, period, frame_gap, end_dwell };
-inline constexpr std::size_t kRuleCount = 4;
+enum class Rule : std::uint8_t { pulse_width, period, frame_gap, end_dwell, state_width, state_latency, para_state };
+inline constexpr std::size_t kRuleCount = 7;
+inline constexpr std::size_t kBaseRules = 4;  // the rules every spec has; the rest need states
 std::string_view rule_name(Rule r);
+inline bool is_state_rule(Rule r) { return static_cast<std::size_t>(r) >= kBaseRules; }
 
 struct Violation {
   Rule rule = Rule::pulse_width;
@@ -29,6 +33,8 @@ struct Violation {
   Femtos limit = 0;
   char relation = '>';   // measured `relation` limit
   std::uint32_t line = 0;  // source line of `at`
+  int state = -1;          // Para-analyzer state in force at `at`; -1 unknown
+  int expected = -1;       // para-state: the state the Para-analyzer gives
 };
 
 // Every violation counted; the first `cap` of each rule kept, in the order
@@ -40,6 +46,11 @@ class ViolationLog {
   const std::vector<Violation>& kept() const { return kept_; }
   std::uint64_t count(Rule r) const { return counts_[static_cast<std::size_t>(r)]; }
   std::uint64_t total() const;
+  // violations of every rule attributed to state s (0..12)
+  std::uint64_t count_in_state(int s) const;
+  std::uint64_t count_in_state(int s, Rule r) const {
+    return by_state_[static_cast<std::size_t>(s)][static_cast<std::size_t>(r)];
+  }
   bool complete() const { return kept_.size() == total(); }
   std::size_t cap() const { return cap_; }
 
@@ -47,6 +58,7 @@ class ViolationLog {
   std::size_t cap_;
   std::vector<Violation> kept_;
   std::array<std::uint64_t, kRuleCount> counts_{};
+  std::array<std::array<std::uint64_t, kRuleCount>, 13> by_state_{};
 };
 
 class Checker final : public PulseSink {
@@ -54,6 +66,8 @@ class Checker final : public PulseSink {
   Checker(const Spec& spec, Timescale ts, ViolationLog& log);
   bool enabled(Rule r) const { return enabled_[static_cast<std::size_t>(r)]; }
   void begin(Tick start) { start_ = start; }
+  // The state in force at the rise of the next pulse given (-1: unknown).
+  void set_state(int state) { state_ = state; }
   void on_pulse(const Pulse& p) override;
   void end(Tick end);
 
@@ -72,6 +86,7 @@ class Checker final : public PulseSink {
   int run_end_ = 0;  // -1 low end, +1 high end, 0 none
   Tick run_start_ = 0, run_last_fall_ = 0;
   std::uint32_t run_line_ = 0;
+  int state_ = -1, last_state_ = -1, run_state_ = -1;
 };
 
 }  // namespace servoscope

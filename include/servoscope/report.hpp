@@ -24,12 +24,13 @@ std::string violation_line(const FileResult& r, const Violation& v);
 void write_measure_text(std::ostream& out, const FileResult& r);
 void write_spec_text(std::ostream& out, const Spec& spec);
 // `max_lines` violation lines per rule and file are printed (0 = all).
-void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcomes, std::size_t max_lines);
+void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& spec,
+                      std::size_t max_lines);
 
 // JSON object of one file (keys in seconds); see README for the schema.
-std::string json_result(const FileResult& r, bool with_checks);
+std::string json_result(const FileResult& r, const Spec* spec);
 // An array when there are several results, the object itself for one.
-std::string json_results(const std::vector<FileOutcome>& outcomes, bool with_checks);
+std::string json_results(const std::vector<FileOutcome>& outcomes, const Spec* spec);
 
 // Appends ticks as exact decimal seconds ("0.00046649"): integer arithmetic,
 // no rounding, and several times faster than printing a double.

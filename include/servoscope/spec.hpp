@@ -2,11 +2,35 @@
 // duration is held in femtoseconds so comparisons with capture ticks are exact.
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
+#include "servoscope/para.hpp"
 #include "servoscope/time.hpp"
 
 namespace servoscope {
+
+// [[state]]: what one Para-analyzer state commands, as a pulse window.
+struct StateSpec {
+  int id = 0;               // 1..12
+  std::string action;
+  std::optional<double> angle_deg;
+  Femtos width = 0;         // from width_ms, or from angle_deg through [angle]
+  Femtos tolerance = 0;     // tolerance_us, default [pulse].tolerance_us
+  std::uint32_t line = 0;
+  Femtos lo() const { return width - tolerance; }
+  Femtos hi() const { return width + tolerance; }
+};
+
+// [evidence]: from ultrasonic distances to μ and λ (see specs/README.md).
+struct EvidenceSpec {
+  std::string proposition = "the front is free";
+  std::vector<std::string> right, left;  // sensor column names; empty = by position
+  std::int64_t min_range = 2'000, max_range = 400'000;  // thousandths of `unit`
+  std::string unit = "cm";
+  bool mean = false;                      // combine: false = min, true = mean
+};
 
 struct Spec {
   std::string path;
@@ -30,6 +54,15 @@ struct Spec {
   double zone_deg = 0.0;
   Femtos max_dwell = 0;
 
+  // [para]: the Para-analyzer's control values and chain, and how long a
+  // state change may take to reach the pulse (frames)
+  pa_control control = PA_CONTROL_DEFAULT;
+  para::Chain chain = para::Chain::canonical;
+  int latency_periods = 2;
+  std::vector<StateSpec> states;  // sorted by id
+  EvidenceSpec evidence;
+
+  const StateSpec* state(int id) const;
   double angle_of(double width_s) const;
   // The end zone as a pulse-width distance from pulse_min / pulse_max.
   Femtos end_zone_width() const;

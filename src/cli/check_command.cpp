@@ -23,6 +23,8 @@ struct CheckOptions {
   std::size_t max_violations = 1000;
   std::size_t max_lines = 10;
   bool quiet = false;
+  std::string state_signal, states, sensors;
+  bool infer_states = false;
 };
 
 // Checks every file, several at once; outcomes keep the order of the files.
@@ -58,6 +60,10 @@ int run(const CheckOptions& o) {
   AnalysisOptions a = analysis_options(o.capture);
   a.spec = &spec;
   a.max_violations = o.max_violations;
+  a.state_signal = o.state_signal;
+  a.states_log = o.states;
+  a.sensors_log = o.sensors;
+  a.infer_states = o.infer_states;
 
   std::vector<FileOutcome> outcomes = check_all(o, a);
   bool errors = false, failed = false;
@@ -71,12 +77,12 @@ int run(const CheckOptions& o) {
   }
   if (!json.is_stdout() && !o.quiet) {
     write_spec_text(std::cout, spec);
-    write_check_text(std::cout, outcomes, o.max_lines);
+    write_check_text(std::cout, outcomes, spec, o.max_lines);
   }
   // Reports are written only for a complete run: never half of one.
   if (!errors) {
     if (json.is_open()) {
-      json.write(json_results(outcomes, true) + "\n");
+      json.write(json_results(outcomes, &spec) + "\n");
       json.commit();
     }
     if (junit.is_open()) {
@@ -105,8 +111,17 @@ Run setup_check(CLI::App& app) {
   app.add_option("--max-lines", o->max_lines, "Violation lines printed per rule and file (0 = all).")
       ->capture_default_str();
   app.add_flag("--quiet,-q", o->quiet, "Print nothing but errors; the exit status tells the verdict.");
+  auto* g = app.add_option_group("states", "The Para-analyzer state at each instant (needs [[state]] in the spec):");
+  g->add_option("--state-signal", o->state_signal,
+                "A signal of the capture holding the state number: a vector (PORTD), a bit, or 1-bit signals S0,S1,S2,S3 (LSB first).");
+  g->add_option("--states", o->states, "A log of time_s,state rows.");
+  g->add_option("--sensors", o->sensors,
+                "A log of the six ultrasonic distances: servoscope computes the states (alone), or checks para-state "
+                "against --state-signal/--states.");
+  g->add_flag("--infer-states", o->infer_states, "No state source: classify each pulse to the state whose window holds it.");
   app.footer(
-      "Rules: pulse-width, period, frame-gap, end-dwell (see specs/README.md).\n"
+      "Rules: pulse-width, period, frame-gap, end-dwell; with states also state-width, state-latency, para-state\n"
+      "(see specs/README.md).\n"
       "Example:\n  servoscope check captures/simavr/sweep.vcd --spec specs/hobby-servo-180.toml --junit servo.xml\n"
       "Exit status: 0 every file passes, 1 a violation was found, 2 a file or the spec could not be read.");
   return [o] { return run(*o); };

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   };
   add("measure", "Measure every pulse of one signal: width, period, duty, frequency.", setup_measure);
   add("check", "Check captures against a spec file; text, JSON and JUnit reports.", setup_check);
+  add("para", "The Para-analyzer: evidence μ, λ to one of 12 states, over a grid, or over a sensor log.", setup_para);
   add("signals", "List the signals a capture declares, with the names --signal accepts.", setup_signals);
   add("formats", "List the capture formats servoscope reads.", setup_formats);
   try {
@@ -44,6 +45,9 @@ int main(int argc, char** argv) {
   try {
     for (auto& [sub, run] : runs)
       if (sub->parsed()) return run();
+  } catch (const CLI::ParseError& e) {  // a usage error found while running
+    app.exit(e);
+    return 2;
   } catch (const servoscope::InputError& e) {
     print_error(e.what());
     return 2;

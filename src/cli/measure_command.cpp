@@ -53,7 +53,7 @@ int run(const MeasureOptions& o) {
   FileResult r = analyse(o.file, a);
   if (json.is_open()) {
     if (jp) jp->finish(r);
-    else json.write(json_result(r, false) + "\n");
+    else json.write(json_result(r, nullptr) + "\n");
     json.commit();
   }
   if (!json.is_stdout()) write_measure_text(std::cout, r);
