@@ -1,5 +1,7 @@
 #include <fmt/format.h>
 
+#include <charconv>
+
 #include <nlohmann/json.hpp>
 
 #include "servoscope/para.hpp"
@@ -122,8 +124,7 @@ void append_seconds(std::string& out, Tick ticks, Timescale ts) {
     frac = static_cast<std::uint64_t>(wide % kFsPerSecond);
   }
   char digits[40];
-  auto end = fmt::format_to(digits, "{}", whole);
-  out.append(digits, end);
+  out.append(digits, std::to_chars(digits, digits + sizeof digits, whole).ptr);
   if (frac == 0) return;
   for (int i = 14; i >= 0; --i) {
     digits[i] = static_cast<char>('0' + frac % 10);
@@ -161,11 +162,19 @@ void JsonPulseWriter::on_pulse(const Pulse& p) {
     const auto ppb = p.width() < (Tick{1} << 33)
                          ? static_cast<std::uint64_t>(p.width() * 1'000'000'000 / p.period)
                          : static_cast<std::uint64_t>(static_cast<__int128>(p.width()) * 1'000'000'000 / p.period);
-    fmt::format_to(std::back_inserter(buf_), ",\"duty\":{}.{:09d}", ppb / 1'000'000'000, ppb % 1'000'000'000);
+    char d[12] = {'0', '.'};
+    std::uint64_t f = ppb % 1'000'000'000;  // ppb / 1e9 is 0, or 1 for a duty of 100 %
+    d[0] = static_cast<char>('0' + ppb / 1'000'000'000);
+    for (int i = 10; i >= 2; --i, f /= 10) d[i] = static_cast<char>('0' + f % 10);
+    buf_ += ",\"duty\":";
+    buf_.append(d, 11);
   } else {
     buf_ += "null,\"duty\":null";
   }
-  fmt::format_to(std::back_inserter(buf_), ",\"line\":{}}}", p.line);
+  char ln[16];
+  buf_ += ",\"line\":";
+  buf_.append(ln, std::to_chars(ln, ln + sizeof ln, p.line).ptr);
+  buf_ += '}';
   first_ = false;
   if (buf_.size() > (1u << 16)) flush();
 }
