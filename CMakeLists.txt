@@ -58,6 +58,7 @@ add_executable(servoscope
   src/cli/check_command.cpp
   src/cli/signals_command.cpp
   src/cli/para_command.cpp
+  src/cli/spec_command.cpp
   src/cli/output_file.cpp
 )
 target_link_libraries(servoscope PRIVATE servoscope_core CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)

@@ -20,9 +20,13 @@ servoscope_test(test_checker)
 servoscope_test(test_cli)
 add_dependencies(test_cli servoscope)
 
-# Firmware in the loop: avr-gcc + simavr regenerate the committed capture.
-add_test(NAME simavr.sweep_capture_reproduces
+# Firmware in the loop: avr-gcc + simavr regenerate the committed captures,
+# which must pass; each firmware fault must fail with its rule.
+add_test(NAME simavr.captures_reproduce_and_pass
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/simavr_capture.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
-set_tests_properties(simavr.sweep_capture_reproduces PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+add_test(NAME simavr.firmware_faults_are_caught
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/simavr_faults.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
+set_tests_properties(simavr.captures_reproduce_and_pass simavr.firmware_faults_are_caught
+                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 servoscope_test(test_para)
 servoscope_test(test_states)

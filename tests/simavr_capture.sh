@@ -1,17 +1,33 @@
 #!/usr/bin/env bash
 # Firmware in the loop: rebuild the firmware, rerun simavr, and require the
-# committed capture to be exactly what the sources produce, and to pass its
-# spec. Exit 77 (skipped) when the AVR tools are not installed.
+# committed captures to be exactly what the sources produce, and to pass
+# their specs with every Para-analyzer state present. Exit 77 (skipped) when
+# the AVR tools are not installed.
 set -euo pipefail
 root=$1 bin=$2
 command -v avr-gcc >/dev/null && command -v simavr >/dev/null || { echo "avr-gcc/simavr not installed: skipped"; exit 77; }
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-"$root/scripts/capture-simavr" "$out"
-for f in "$out"/*.vcd; do
+SERVOSCOPE=$bin "$root/scripts/capture-simavr" "$out"
+"$bin" spec "$root/specs/corridor-robot.toml" --c-header | cmp - "$root/firmware/corridor_states.h" || {
+  echo "firmware/corridor_states.h is out of date: run scripts/capture-simavr" >&2; exit 1; }
+for f in "$out"/*; do
   name=$(basename "$f")
   cmp "$f" "$root/captures/simavr/$name" || {
-    echo "captures/simavr/$name differs from what its firmware produces now: run scripts/capture-simavr" >&2; exit 1; }
+    echo "captures/simavr/$name differs from what its sources produce now: run scripts/capture-simavr" >&2; exit 1; }
 done
-"$bin" check "$out/sweep.vcd" --spec "$root/specs/hobby-servo-180.toml" --junit "$out/sweep.xml"
+"$bin" check "$out/sweep.vcd" --spec "$root/specs/hobby-servo-180.toml" --junit "$out/sweep.xml" --quiet
 grep -q 'failures="0"' "$out/sweep.xml"
+# the CI check of the issue: every state present, every rule passing
+"$bin" check "$out/corridor.vcd" --spec "$root/specs/corridor-robot.toml" --state-signal PORTD \
+  --sensors "$out/corridor-sensors.csv" --junit "$out/corridor.xml" --json "$out/corridor.json"
+grep -q 'failures="0"' "$out/corridor.xml"
+/usr/bin/python3 - "$out/corridor.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+seen = {s["id"]: s["pulses"] for s in d["states"]}
+missing = [i for i in range(1, 13) if seen.get(i, 0) == 0]
+assert not missing, f"states never seen in the corridor run: {missing}"
+assert d["verdict"] == "pass"
+print(f"corridor: {d['count']} pulses, all 12 states present, pass")
+PY

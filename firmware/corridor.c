@@ -1,0 +1,129 @@
+/*
+ * corridor: the reference servo controller of the seed paper's robot, for an
+ * ATmega328P at 16 MHz under simavr.
+ *
+ * Each 20 ms frame, the Timer1 overflow (TOP) first writes to OCR1A the width
+ * decided in the previous frame, then reads the six ultrasonic distances
+ * (here a scripted corridor, corridor_scenario.h), runs the Para-analyzer
+ * from the shared header (include/servoscope/para_analyzer.h) and writes the
+ * new state number on PORTD; its width goes out at the next TOP. (Writing
+ * first keeps the simulator work-around below at a fixed point of the
+ * frame, before the slow 64-bit arithmetic of the decision.) Timer1
+ * runs Fast PWM mode 14 (TOP = ICR1 = 39999) with prescaler 8: 0.5 µs ticks,
+ * the pulse on OC1A (PB1). The widths come from corridor_states.h, generated
+ * from specs/corridor-robot.toml by `servoscope spec --c-header`.
+ *
+ * On the real chip OCR1A is double-buffered and copied at BOTTOM, so a width
+ * written at TOP reaches the pin one frame later: two frames from decision to
+ * pin, within the spec's latency_periods = 2. simavr 1.6 never re-reads OCR1A
+ * in mode 14; -DSIMAVR_TIMER1_WORKAROUND stops and restarts the Timer1 clock
+ * after a write that changes it, so that it does (in the same frame, with
+ * that pulse and its frame a few µs long). Without it the simulation shows
+ * the first width forever, which is the simulator's bug, not the firmware's.
+ *
+ * Faults for the tests, one at a time (-DFAULT_…):
+ *   FAULT_PRESCALER   prescaler 64: 160 ms frames           → period, frame-gap
+ *   FAULT_STATE_TABLE state 5 commands 2.2 ms                → state-width, pulse-width
+ *   FAULT_END_DWELL   left turns (7–10) saturate at 0°       → end-dwell
+ *   FAULT_TIMER_STOP  the timer stops for 100 ms mid-run     → frame-gap
+ */
+#include <avr/interrupt.h>
+#include <avr/io.h>
+#include <avr/sleep.h>
+#include <stdint.h>
+#include <util/delay.h>
+
+#include "avr_mcu_section.h"
+#include "corridor_decide.h"
+#include "corridor_scenario.h"
+
+AVR_MCU(F_CPU, "atmega328p");
+AVR_MCU_VCD_FILE("servo.vcd", 1000);
+const struct avr_mmcu_vcd_trace_t _traces[] _MMCU_ = {
+    {AVR_MCU_VCD_SYMBOL("PORTD"), .what = (void*)&PORTD},
+    {AVR_MCU_VCD_SYMBOL("OCR1AL"), .what = (void*)&OCR1AL},
+    {AVR_MCU_VCD_SYMBOL("OCR1AH"), .what = (void*)&OCR1AH},
+    {AVR_MCU_VCD_SYMBOL("ICR1L"), .what = (void*)&ICR1L},
+    {AVR_MCU_VCD_SYMBOL("ICR1H"), .what = (void*)&ICR1H},
+    {AVR_MCU_VCD_SYMBOL("TCCR1A"), .what = (void*)&TCCR1A},
+    {AVR_MCU_VCD_SYMBOL("TCCR1B"), .what = (void*)&TCCR1B},
+};
+AVR_MCU_VCD_PORT_PIN('B', 1, "OC1A");
+
+#ifdef FAULT_PRESCALER
+#define CLOCK_SELECT ((1 << CS11) | (1 << CS10))
+#else
+#define CLOCK_SELECT (1 << CS11)
+#endif
+
+static volatile uint8_t segment, frames_left, done, stop_request;
+static volatile uint16_t frames;
+static uint16_t pending_ticks, current_ticks;
+
+static uint16_t ticks_of(uint8_t state) {
+  uint16_t t = spec_state_ticks[state];
+#ifdef FAULT_STATE_TABLE
+  if (state == 5) t = 4400;
+#endif
+#ifdef FAULT_END_DWELL
+  if (state >= 7 && state <= 10) t = 2000;
+#endif
+  return t;
+}
+
+static void set_width(uint16_t ticks) {
+  if (ticks == current_ticks) return;
+  current_ticks = ticks;
+  OCR1A = ticks - 1; /* the pin is high for OCR1A + 1 ticks */
+#ifdef SIMAVR_TIMER1_WORKAROUND
+  TCCR1B &= (uint8_t)~CLOCK_SELECT;
+  TCCR1B |= CLOCK_SELECT;
+#endif
+}
+
+ISR(TIMER1_OVF_vect) {
+  set_width(pending_ticks);
+  if (segment >= CORRIDOR_SEGMENTS) {
+    TCCR1B = 0; /* the run is over: stop the signal */
+    done = 1;
+    return;
+  }
+  const corridor_segment* g = &corridor_scenario[segment];
+  const uint8_t state = corridor_decide(g->cm);
+  PORTD = state;
+  pending_ticks = ticks_of(state);
+  ++frames;
+#ifdef FAULT_TIMER_STOP
+  if (frames == 100) stop_request = 1;
+#endif
+  if (--frames_left == 0) {
+    ++segment;
+    if (segment < CORRIDOR_SEGMENTS) frames_left = corridor_scenario[segment].frames;
+  }
+}
+
+int main(void) {
+  DDRB = 1 << PB1;
+  DDRD = 0xff;
+  PORTD = 0; /* state 0: no decision yet */
+  segment = 0;
+  frames_left = corridor_scenario[0].frames;
+  ICR1 = SPEC_FRAME_TICKS - 1;
+  current_ticks = pending_ticks = spec_state_ticks[0];
+  OCR1A = current_ticks - 1;
+  TCCR1A = (1 << COM1A1) | (1 << WGM11); /* non-inverting, mode 14 */
+  TCCR1B = (1 << WGM13) | (1 << WGM12) | CLOCK_SELECT;
+  TIMSK1 = 1 << TOIE1;
+  sei();
+  while (!done) {
+    if (stop_request) {
+      stop_request = 0;
+      TCCR1B &= (uint8_t)~CLOCK_SELECT; /* the timer stops: no pulses */
+      _delay_ms(100);
+      TCCR1B |= CLOCK_SELECT;
+    }
+  }
+  cli();
+  sleep_cpu();
+  return 0;
+}
