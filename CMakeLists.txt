@@ -36,6 +36,9 @@ add_library(servoscope_core STATIC
   src/file_source.cpp
   src/formats.cpp
   src/vcd_reader.cpp
+  src/csv_dialects.cpp
+  src/csv_reader.cpp
+  src/analog_edges.cpp
   src/signal_select.cpp
   src/pulse_detector.cpp
   src/para.cpp

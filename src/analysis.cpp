@@ -100,6 +100,7 @@ class Pipeline final : public CaptureSink, public PulseSink {
   std::vector<Probe> on_header(const CaptureHeader& h) override {
     ts_ = h.timescale;
     r_.timescale = h.timescale;
+    r_.resolution = std::max(r_.resolution, h.timescale.fs_per_tick);
     SignalChoice c = select_signal(h, file_, opt_.signal);
     r_.signal = c.display;
     std::vector<Probe> probes{c.probe};
@@ -137,6 +138,16 @@ class Pipeline final : public CaptureSink, public PulseSink {
 
   void on_start(Tick start) override {
     if (checker_) checker_->begin(start);
+  }
+
+  void on_resolution(Femtos res) override { r_.resolution = std::max(res, ts_.fs_per_tick); }
+
+  void on_edge_metrics(std::size_t probe, const EdgeMetrics& m) override {
+    if (probe != 0) return;
+    if (m.transition >= 0) (m.rising ? r_.rise_time : r_.fall_time).add(m.transition);
+    r_.overshoot_max = std::max(r_.overshoot_max, m.overshoot);
+    r_.overshoot_sum += m.overshoot;
+    ++r_.overshoot_n;
   }
 
   void on_end(Tick start, Tick end) override {
@@ -212,7 +223,7 @@ FileResult analyse(const std::string& file, const AnalysisOptions& options) {
   r.file = file;
   r.violations = ViolationLog(options.max_violations);
   Pipeline p(file, options, r);
-  r.format = read_capture(file, options.format, p, r.warnings);
+  r.format = read_capture(file, options.format, p, r.warnings, options.analog);
   return r;
 }
 

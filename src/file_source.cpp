@@ -37,7 +37,8 @@ std::size_t read_some(int fd, char* buf, std::size_t n, const std::string& file)
 
 }  // namespace
 
-std::string read_capture(const std::string& file, std::string_view format, CaptureSink& sink, Warnings& warnings) {
+std::string read_capture(const std::string& file, std::string_view format, CaptureSink& sink, Warnings& warnings,
+                         const AnalogOptions& analog) {
   Fd f;
   f.fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
   if (f.fd < 0) os_error(file, "cannot open");
@@ -49,7 +50,7 @@ std::string read_capture(const std::string& file, std::string_view format, Captu
   std::vector<char> buf(kChunk);
   std::size_t n = read_some(f.fd, buf.data(), buf.size(), file);
   std::string fmt_id = format.empty() ? detect_format(file, std::string_view(buf.data(), n)) : std::string(format);
-  auto reader = make_reader(fmt_id, file, sink, warnings);
+  auto reader = make_reader(fmt_id, file, sink, warnings, analog);
   while (n > 0) {
     reader->feed(std::string_view(buf.data(), n));
     if (reader->done()) return fmt_id;

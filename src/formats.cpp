@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "servoscope/csv_reader.hpp"
 #include "servoscope/vcd_reader.hpp"
 
 namespace servoscope {
@@ -9,6 +10,17 @@ namespace servoscope {
 const std::vector<FormatInfo>& known_formats() {
   static const std::vector<FormatInfo> list{
       {"vcd", "Value Change Dump (IEEE 1364): simavr, sigrok, Icarus Verilog, GTKWave", ".vcd"},
+      {"tek-tds", "Tektronix TDS1000/TDS2000/TBS1000 CSV (one or two channels)", ".csv"},
+      {"tek-mdo", "Tektronix MDO/MSO/DPO/TBS1000C and 4/5/6 Series CSV", ".csv"},
+      {"rigol", "Rigol DS1000Z (with or without Sequence), DS1000E, MSO5000 CSV", ".csv"},
+      {"siglent", "Siglent SDS1000X-E CSV, from EasyScope or saved on the scope", ".csv"},
+      {"keysight", "Keysight/Agilent InfiniiVision CSV and ASCII XY (x-axis,1,2)", ".csv"},
+      {"picoscope", "PicoScope 6 CSV, units per column, also ';' with decimal commas", ".csv"},
+      {"saleae", "Saleae Logic 2 and Logic 1.x digital CSV (one row per change)", ".csv"},
+      {"sigrok", "sigrok-cli CSV output (; comments, Samplerate, a row per sample)", ".csv"},
+      {"dsview", "DSView CSV (; Sample rate, Time(s), change rows)", ".csv"},
+      {"generic", "a header row naming the columns, time first (time, time_ms, Time (us)…)", ".csv"},
+      {"ltspice", "LTspice waveform text export (tab separated)", ".txt"},
   };
   return list;
 }
@@ -19,14 +31,20 @@ std::string detect_format(const std::string& file, std::string_view head) {
   while (i < head.size() && (head[i] == ' ' || head[i] == '\t' || head[i] == '\r' || head[i] == '\n')) ++i;
   if (i == head.size()) throw InputError({file, 0, 0}, "empty file: nothing to read");
   if (head[i] == '$') return "vcd";
+  std::string csv = detect_csv_dialect(head);
+  if (!csv.empty()) return csv;
+  if (head.find('\0') != std::string_view::npos)
+    throw InputError({file, 1, 1}, "a binary file, not a capture servoscope can read; see `servoscope formats`");
   throw InputError({file, 1, 1},
-                   "not a capture servoscope can read (expected a VCD starting with a $keyword); "
-                   "see `servoscope formats`");
+                   "not a capture servoscope can read (no VCD header, no CSV header it knows); see `servoscope formats`, "
+                   "or name the dialect with --format");
 }
 
 std::unique_ptr<Reader> make_reader(std::string_view format, const std::string& file, CaptureSink& sink,
-                                    Warnings& warnings) {
+                                    Warnings& warnings, const AnalogOptions& analog) {
   if (format == "vcd") return make_vcd_reader(file, sink, warnings);
+  for (auto d : csv_dialects())
+    if (format == d) return make_csv_reader(std::string(format), file, sink, warnings, analog);
   throw InputError({file, 0, 0}, fmt::format("unknown format '{}'; see `servoscope formats`", format));
 }
 

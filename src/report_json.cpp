@@ -29,7 +29,7 @@ json result_json(const FileResult& r, const Spec* spec) {
          {"format", r.format},
          {"signal", r.signal},
          {"timescale_s", tick},
-         {"resolution_s", tick},
+         {"resolution_s", seconds_from_femtos(r.resolution)},
          {"start_s", r.timescale.seconds(r.start)},
          {"end_s", r.timescale.seconds(r.end)},
          {"count", r.pulses()},
@@ -42,6 +42,9 @@ json result_json(const FileResult& r, const Spec* spec) {
     j["duty"] = nullptr;
     j["frequency_hz"] = nullptr;
   }
+  if (r.rise_time.count()) j["rise_time_s"] = stats_json(r, r.rise_time);
+  if (r.fall_time.count()) j["fall_time_s"] = stats_json(r, r.fall_time);
+  if (r.overshoot_n) j["overshoot"] = {{"max", r.overshoot_max}, {"mean", r.overshoot_sum / static_cast<double>(r.overshoot_n)}};
   json warnings = json::array();
   for (auto& w : r.warnings.list()) warnings.push_back({{"line", w.at.line}, {"message", w.message}});
   j["warnings"] = warnings;
@@ -60,7 +63,9 @@ json result_json(const FileResult& r, const Spec* spec) {
                     {"limit", seconds_from_femtos(v.limit)},
                     {"relation", std::string(1, v.relation)},
                     {"line", v.line ? json(v.line) : json(nullptr)},
-                    {"state", v.state >= 0 ? json(v.state) : json(nullptr)}});
+                    {"state", v.state >= 0 ? json(v.state) : json(nullptr)},
+                    {"within_resolution", v.relation != '!' && v.rule != Rule::para_state &&
+                                              std::llabs(static_cast<Femtos>(v.measured) * r.timescale.fs_per_tick - v.limit) <= r.resolution}});
   if (v_expected_needed(r)) {
     std::size_t k = 0;
     for (auto& v : r.violations.kept()) {

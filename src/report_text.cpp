@@ -6,7 +6,12 @@
 namespace servoscope {
 namespace {
 
-std::string dur(const FileResult& r, double s) { return format_duration(s, r.timescale.tick_seconds()); }
+// Digits down to a tenth of the resolution: interpolated scope edges resolve
+// better than a sample, and VCD ticks are exact.
+double shown_resolution(const FileResult& r) {
+  return r.resolution > r.timescale.fs_per_tick ? seconds_from_femtos(r.resolution) / 10 : r.timescale.tick_seconds();
+}
+std::string dur(const FileResult& r, double s) { return format_duration(s, shown_resolution(r)); }
 
 std::string stats_row(const FileResult& r, const char* label, const DurationStats& d) {
   if (d.count() == 0) return fmt::format("  {:<8} {:>8}\n", label, 0);
@@ -17,8 +22,43 @@ std::string stats_row(const FileResult& r, const char* label, const DurationStat
 }
 
 std::string header_line(const FileResult& r) {
-  return fmt::format("signal {}, {}, timescale {}, {} captured", r.signal, r.format, r.timescale.to_string(),
-                     format_duration(r.timescale.seconds(r.end - r.start), r.timescale.tick_seconds()));
+  const std::string time = r.resolution > r.timescale.fs_per_tick
+                               ? "resolution " + format_duration(seconds_from_femtos(r.resolution), 1e-15, 0)
+                               : "timescale " + r.timescale.to_string();
+  return fmt::format("signal {}, {}, {}, {} captured", r.signal, r.format, time,
+                     format_duration(r.timescale.seconds(r.end - r.start), shown_resolution(r)));
+}
+
+std::string transition_lines(const FileResult& r) {
+  std::string out;
+  for (auto [label, d] : {std::pair{"rise", &r.rise_time}, std::pair{"fall", &r.fall_time}})
+    if (d->count()) out += stats_row(r, label, *d);
+  if (r.overshoot_n)
+    out += fmt::format("  overshoot max {:.1f} %, mean {:.1f} % of the amplitude; rise and fall are 10–90 %\n",
+                       100 * r.overshoot_max, 100 * r.overshoot_sum / static_cast<double>(r.overshoot_n));
+  return out;
+}
+
+// Limits a passing extreme lies within one resolution of: the verdict could
+// go either way on a finer capture.
+std::string resolution_notes(const FileResult& r, const Spec& s) {
+  if (r.width.count() == 0) return "";
+  std::string out;
+  const Femtos res = r.resolution;
+  auto fs = [&](Tick t) { return static_cast<Femtos>(t) * r.timescale.fs_per_tick; };
+  auto note = [&](const char* what, Femtos value, Femtos limit) {
+    if (std::llabs(value - limit) <= res)
+      out += fmt::format("  note: {} {} is within the {} resolution of the {} limit\n", what,
+                         dur(r, seconds_from_femtos(value)), format_duration(seconds_from_femtos(res), 1e-15, 0),
+                         dur(r, seconds_from_femtos(limit)));
+  };
+  note("shortest width", fs(r.width.min()), s.pulse_min - s.tolerance);
+  note("longest width", fs(r.width.max()), s.pulse_max + s.tolerance);
+  if (s.has_period && r.period.count()) {
+    note("shortest period", fs(r.period.min()), s.period_min);
+    note("longest period", fs(r.period.max()), s.period_max);
+  }
+  return out;
 }
 
 }  // namespace
@@ -26,7 +66,7 @@ std::string header_line(const FileResult& r) {
 std::string state_label(int s) { return fmt::format("state {} {}", s, para::state_symbol(s)); }
 
 std::string violation_line(const FileResult& r, const Violation& v) {
-  const double res = r.timescale.tick_seconds();
+  const double res = shown_resolution(r);
   const std::string where = v.line ? fmt::format("{}:{}", r.file, v.line) : r.file;
   const std::string at = format_instant(r.timescale.seconds(v.at), res);
   const std::string measured = format_duration(r.timescale.seconds(v.measured), res);
@@ -38,6 +78,9 @@ std::string violation_line(const FileResult& r, const Violation& v) {
   else
     what = fmt::format("{} {} {}", measured, v.relation, format_duration(seconds_from_femtos(v.limit), res));
   std::string tail = v.state >= 0 && v.rule != Rule::para_state ? " (" + state_label(v.state) + ")" : "";
+  if (v.relation != '!' && v.rule != Rule::para_state && r.resolution > r.timescale.fs_per_tick &&
+      std::llabs(static_cast<Femtos>(v.measured) * r.timescale.fs_per_tick - v.limit) <= r.resolution)
+    tail += fmt::format(" (within the {} resolution)", format_duration(seconds_from_femtos(r.resolution), 1e-15, 0));
   return fmt::format("{}: violation: {} {} at {}{}", where, rule_name(v.rule), what, at, tail);
 }
 
@@ -50,7 +93,7 @@ void write_state_table(std::ostream& out, const FileResult& r, const Spec& spec)
     const StateSpec* st = spec.state(s);
     if (d.count() == 0 && !st) continue;
     const auto& ts = r.timescale;
-    const double res = ts.tick_seconds();
+    const double res = shown_resolution(r);
     std::string window = st ? fmt::format("{} … {}", format_duration(seconds_from_femtos(st->lo()), res),
                                           format_duration(seconds_from_femtos(st->hi()), res))
                             : "manufacturer's";
@@ -67,7 +110,7 @@ void write_state_table(std::ostream& out, const FileResult& r, const Spec& spec)
 void write_measure_text(std::ostream& out, const FileResult& r) {
   out << r.file << ": " << header_line(r) << "\n";
   out << fmt::format("  {:<8} {:>8}  {:>14} {:>14} {:>14} {:>14}\n", "", "count", "min", "mean", "max", "stddev");
-  out << stats_row(r, "width", r.width) << stats_row(r, "period", r.period);
+  out << stats_row(r, "width", r.width) << stats_row(r, "period", r.period) << transition_lines(r);
   if (r.period.count() > 0 && r.period.mean() > 0) {
     const double mean_period_s = r.timescale.seconds_f(r.period.mean());
     out << fmt::format("  duty {:.3f} %   frequency {} (mean width / mean period, 1 / mean period)\n",
@@ -103,7 +146,7 @@ void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcome
     (r.passed() ? passed : failed) += 1;
     out << fmt::format("{}: {}  {}\n", r.file, r.passed() ? "PASS" : "FAIL", header_line(r));
     out << fmt::format("  {:<8} {:>8}  {:>14} {:>14} {:>14} {:>14}\n", "", "count", "min", "mean", "max", "stddev");
-    out << stats_row(r, "width", r.width) << stats_row(r, "period", r.period);
+    out << stats_row(r, "width", r.width) << stats_row(r, "period", r.period) << resolution_notes(r, spec);
     for (std::size_t i = 0; i < kRuleCount; ++i) {
       const Rule rule = static_cast<Rule>(i);
       if (is_state_rule(rule) && !r.checked[i]) continue;

@@ -66,6 +66,7 @@ bool split_bit(std::string_view q, std::string_view& base, int& bit) {
 }
 
 SignalChoice choose(const CaptureHeader& h, const std::string& file, std::string_view query, bool one_bit) {
+  if (query.empty() && h.first_is_default && !h.vars.empty()) return {{h.vars[0].signal, -1}, h.vars[0].path};
   if (query.empty()) {
     std::vector<const VarInfo*> bits;
     for (auto& v : h.vars)
@@ -93,6 +94,12 @@ SignalChoice choose(const CaptureHeader& h, const std::string& file, std::string
         throw InputError({file, 0, 0}, fmt::format("'{}' has no bit {}: {}", base, bit, describe(v)));
       return {{v.signal, pos}, fmt::format("{}[{}]", v.path, bit)};
     }
+  }
+  if (found.empty() && h.first_is_default && !query.empty() &&
+      query.find_first_not_of("0123456789") == std::string_view::npos) {
+    // a channel number, 1 for the first channel
+    const unsigned n = static_cast<unsigned>(std::stoul(std::string(query)));
+    if (n >= 1 && n <= h.vars.size()) return {{h.vars[n - 1].signal, -1}, h.vars[n - 1].path};
   }
   if (found.empty())
     throw InputError({file, 0, 0}, fmt::format("no signal '{}' in this capture; it has:", query) + candidates(h));

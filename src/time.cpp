@@ -95,9 +95,9 @@ std::string format_instant(double seconds, double resolution_s) {
 
 std::string format_frequency(double hz) {
   if (!std::isfinite(hz)) return "-";
-  if (hz >= 1e6) return fmt::format("{:.6g} MHz", hz / 1e6);
-  if (hz >= 1e3) return fmt::format("{:.6g} kHz", hz / 1e3);
-  return fmt::format("{:.6g} Hz", hz);
+  if (hz >= 1e6) return fmt::format("{:.7g} MHz", hz / 1e6);
+  if (hz >= 1e3) return fmt::format("{:.7g} kHz", hz / 1e3);
+  return fmt::format("{:.7g} Hz", hz);
 }
 
 }  // namespace servoscope

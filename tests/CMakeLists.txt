@@ -30,3 +30,4 @@ set_tests_properties(simavr.captures_reproduce_and_pass simavr.firmware_faults_a
                      PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 servoscope_test(test_para)
 servoscope_test(test_states)
+servoscope_test(test_csv_reader)

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "servoscope/analog_edges.hpp"
 #include "servoscope/checker.hpp"
 #include "servoscope/diagnostic.hpp"
 #include "servoscope/pulse.hpp"
@@ -34,6 +35,8 @@ struct AnalysisOptions {
   std::string states_log;    // CSV time_s,state
   bool infer_states = false; // classify each pulse by its width
   std::string sensors_log;   // CSV time_s + six distances: states computed here
+
+  AnalogOptions analog;      // scope captures: levels, reference, hysteresis, glitch filter
 };
 
 struct FileResult {
@@ -44,6 +47,11 @@ struct FileResult {
   ViolationLog violations;
   std::array<bool, kRuleCount> checked{};  // rules the spec enables
   Warnings warnings;
+
+  Femtos resolution = 0;     // time resolution: the tick, or a scope's sample interval
+  DurationStats rise_time, fall_time;  // 10–90 % transitions of analog edges
+  double overshoot_max = 0, overshoot_sum = 0;  // fractions of the amplitude
+  std::uint64_t overshoot_n = 0;
 
   std::string state_source;  // how states were known ("" = not at all)
   std::array<DurationStats, 13> state_widths;  // pulse widths by state 0..12

@@ -32,6 +32,7 @@ struct CaptureHeader {
   Timescale timescale;
   std::vector<VarInfo> vars; // in declaration order
   std::uint32_t signal_count = 0;
+  bool first_is_default = false;  // no --signal: the first variable (scope channels)
 };
 
 // Follow signal `signal`; `bit` is a bit position (0 = LSB), or -1 for the
@@ -46,6 +47,8 @@ struct Value {
   bool known = false;      // false when any selected bit is x, z or similar
 };
 
+struct EdgeMetrics;  // analog_edges.hpp
+
 class CaptureSink {
  public:
   virtual ~CaptureSink() = default;
@@ -57,6 +60,10 @@ class CaptureSink {
   virtual void on_value(std::size_t probe, Tick t, Value v, std::uint32_t line) = 0;
   // The capture's first instant, once known (before any value at or after it).
   virtual void on_start(Tick start) = 0;
+  // How finely the capture resolves time (a scope's sample interval), when
+  // it is coarser than the tick; and the transition of each analog edge.
+  virtual void on_resolution(Femtos) {}
+  virtual void on_edge_metrics(std::size_t /*probe*/, const EdgeMetrics&) {}
   // End of input: the first and last time stamps the capture holds.
   virtual void on_end(Tick start, Tick end) = 0;
 };

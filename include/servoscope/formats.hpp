@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "servoscope/analog_edges.hpp"
 #include "servoscope/capture.hpp"
 #include "servoscope/diagnostic.hpp"
 
@@ -24,10 +25,11 @@ const std::vector<FormatInfo>& known_formats();
 std::string detect_format(const std::string& file, std::string_view head);
 
 std::unique_ptr<Reader> make_reader(std::string_view format, const std::string& file, CaptureSink& sink,
-                                    Warnings& warnings);
+                                    Warnings& warnings, const AnalogOptions& analog = {});
 
 // Reads `file` in chunks through the reader of `format` ("" = detect) and
 // returns the format used. Throws InputError for unreadable files.
-std::string read_capture(const std::string& file, std::string_view format, CaptureSink& sink, Warnings& warnings);
+std::string read_capture(const std::string& file, std::string_view format, CaptureSink& sink, Warnings& warnings,
+                         const AnalogOptions& analog = {});
 
 }  // namespace servoscope

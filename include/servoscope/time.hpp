@@ -34,7 +34,7 @@ std::optional<Timescale> parse_timescale(std::string_view magnitude, std::string
 
 // Femtoseconds from a value in seconds, rounded to the nearest femtosecond.
 Femtos femtos_from_seconds(double s);
-inline double seconds_from_femtos(Femtos f) { return static_cast<double>(f) * 1e-15; }
+inline double seconds_from_femtos(Femtos f) { return static_cast<double>(f) / 1e15; }
 
 // Human formatting: a duration with a unit picked by magnitude ("2.503 ms",
 // "18.0 µs"), at least `min_decimals` and as many more as `resolution_s`

@@ -1,6 +1,8 @@
 // Options shared by the commands that read captures.
 #pragma once
 #include <CLI/CLI.hpp>
+#include <charconv>
+#include <cmath>
 #include <string>
 
 #include "servoscope/analysis.hpp"
@@ -9,15 +11,39 @@ namespace servoscope::cli {
 
 struct CaptureOptions {
   std::string signal, format, polarity = "high";
+  std::string levels, min_width;
+  double mid = 50, hysteresis = 10;
 };
+
+// "50us", "0.05 ms", "2e-5" (seconds) → femtoseconds; throws a usage error.
+inline Femtos parse_duration(const std::string& text, const char* option) {
+  double v = 0;
+  const char* b = text.data();
+  const char* e = b + text.size();
+  auto r = std::from_chars(b, e, v);
+  std::string unit = r.ptr ? std::string(r.ptr, e) : "";
+  while (!unit.empty() && unit.front() == ' ') unit.erase(0, 1);
+  double scale = unit.empty() || unit == "s" ? 1 : unit == "ms" ? 1e-3 : unit == "us" || unit == "µs" ? 1e-6
+               : unit == "ns" ? 1e-9 : -1;
+  if (r.ec != std::errc() || scale < 0 || v < 0 || !std::isfinite(v))
+    throw CLI::ValidationError(option, "'" + text + "' is not a duration such as 50us, 0.05ms or 2e-5");
+  return femtos_from_seconds(v * scale);
+}
 
 inline void add_capture_options(CLI::App& app, CaptureOptions& o) {
   app.add_option("--signal,-s", o.signal,
-                 "Signal to measure: name, dotted path, a bit of a vector (PORTD[1]) or id:CODE. "
-                 "Default: the only 1-bit signal.");
+                 "Signal to measure: name, dotted path, a bit of a vector (PORTD[1]), id:CODE, or a scope channel's "
+                 "name or number (CH2, 2). Default: the only 1-bit signal, or a scope's first channel.");
   app.add_option("--format", o.format, "Capture format instead of detecting it (see `servoscope formats`).");
   app.add_option("--polarity", o.polarity, "Level of the pulse: high (default) or low for inverted signals.")
       ->check(CLI::IsMember({"high", "low"}));
+  auto* g = app.add_option_group("analog", "Scope captures (volts to edges, IEEE 181):");
+  g->add_option("--levels", o.levels, "State levels LOW,HIGH in volts (default: the histogram's modes).");
+  g->add_option("--mid", o.mid, "Reference level, % of the amplitude.")->capture_default_str()->check(CLI::Range(1.0, 99.0));
+  g->add_option("--hysteresis", o.hysteresis, "Hysteresis band around the reference, % of the amplitude.")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 90.0));
+  g->add_option("--min-width", o.min_width, "Drop glitches: edges closer than this (e.g. 50us).");
 }
 
 inline AnalysisOptions analysis_options(const CaptureOptions& o) {
@@ -25,6 +51,21 @@ inline AnalysisOptions analysis_options(const CaptureOptions& o) {
   a.signal = o.signal;
   a.format = o.format;
   a.polarity = o.polarity == "low" ? Polarity::low : Polarity::high;
+  a.analog.mid = o.mid / 100;
+  a.analog.hysteresis = o.hysteresis / 100;
+  if (!o.min_width.empty()) a.analog.min_width = parse_duration(o.min_width, "--min-width");
+  if (!o.levels.empty()) {
+    auto comma = o.levels.find(',');
+    double lo = 0, hi = 0;
+    auto ok = [](const std::string& s, double& v) {
+      auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+      return r.ec == std::errc() && r.ptr == s.data() + s.size();
+    };
+    if (comma == std::string::npos || !ok(o.levels.substr(0, comma), lo) || !ok(o.levels.substr(comma + 1), hi) ||
+        !(hi > lo))
+      throw CLI::ValidationError("--levels", "'" + o.levels + "' must be LOW,HIGH in volts with LOW < HIGH");
+    a.analog.levels = std::make_pair(lo, hi);
+  }
   return a;
 }
 

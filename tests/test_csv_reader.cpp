@@ -1,0 +1,325 @@
+// Scope and logic-analyser CSV: each dialect in its instrument's layout, the
+// real captures' reference figures, chunking, and bad input.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <functional>
+
+#include "servoscope/analysis.hpp"
+#include "servoscope/csv_reader.hpp"
+#include "servoscope/formats.hpp"
+#include "support.hpp"
+
+using namespace servoscope;
+namespace test = servoscope::test;
+
+namespace {
+
+// A servo-like square wave: `width` high every `period` from 1.003 ms, 5 V.
+// The edges fall between samples (3 µs after one), so a crossing
+// interpolated halfway between the samples around it is exact to a sample.
+double wave(double t, double width, double period) {
+  const double ph = std::fmod(t + 10 * period, period);
+  return ph >= 0.001003 && ph < 0.001003 + width ? 5.0 : 0.0;
+}
+
+struct Gen {
+  double dt = 10e-6, t0 = 0, width = 2.040e-3, period = 20e-3;
+  int n = 10000;  // 100 ms: 5 pulses
+  double t(int i) const { return t0 + i * dt; }
+  double v(int i) const { return wave(t(i), width, period); }
+};
+
+std::string tek_tds(const Gen& g, bool fft = false) {
+  const char* labels[18][2] = {{"Record Length", "2.500000e+03"}, {"Sample Interval", "1.000000e-05"},
+                               {"Trigger Point", "0.000000000000e+00"}, {"", ""}, {"", ""}, {"", ""},
+                               {"Source", "CH1"}, {"Vertical Units", "V"}, {"Vertical Scale", "2.000000e+00"},
+                               {"Vertical Offset", "0.000000e+00"}, {"Horizontal Units", fft ? "Hz" : "s"},
+                               {"Horizontal Scale", "5.000000e-03"}, {"Pt Fmt", "Y"}, {"Yzero", "0.000000e+00"},
+                               {"Probe Atten", "1.000000e+00"}, {"Model Number", "TDS1002C-EDU"},
+                               {"Serial Number", "C012345"}, {"Firmware Version", "FV:v24.26"}};
+  std::string s;
+  for (int i = 0; i < g.n; ++i) {
+    if (i < 18 && labels[i][0][0]) s += fmt::format("{},{},,", labels[i][0], labels[i][1]);
+    else s += ",,,";
+    s += fmt::format("{:16.12f},{:9.5f},\r\n", g.t(i), g.v(i));
+  }
+  return s;
+}
+
+std::string tek_mdo(const Gen& g) {
+  std::string s = fmt::format(
+      "Model,MDO4104C\nFirmware Version,1.10\n\nWaveform Type,ANALOG,\nPoint Format,Y,\nHorizontal Units,s,\n"
+      "Horizontal Scale,0.0002,\nHorizontal Delay,0.000597,\nSample Interval,{},\nRecord Length,{},\n"
+      "Gating,0.0% to 100.0%,\nProbe Attenuation,10,10\nVertical Units,V,V\nVertical Offset,0,0\nVertical Scale,2,2\n"
+      "Vertical Position,-3,1.02\n,,\n,,\n,,\nLabel,,\nTIME,CH1,CH2\n",
+      g.dt, g.n);
+  for (int i = 0; i < g.n; ++i) s += fmt::format("{:.4e},{},{}\n", g.t(i), g.v(i), 0.04);  // too few digits: repeats
+  return s;
+}
+
+std::string rigol(const Gen& g) {
+  std::string s = fmt::format("X,CH1,Start,Increment,\nSequence,Volt,{:e},{:e}\n", g.t0, g.dt);
+  for (int i = 0; i < g.n; ++i) s += fmt::format("{},{:.2e},\n", i, g.v(i));
+  return s;
+}
+std::string rigol_old(const Gen& g) {
+  std::string s = fmt::format("CH1,CH2,Start,Increment,\nVolt,Volt,{:e},{:e}\n", g.t0, g.dt);
+  for (int i = 0; i < g.n; ++i) s += fmt::format("{:.2e},{:.2e},\n", g.v(i), 0.0);
+  return s;
+}
+std::string rigol_e(const Gen& g) {
+  std::string s = "Time,X(CH2),\nSecond,Volt,\n";
+  for (int i = 0; i < g.n; ++i) s += fmt::format("{:.6e},{:.2e},\n", g.t(i), g.v(i));
+  return s;
+}
+std::string rigol_mso5000(const Gen& g) {
+  std::string s = fmt::format("CH1(V),t0 = {}s, tInc = {}s,\n", g.t0, g.dt);
+  for (int i = 0; i < g.n; ++i) s += fmt::format("{:.3f},\n", g.v(i));
+  return s;
+}
+std::string siglent(const Gen& g) {
+  std::string s = fmt::format(
+      "Record Length,Analog:{}\nSample Interval,CH1:{:.13f}\nVertical Units,CH1:V\nVertical Scale,CH1:2\n"
+      "Vertical Offset,CH1:0\nHorizontal Units,s\nHorizontal Scale,0.005\nModel Number,SDS1202X-E\n"
+      "Serial Number,SDS1ECD\nSoftware Version,8.2\n\nSource,CH1\nSecond,Volt\n",
+      g.n, g.dt);
+  for (int i = 0; i < g.n; ++i) s += fmt::format(" {:.11f},{:.5f}\n", g.t(i), g.v(i));
+  return s;
+}
+std::string siglent_saved(const Gen& g) {
+  std::string s = "Source,CH1,CH2\nSecond,Volt,Volt\n";
+  for (int i = 0; i < g.n; ++i) s += fmt::format("{:.11f},{:.5f},{:.5f}\n", g.t(i), g.v(i), 0.0);
+  return s;
+}
+std::string keysight(const Gen& g) {
+  std::string s = "x-axis,1,2\nsecond,Volt,Volt\n";
+  for (int i = 0; i < g.n; ++i) s += fmt::format("{:+.6E},{:+.6E},{:+.1E}\n", g.t(i), g.v(i), 0.0);
+  return s + fmt::format("{:+.6E},,\n", g.t(g.n));
+}
+std::string picoscope(const Gen& g, const char* micro = "\xC2\xB5") {
+  std::string s = fmt::format("Time,Channel A\n({}s),(mV)\n\n", micro);
+  for (int i = 0; i < g.n; ++i) s += fmt::format("{:.8f},{:.8f}\n", g.t(i) * 1e6, g.v(i) * 1e3);
+  return s;
+}
+std::string picoscope_comma(const Gen& g) {
+  std::string s = "Time;Channel A\n(ms);(V)\n\n";
+  for (int i = 0; i < g.n; ++i) {
+    std::string row = fmt::format("{:.8f};{:.8f}\n", g.t(i) * 1e3, g.v(i));
+    for (auto& c : row)
+      if (c == '.') c = ',';
+    s += row;
+  }
+  return s;
+}
+// logic analysers: change rows
+std::string change_rows(const Gen& g, const std::string& header, const char* fmtrow) {
+  std::string s = header;
+  int last = -1;
+  for (int i = 0; i < g.n; ++i) {
+    int lv = g.v(i) > 2.5;
+    if (lv != last) s += fmt::format(fmt::runtime(fmtrow), g.t(i), lv, 1);
+    last = lv;
+  }
+  return s + fmt::format(fmt::runtime(fmtrow), g.t(g.n - 1), last, 1);
+}
+std::string sigrok(const Gen& g) {
+  std::string s = "; CSV, generated by libsigrok 0.5.2\n; Channels (2/2): D0, D1\n; Samplerate: 100 kHz\nD0,D1\n";
+  for (int i = 0; i < g.n; ++i) s += fmt::format("{},0\n", g.v(i) > 2.5 ? 1 : 0);
+  return s;
+}
+std::string generic(const Gen& g) {
+  std::string s = "time,servo\n";
+  for (int i = 0; i < g.n; ++i) s += fmt::format("{:.6e},{:.3e}\n", g.t(i), g.v(i));
+  return s;
+}
+std::string ltspice(const Gen& g) {
+  std::string s = "time\tV(n002)\n";
+  for (int i = 0; i < g.n; ++i) s += fmt::format("{:.9e}\t{:.6e}\n", g.t(i), g.v(i));
+  return s;
+}
+
+struct DialectCase {
+  const char* name;
+  const char* dialect;
+  std::function<std::string(const Gen&)> make;
+  double tolerance;  // s: how close the width must be
+};
+
+FileResult measure(const std::string& path, const std::string& signal = "") {
+  AnalysisOptions o;
+  o.signal = signal;
+  return analyse(path, o);
+}
+
+}  // namespace
+
+class CsvDialects : public ::testing::TestWithParam<DialectCase> {};
+
+TEST_P(CsvDialects, DetectedAndMeasured) {
+  const auto& c = GetParam();
+  Gen g;
+  const std::string path = test::write_file(std::string("dialect-") + c.name + ".csv", c.make(g));
+  FileResult r = measure(path);
+  EXPECT_EQ(r.format, c.dialect);
+  ASSERT_EQ(r.pulses(), 5u);
+  EXPECT_NEAR(r.timescale.seconds(r.width.min()), 2.040e-3, c.tolerance);
+  EXPECT_NEAR(r.timescale.seconds(r.width.max()), 2.040e-3, c.tolerance);
+  EXPECT_NEAR(r.timescale.seconds_f(r.period.mean()), 20e-3, c.tolerance);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Layouts, CsvDialects,
+    ::testing::Values(
+        DialectCase{"tek_tds", "tek-tds", [](const Gen& g) { return tek_tds(g); }, 10e-6},
+        DialectCase{"tek_mdo", "tek-mdo", tek_mdo, 10e-6},
+        DialectCase{"rigol", "rigol", rigol, 10e-6},
+        DialectCase{"rigol_old", "rigol", rigol_old, 10e-6},
+        DialectCase{"rigol_ds1000e", "rigol", rigol_e, 10e-6},
+        DialectCase{"rigol_mso5000", "rigol", rigol_mso5000, 10e-6},
+        DialectCase{"siglent", "siglent", siglent, 10e-6},
+        DialectCase{"siglent_saved", "siglent", siglent_saved, 10e-6},
+        DialectCase{"keysight", "keysight", keysight, 10e-6},
+        DialectCase{"picoscope_b5", "picoscope", [](const Gen& g) { return picoscope(g); }, 10e-6},
+        DialectCase{"picoscope_3bc", "picoscope", [](const Gen& g) { return picoscope(g, "\xCE\xBC"); }, 10e-6},
+        DialectCase{"picoscope_comma", "picoscope", picoscope_comma, 10e-6},
+        DialectCase{"saleae2", "saleae",
+                    [](const Gen& g) { return change_rows(g, "Time [s],Channel 0\n", "{:.9f},{}\n"); }, 1e-9},
+        DialectCase{"saleae1", "saleae",
+                    [](const Gen& g) { return change_rows(g, "Time[s], Channel 0\n", "{:.15f}, {}\n"); }, 1e-9},
+        DialectCase{"dsview", "dsview",
+                    [](const Gen& g) {
+                      return change_rows(g, "; DSView CSV\n; Sample rate: 100 kHz\nTime(s), SCK\n", "{:.9f}, {}\n");
+                    },
+                    1e-9},
+        DialectCase{"sigrok", "sigrok", sigrok, 1e-9},
+        DialectCase{"generic", "generic", generic, 10e-6},
+        DialectCase{"ltspice", "ltspice", ltspice, 10e-6}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(CsvReader, TdsAtTheSeedPapersFiguresMeasuresAndChecks) {
+  Spec spec = load_spec(test::source_path("specs/hobby-servo-180.toml"));
+  for (double width : {2.040e-3, 1.020e-3}) {
+    Gen g;
+    g.width = width;
+    const std::string path = test::write_file(fmt::format("tds-{}.csv", width), tek_tds(g));
+    AnalysisOptions o;
+    o.spec = &spec;
+    FileResult r = analyse(path, o);
+    EXPECT_NEAR(r.timescale.seconds(r.width.max()), width, 10e-6);
+    EXPECT_EQ(r.resolution, femtos_from_seconds(10e-6));
+    // 2.040 ms is beyond 2.0 ms + 20 µs: fails; 1.020 ms passes
+    EXPECT_EQ(r.violations.count(Rule::pulse_width), width > 2e-3 ? 5u : 0u) << width;
+  }
+}
+
+TEST(CsvReader, EveryChunkSizeGivesTheSamePulses) {
+  Gen g;
+  g.n = 3000;
+  for (auto text : {keysight(g), tek_tds(g), picoscope_comma(g)}) {
+    auto run = [&](std::size_t chunk) {
+      struct Sink final : CaptureSink {
+        std::string out;
+        std::vector<Probe> on_header(const CaptureHeader&) override { return {Probe{0, -1}}; }
+        void on_value(std::size_t, Tick t, Value v, std::uint32_t line) override {
+          out += fmt::format("{}={}:{} ", t, v.bits, line);
+        }
+        void on_start(Tick) override {}
+        void on_end(Tick s, Tick e) override { out += fmt::format("end {} {}", s, e); }
+      } sink;
+      Warnings w;
+      auto reader = make_reader(detect_format("t.csv", text), "t.csv", sink, w);
+      for (std::size_t i = 0; i < text.size(); i += chunk) reader->feed(std::string_view(text).substr(i, chunk));
+      reader->finish();
+      return sink.out;
+    };
+    const std::string whole = run(text.size());
+    EXPECT_EQ(run(1), whole);
+    EXPECT_EQ(run(777), whole);
+  }
+}
+
+TEST(CsvReader, LevelsHysteresisAndGlitches) {
+  // noisy levels: ±0.3 V of noise around 0 and 5 V makes no extra edges
+  std::string s = "time,v\n";
+  unsigned seed = 7;
+  auto noise = [&] { return ((seed = seed * 1103515245 + 12345) >> 16 & 0x7fff) / 32767.0 * 0.6 - 0.3; };
+  for (int i = 0; i < 4000; ++i) {
+    const double t = i * 10e-6;
+    double v = wave(t, 1.5e-3, 20e-3) + noise();
+    if (i == 3000) v = 5;  // a one-sample glitch
+    s += fmt::format("{:.6e},{:.4f}\n", t, v);
+  }
+  const std::string path = test::write_file("noisy.csv", s);
+  FileResult r = measure(path);
+  EXPECT_EQ(r.pulses(), 2u + 1u);  // two pulses, and the glitch
+  AnalysisOptions o;
+  o.analog.min_width = femtos_from_seconds(50e-6);
+  FileResult f = analyse(path, o);
+  EXPECT_EQ(f.pulses(), 2u);
+  EXPECT_NEAR(f.timescale.seconds(f.width.max()), 1.5e-3, 10e-6);
+  o.analog.levels = std::make_pair(0.0, 5.0);
+  o.analog.mid = 0.2;
+  EXPECT_EQ(analyse(path, o).pulses(), 2u);
+}
+
+TEST(CsvReader, BadInputNamesTheLine) {
+  Gen g;
+  g.n = 50;
+  auto error = [](const std::string& name, const std::string& text, const std::string& format = "") {
+    const std::string p = test::write_file(name, text);
+    try {
+      AnalysisOptions o;
+      o.format = format;
+      analyse(p, o);
+    } catch (const InputError& e) {
+      return std::string(e.what()).substr(p.size());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("fft.csv", tek_tds(g, true)),
+            ":1: error: this is an FFT/MATH export (Horizontal Units Hz), not a time record: save the channel's waveform instead");
+  EXPECT_EQ(error("empty.csv", ""), ": error: empty file: nothing to read");
+  EXPECT_EQ(error("text.csv", "hello, this is a letter\nnot a capture\n").substr(0, 50),
+            ":1:1: error: not a capture servoscope can read (no");
+  EXPECT_EQ(error("back.csv", "time,v\n0.001,1\n0.002,0\n0.0015,1\n"), ":4:1: error: time goes backwards");
+  EXPECT_EQ(error("nan.csv", "time,v\n0.001,1\n0.002,abc\n"), ":3:7: error: 'abc' is not a number");
+  EXPECT_EQ(error("short.csv", "time,a,b\n0.001,1,2\n0.002\n", "generic"),
+            ":3: error: 1 fields where 2 are needed (a truncated row?)");
+  EXPECT_EQ(error("headeronly.csv", "x-axis,1\nsecond,Volt\n"), ":2: error: no data rows after the header");
+}
+
+// ---- real captures ---------------------------------------------------------
+
+#define REQUIRE_REAL_CAPTURES() \
+  if (test::real_captures().empty()) GTEST_SKIP() << "../shared/real-captures is absent"
+
+TEST(RealCsv, AgilentProbeCompensationAt1199998Hz) {
+  REQUIRE_REAL_CAPTURES();
+  FileResult r = measure(test::real_captures() + "/agilent-mso7034a/scope_16_1.csv");
+  EXPECT_EQ(r.format, "keysight");
+  ASSERT_EQ(r.period.count(), 2u);
+  const double hz = 1.0 / r.timescale.seconds_f(r.period.mean());
+  EXPECT_NEAR(hz, 1199.998, 1199.998 * 0.001);
+}
+
+TEST(RealCsv, AgilentEmptyLastRowIsSkippedWithAWarning) {
+  REQUIRE_REAL_CAPTURES();
+  FileResult r = measure(test::real_captures() + "/agilent-mso7034a/scope_3.csv");
+  ASSERT_EQ(r.warnings.list().size(), 1u);
+  EXPECT_EQ(r.warnings.list()[0].at.line, 1002u);
+  EXPECT_EQ(r.warnings.list()[0].message, "empty value: row skipped");
+}
+
+TEST(RealCsv, TektronixMdoI2cClock) {
+  REQUIRE_REAL_CAPTURES();
+  FileResult r = measure(test::real_captures() + "/tektronix-mdo4104c/RTC.csv", "CH2");
+  EXPECT_EQ(r.format, "tek-mdo");
+  EXPECT_EQ(r.pulses(), 91u);
+  EXPECT_NEAR(r.timescale.seconds(r.period.min()), 9.995e-6, 20e-9);
+  EXPECT_NEAR(r.timescale.seconds(r.width.min()), 5.025e-6, 20e-9);
+  FileResult by_number = measure(test::real_captures() + "/tektronix-mdo4104c/RTC.csv", "2");
+  EXPECT_EQ(by_number.signal, "CH2");
+}
