@@ -69,6 +69,7 @@ set_target_properties(servoscope PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BIN
 
 # Benchmark input generator (scripts/bench); never part of the tool.
 add_executable(servoscope-bench-gen bench/make_vcd.cpp)
+add_executable(servoscope-bench-csv bench/make_csv.cpp)
 
 if(SERVOSCOPE_TESTS)
   enable_testing()

@@ -31,7 +31,97 @@ std::vector<std::string_view> split(std::string_view line, char sep) {
   return out;
 }
 
+bool parse_decimal(std::string_view s, char point, Decimal& d) {
+  const char* p = s.data();
+  const char* e = p + s.size();
+  if (p == e) return false;
+  d.negative = false;
+  if (*p == '+' || *p == '-') d.negative = *p++ == '-';
+  // up to 18 digits fit 64 bits with room; further ones only move the exponent
+  constexpr std::uint64_t kRoom = 100000000000000000ull;
+  std::uint64_t m = 0;
+  int exp = 0;
+  bool any = false;
+  for (unsigned d; p < e && (d = static_cast<unsigned>(*p - '0')) < 10; ++p, any = true) {
+    if (m < kRoom) m = m * 10 + d;
+    else ++exp;
+  }
+  if (p < e && *p == point) {
+    for (unsigned d; ++p < e && (d = static_cast<unsigned>(*p - '0')) < 10; any = true) {
+      if (m < kRoom) {
+        m = m * 10 + d;
+        --exp;
+      }
+    }
+  }
+  if (!any) return false;
+  if (p < e && (*p == 'e' || *p == 'E')) {
+    ++p;
+    bool neg = false;
+    if (p < e && (*p == '+' || *p == '-')) neg = *p++ == '-';
+    if (p == e) return false;
+    int x = 0;
+    for (; p < e && static_cast<unsigned>(*p - '0') < 10; ++p)
+      if (x < 10000) x = x * 10 + (*p - '0');
+    exp += neg ? -x : x;
+  }
+  if (p != e) return false;
+  d.mantissa = m;
+  d.exp10 = exp;
+  return true;
+}
+
+bool femtos_of(const Decimal& d, double scale_exp10, Femtos& out) {
+  // value × 10^(15 + scale) femtoseconds, in integers when it is exact
+  static constexpr std::int64_t pow10[19] = {1,
+                                             10,
+                                             100,
+                                             1000,
+                                             10000,
+                                             100000,
+                                             1000000,
+                                             10000000,
+                                             100000000,
+                                             1000000000,
+                                             10000000000,
+                                             100000000000,
+                                             1000000000000,
+                                             10000000000000,
+                                             100000000000000,
+                                             1000000000000000,
+                                             10000000000000000,
+                                             100000000000000000,
+                                             1000000000000000000};
+  const int e = d.exp10 + 15 + static_cast<int>(scale_exp10);
+  if (d.mantissa > static_cast<std::uint64_t>(INT64_MAX)) return false;
+  const auto m = static_cast<std::int64_t>(d.mantissa);
+  std::int64_t v;
+  if (e >= 0) {
+    if (e > 18 || __builtin_mul_overflow(m, pow10[e], &v)) return false;
+  } else {
+    if (-e > 18) {
+      v = 0;
+    } else {
+      const std::int64_t q = pow10[-e];
+      v = m / q;
+      if ((m % q) * 2 >= q) ++v;  // round half up
+    }
+  }
+  out = d.negative ? -v : v;
+  return true;
+}
+
 bool parse_number(std::string_view s, bool decimal_comma, double& out) {
+  Decimal d;
+  if (parse_decimal(s, decimal_comma ? ',' : '.', d) && d.mantissa < (1ull << 53) && d.exp10 >= -22 && d.exp10 <= 22) {
+    // exact mantissa and power of ten: one correctly rounded operation
+    static constexpr double p10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    const double m = static_cast<double>(d.mantissa);
+    out = d.exp10 >= 0 ? m * p10[d.exp10] : m / p10[-d.exp10];
+    if (d.negative) out = -out;
+    return true;
+  }
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
   if (s.empty()) return false;
   if (decimal_comma) {

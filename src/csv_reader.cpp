@@ -132,6 +132,11 @@ class CsvReader final : public Reader {
       chans_.push_back(std::move(ch));
     }
     if (L_.has_time_col) need_cols_ = std::max(need_cols_, L_.time_col + 1);
+    fields_.resize(need_cols_);
+    starts_.resize(need_cols_);
+    values_.resize(chans_.size());
+    time_exp10_ = std::round(std::log10(L_.time_scale));
+    time_exp10_ok_ = std::fabs(std::pow(10.0, time_exp10_) / L_.time_scale - 1) < 1e-12;
     if (L_.uniform) sink_.on_resolution(L_.dt);
     for (std::size_t i = L_.first_data; i < head_text_.size(); ++i) data(head_text_[i], static_cast<std::uint32_t>(i + 1));
     head_text_.clear();
@@ -145,22 +150,22 @@ class CsvReader final : public Reader {
   void data(std::string_view text, std::uint32_t line) {
     if (text.empty() || csv::trim(text).empty()) return;
     if (text.front() == ';' || text.front() == '#') return;  // comments
-    // split only as far as the columns needed
-    fields_.clear();
-    starts_.clear();
-    std::size_t pos = 0;
-    while (fields_.size() < need_cols_) {
-      const auto p = text.find(L_.sep, pos);
-      starts_.push_back(pos);
-      fields_.push_back(csv::trim(text.substr(pos, p == std::string_view::npos ? p : p - pos)));
-      if (p == std::string_view::npos) break;
-      pos = p + 1;
+    // split only as far as the columns needed (a few fields: no allocation)
+    std::size_t n = 0;
+    const char* p = text.data();
+    const char* const end = p + text.size();
+    while (n < need_cols_) {
+      const char* q = p;
+      while (q < end && *q != L_.sep) ++q;
+      starts_[n] = static_cast<std::size_t>(p - text.data());
+      fields_[n++] = csv::trim(std::string_view(p, static_cast<std::size_t>(q - p)));
+      if (q == end) break;
+      p = q + 1;
     }
-    if (fields_.size() < need_cols_)
-      fail(line, 0, fmt::format("{} fields where {} are needed (a truncated row?)", fields_.size(), need_cols_));
+    if (n < need_cols_) fail(line, 0, fmt::format("{} fields where {} are needed (a truncated row?)", n, need_cols_));
     // values first: a row with an empty value is skipped as a whole
-    values_.clear();
-    for (auto& c : chans_) {
+    for (std::size_t k = 0; k < chans_.size(); ++k) {
+      const Chan& c = chans_[k];
       std::string_view f = fields_[c.col];
       double v = 0;
       if (f.empty()) {
@@ -168,12 +173,12 @@ class CsvReader final : public Reader {
         return;
       }
       if (L_.digital && (f == "X" || f == "x")) {
-        values_.push_back(NAN);
+        values_[k] = NAN;
         continue;
       }
       if (!csv::parse_number(f, L_.decimal_comma, v))
         fail(line, starts_[c.col] + 1, fmt::format("'{}' is not a number", f.substr(0, 40)));
-      values_.push_back(v * c.scale);
+      values_[k] = v * c.scale;
     }
     Tick t = 0;
     if (L_.uniform) {
@@ -215,6 +220,11 @@ class CsvReader final : public Reader {
 
   Femtos time_field(std::uint32_t line) const {
     std::string_view f = fields_[L_.time_col];
+    // exact decimal → femtoseconds when the unit is a power of ten (it always is)
+    csv::Decimal d;
+    Femtos fs;
+    if (time_exp10_ok_ && csv::parse_decimal(f, L_.decimal_comma ? ',' : '.', d) && csv::femtos_of(d, time_exp10_, fs))
+      return fs;
     double v = 0;
     if (!csv::parse_number(f, L_.decimal_comma, v))
       fail(line, starts_[L_.time_col] + 1, fmt::format("time '{}' is not a number", f.substr(0, 40)));
@@ -262,6 +272,8 @@ class CsvReader final : public Reader {
   std::string last_time_text_;
   std::uint32_t last_time_line_ = 0;
   Femtos last_rebuilt_ = 0;
+  double time_exp10_ = 0;
+  bool time_exp10_ok_ = false;
 };
 
 }  // namespace

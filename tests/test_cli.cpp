@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -293,4 +294,62 @@ TEST_F(Cli, CheckAgainstAStateSignal) {
   EXPECT_NE(missing.err.find("no signal 'PORTB'"), std::string::npos) << missing.err;
   EXPECT_EQ(run("check states.vcd --spec corridor.toml --state-signal PORTD --infer-states").status, 2);
   EXPECT_EQ(run("check states.vcd --spec hobby.toml --infer-states").status, 2);  // no [[state]]
+}
+
+// ---- scope CSV ----------------------------------------------------------------
+
+namespace {
+// A TDS1002C-EDU export as the seed paper's authors would have saved it: 2500
+// points at 10 µs, pulses of `width` every 20 ms, the header beside the data.
+std::string tds_csv(double width) {
+  std::string s;
+  const char* hdr[][2] = {{"Record Length", "2.500000e+03"}, {"Sample Interval", "1.000000e-05"},
+                          {"Trigger Point", "0.000000000000e+00"}, {"", ""}, {"", ""}, {"", ""},
+                          {"Source", "CH1"}, {"Vertical Units", "V"}, {"Vertical Scale", "2.000000e+00"},
+                          {"Vertical Offset", "0.000000e+00"}, {"Horizontal Units", "s"},
+                          {"Horizontal Scale", "2.500000e-03"}, {"Pt Fmt", "Y"}, {"Yzero", "0.000000e+00"},
+                          {"Probe Atten", "1.000000e+00"}, {"Model Number", "TDS1002C-EDU"},
+                          {"Serial Number", "C012345"}, {"Firmware Version", "FV:v24.26"}};
+  for (int i = 0; i < 2500; ++i) {
+    const double t = i * 10e-6;
+    const double ph = std::fmod(t, 20e-3);
+    const double v = ph >= 1.003e-3 && ph < 1.003e-3 + width ? 4.96 : 0.08;
+    if (i < 18 && hdr[i][0][0]) s += fmt::format("{},{},,", hdr[i][0], hdr[i][1]);
+    else s += ",,,";
+    s += fmt::format("{:16.12f},{:9.5f},\r\n", t, v);
+  }
+  return s;
+}
+}  // namespace
+
+TEST_F(Cli, TdsCsvAtTheSeedPapersFigures) {
+  test::write_file("cli/tds-2040.csv", tds_csv(2.040e-3));
+  test::write_file("cli/tds-1020.csv", tds_csv(1.020e-3));
+  auto m = run("measure tds-2040.csv");
+  EXPECT_EQ(m.status, 0) << m.err;
+  golden("measure-tds-2040.txt", m.out);
+  auto bad = run("check tds-2040.csv --spec hobby.toml --max-lines 1");
+  EXPECT_EQ(bad.status, 1);
+  golden("check-tds-2040.txt", bad.out);
+  auto good = run("check tds-1020.csv --spec hobby.toml --json -");
+  EXPECT_EQ(good.status, 0) << good.out;
+  auto j = nlohmann::json::parse(good.out);
+  EXPECT_EQ(j["format"], "tek-tds");
+  EXPECT_DOUBLE_EQ(j["resolution_s"].get<double>(), 1e-5);
+  EXPECT_NEAR(j["width_s"]["max"].get<double>(), 1.020e-3, 10e-6);
+}
+
+TEST_F(Cli, CsvFormatsAndBadCsv) {
+  auto f = run("formats");
+  EXPECT_EQ(f.status, 0);
+  for (const char* d : {"tek-tds", "tek-mdo", "rigol", "siglent", "keysight", "picoscope", "saleae", "sigrok", "dsview",
+                        "generic", "ltspice"})
+    EXPECT_NE(f.out.find(d), std::string::npos) << d;
+  test::write_file("cli/back.csv", "time,v\n0.001,0\n0.002,5\n0.0015,0\n");
+  auto b = run("measure back.csv");
+  EXPECT_EQ(b.status, 2);
+  EXPECT_EQ(b.err, "back.csv:4:1: error: time goes backwards\n");
+  auto forced = run("measure tds-2040.csv --format keysight");
+  EXPECT_EQ(forced.status, 2);
+  EXPECT_FALSE(forced.err.empty());
 }
