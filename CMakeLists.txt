@@ -46,6 +46,7 @@ add_library(servoscope_core STATIC
   src/sensor_log.cpp
   src/checker.cpp
   src/states.cpp
+  src/timer1.cpp
   src/analysis.cpp
   src/report_text.cpp
   src/report_json.cpp

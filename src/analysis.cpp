@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <memory>
 #include <optional>
 
@@ -116,6 +117,20 @@ class Pipeline final : public CaptureSink, public PulseSink {
         probes.push_back(parts.size() == 1 ? select_value(h, file_, part).probe : select_signal(h, file_, part).probe);
       state_bits_.assign(parts.size(), Value{});
     }
+    reg_first_ = probes.size();
+    if (opt_.registers && opt_.spec)
+      for (auto& v : h.vars)
+        if (auto reg = timer1_register(v.name); reg && v.width == 8 && !v.is_real &&
+            std::none_of(reg_of_.begin(), reg_of_.end(), [&](auto& x) { return x.first == v.signal; })) {
+          probes.push_back({v.signal, -1});
+          reg_of_.emplace_back(v.signal, *reg);
+        }
+    const bool has_regs = std::any_of(reg_of_.begin(), reg_of_.end(), [](auto& x) { return x.second == T1Reg::ocr1al; }) &&
+                          std::any_of(reg_of_.begin(), reg_of_.end(), [](auto& x) { return x.second == T1Reg::tccr1b; });
+    if (!has_regs) {
+      probes.resize(reg_first_);
+      reg_of_.clear();
+    }
     if (opt_.spec) {
       checker_.emplace(*opt_.spec, h.timescale, r_.violations);
       for (std::size_t i = 0; i < kBaseRules; ++i) r_.checked[i] = checker_->enabled(static_cast<Rule>(i));
@@ -125,12 +140,17 @@ class Pipeline final : public CaptureSink, public PulseSink {
         r_.checked[static_cast<std::size_t>(Rule::state_latency)] = !opt_.infer_states;
         r_.checked[static_cast<std::size_t>(Rule::para_state)] = expected_feed_ != nullptr;
       }
+      r_.checked[static_cast<std::size_t>(Rule::register_mismatch)] = !reg_of_.empty();
     }
     if (opt_.listener) opt_.listener->on_start(r_.signal, h.timescale);
     return probes;
   }
 
   void on_value(std::size_t probe, Tick t, Value v, std::uint32_t line) override {
+    if (probe >= reg_first_) {
+      if (v.known) timer1_.write(t, reg_of_[probe - reg_first_].second, static_cast<std::uint8_t>(v.bits));
+      return;
+    }
     if (probe > 0) return state_value(probe - 1, t, v, line);
     advance(t);
     detector_.level(t, v, line);
@@ -168,6 +188,7 @@ class Pipeline final : public CaptureSink, public PulseSink {
       if (logged) checker_->set_state(logged->at(p.rise));
       checker_->on_pulse(p);
       if (states_) states_->on_pulse(p, logged, expected_feed_ ? &expected_ : nullptr);
+      if (!reg_of_.empty()) check_registers(p, logged ? logged->at(p.rise) : -1);
       logged_.forget_before(p.rise);
       expected_.forget_before(p.rise);
     }
@@ -175,6 +196,23 @@ class Pipeline final : public CaptureSink, public PulseSink {
   }
 
  private:
+  // The width the Timer1 registers in force at the rise give, against the pin.
+  void check_registers(const Pulse& p, int state) {
+    const Timer1Regs& regs = timer1_.at(p.rise);
+    if (auto cycles = regs.high_cycles()) {
+      const double fs_per_cycle = 1e15 / opt_.clock_hz;
+      const auto expected = static_cast<Femtos>(std::llround(static_cast<double>(*cycles) * fs_per_cycle));
+      const Femtos measured = p.width() * ts_.fs_per_tick;
+      // one timer tick, and the capture's own grid (simavr floors cycles to 10 ns)
+      const Femtos tolerance = static_cast<Femtos>(regs.prescaler() * fs_per_cycle) + ts_.fs_per_tick;
+      if (std::llabs(measured - expected) > tolerance) {
+        if (timer1_.restarted_within(p.rise - ts_.ceil_ticks(tolerance), p.fall)) ++r_.register_artefacts;
+        else r_.violations.add({Rule::register_mismatch, p.rise, p.width(), expected, '~', p.line, state});
+      }
+    }
+    timer1_.forget_before(p.rise);
+  }
+
   bool has_logged() const { return !opt_.state_signal.empty() || logged_feed_ != nullptr; }
 
   void advance(Tick t) {
@@ -214,6 +252,9 @@ class Pipeline final : public CaptureSink, public PulseSink {
   std::unique_ptr<StateFeed> logged_feed_, expected_feed_;
   StateTracker logged_, expected_;
   std::vector<Value> state_bits_;
+  std::size_t reg_first_ = SIZE_MAX;                    // first register probe
+  std::vector<std::pair<std::uint32_t, T1Reg>> reg_of_;  // register probes: signal, register
+  Timer1History timer1_;
 };
 
 }  // namespace

@@ -11,6 +11,7 @@ std::string_view rule_name(Rule r) {
     case Rule::state_width: return "state-width";
     case Rule::state_latency: return "state-latency";
     case Rule::para_state: return "para-state";
+    case Rule::register_mismatch: return "register-mismatch";
   }
   return "?";
 }

@@ -54,7 +54,7 @@ json result_json(const FileResult& r, const Spec* spec) {
   for (std::size_t i = 0; i < kRuleCount; ++i) {
     const Rule rule = static_cast<Rule>(i);
     if (r.checked[i]) rules.push_back(rule_name(rule));
-    if (r.checked[i] || !is_state_rule(rule)) counts[std::string(rule_name(rule))] = r.violations.count(rule);
+    if (r.checked[i] || !is_optional_rule(rule)) counts[std::string(rule_name(rule))] = r.violations.count(rule);
   }
   for (auto& v : r.violations.kept())
     list.push_back({{"rule", rule_name(v.rule)},
@@ -64,7 +64,7 @@ json result_json(const FileResult& r, const Spec* spec) {
                     {"relation", std::string(1, v.relation)},
                     {"line", v.line ? json(v.line) : json(nullptr)},
                     {"state", v.state >= 0 ? json(v.state) : json(nullptr)},
-                    {"within_resolution", v.relation != '!' && v.rule != Rule::para_state &&
+                    {"within_resolution", v.relation != '!' && v.relation != '~' && v.rule != Rule::para_state &&
                                               std::llabs(static_cast<Femtos>(v.measured) * r.timescale.fs_per_tick - v.limit) <= r.resolution}});
   if (v_expected_needed(r)) {
     std::size_t k = 0;
@@ -77,6 +77,7 @@ json result_json(const FileResult& r, const Spec* spec) {
   j["violations"] = list;
   j["violation_counts"] = counts;
   j["violations_truncated"] = list.size() < r.violations.total();
+  if (r.checked[static_cast<std::size_t>(Rule::register_mismatch)]) j["register_artefacts"] = r.register_artefacts;
   if (r.state_source.empty()) return j;
   j["state_source"] = r.state_source;
   json states = json::array();

@@ -67,7 +67,7 @@ void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, co
     Counts c;
     for (std::size_t i = 0; i < kRuleCount; ++i) {
       const Rule rule = static_cast<Rule>(i);
-      if (is_state_rule(rule) && !r.checked[i]) continue;
+      if (is_optional_rule(rule) && !r.checked[i]) continue;
       ++c.tests;
       if (!r.checked[i]) ++c.skipped;
       else if (r.violations.count(rule)) ++c.failures;
@@ -115,7 +115,7 @@ void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, co
                        xml(spec.path), xml(r.signal), r.pulses());
     for (std::size_t i = 0; i < kRuleCount; ++i) {
       const Rule rule = static_cast<Rule>(i);
-      if (is_state_rule(rule) && !r.checked[i]) continue;
+      if (is_optional_rule(rule) && !r.checked[i]) continue;
       testcase(out, r, std::string(rule_name(rule)), r.checked[i], r.violations.count(rule),
                [rule](const Violation& v) { return v.rule == rule; }, rule_name(rule));
     }

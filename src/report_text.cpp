@@ -71,14 +71,17 @@ std::string violation_line(const FileResult& r, const Violation& v) {
   const std::string at = format_instant(r.timescale.seconds(v.at), res);
   const std::string measured = format_duration(r.timescale.seconds(v.measured), res);
   std::string what;
-  if (v.rule == Rule::para_state)
+  if (v.rule == Rule::register_mismatch)
+    what = fmt::format("{} on the pin where the Timer1 registers give {}", measured,
+                       format_duration(seconds_from_femtos(v.limit), res));
+  else if (v.rule == Rule::para_state)
     what = fmt::format("logged {}, the Para-analyzer gives {}", state_label(v.state), state_label(v.expected));
   else if (v.relation == '!')
     what = fmt::format("{} fits no state's window", measured);
   else
     what = fmt::format("{} {} {}", measured, v.relation, format_duration(seconds_from_femtos(v.limit), res));
   std::string tail = v.state >= 0 && v.rule != Rule::para_state ? " (" + state_label(v.state) + ")" : "";
-  if (v.relation != '!' && v.rule != Rule::para_state && r.resolution > r.timescale.fs_per_tick &&
+  if (v.relation != '!' && v.relation != '~' && v.rule != Rule::para_state && r.resolution > r.timescale.fs_per_tick &&
       std::llabs(static_cast<Femtos>(v.measured) * r.timescale.fs_per_tick - v.limit) <= r.resolution)
     tail += fmt::format(" (within the {} resolution)", format_duration(seconds_from_femtos(r.resolution), 1e-15, 0));
   return fmt::format("{}: violation: {} {} at {}{}", where, rule_name(v.rule), what, at, tail);
@@ -149,13 +152,16 @@ void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcome
     out << stats_row(r, "width", r.width) << stats_row(r, "period", r.period) << resolution_notes(r, spec);
     for (std::size_t i = 0; i < kRuleCount; ++i) {
       const Rule rule = static_cast<Rule>(i);
-      if (is_state_rule(rule) && !r.checked[i]) continue;
+      if (is_optional_rule(rule) && !r.checked[i]) continue;
       std::string verdict = !r.checked[i] ? "not in spec"
                             : r.violations.count(rule) == 0
                                 ? "pass"
                                 : fmt::format("FAIL ({} violation{})", r.violations.count(rule),
                                               r.violations.count(rule) == 1 ? "" : "s");
-      out << fmt::format("  {:<14}{}\n", rule_name(rule), verdict);
+      if (rule == Rule::register_mismatch && r.register_artefacts)
+        verdict += fmt::format(" ({} pulses where the firmware restarted the Timer1 clock, simavr's work-around, not judged)",
+                               r.register_artefacts);
+      out << fmt::format("  {:<18}{}\n", rule_name(rule), verdict);
       totals[i] += r.violations.count(rule);
     }
     if (!r.state_source.empty()) write_state_table(out, r, spec);

@@ -31,3 +31,4 @@ set_tests_properties(simavr.captures_reproduce_and_pass simavr.firmware_faults_a
 servoscope_test(test_para)
 servoscope_test(test_states)
 servoscope_test(test_csv_reader)
+servoscope_test(test_timer1)

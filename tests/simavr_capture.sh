@@ -29,5 +29,6 @@ seen = {s["id"]: s["pulses"] for s in d["states"]}
 missing = [i for i in range(1, 13) if seen.get(i, 0) == 0]
 assert not missing, f"states never seen in the corridor run: {missing}"
 assert d["verdict"] == "pass"
+assert "register-mismatch" in d["rules"], "the Timer1 registers were not compared with the pin"
 print(f"corridor: {d['count']} pulses, all 12 states present, pass")
 PY

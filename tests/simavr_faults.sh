@@ -21,7 +21,7 @@ expect() {  # variant, rules that must be violated
   done
   echo "ok   $v: $*"
 }
-expect unpatched state-width
+expect unpatched register-mismatch state-width
 expect fault-prescaler frame-gap pulse-width
 expect fault-state-table state-width pulse-width
 expect fault-end-dwell end-dwell

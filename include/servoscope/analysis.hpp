@@ -12,6 +12,7 @@
 #include "servoscope/pulse.hpp"
 #include "servoscope/spec.hpp"
 #include "servoscope/states.hpp"
+#include "servoscope/timer1.hpp"
 
 namespace servoscope {
 
@@ -37,6 +38,11 @@ struct AnalysisOptions {
   std::string sensors_log;   // CSV time_s + six distances: states computed here
 
   AnalogOptions analog;      // scope captures: levels, reference, hysteresis, glitch filter
+
+  // Timer1 register traces (simavr's OCR1AL/H, ICR1L/H, TCCR1A/B) in a VCD:
+  // each pulse is compared with the width the registers give.
+  bool registers = true;
+  double clock_hz = 16e6;    // the MCU clock; VCDs do not say it
 };
 
 struct FileResult {
@@ -52,6 +58,8 @@ struct FileResult {
   DurationStats rise_time, fall_time;  // 10–90 % transitions of analog edges
   double overshoot_max = 0, overshoot_sum = 0;  // fractions of the amplitude
   std::uint64_t overshoot_n = 0;
+
+  std::uint64_t register_artefacts = 0;  // pulses in frames where the firmware restarted Timer1
 
   std::string state_source;  // how states were known ("" = not at all)
   std::array<DurationStats, 13> state_widths;  // pulse widths by state 0..12

@@ -20,11 +20,20 @@
 
 namespace servoscope {
 
-enum class Rule : std::uint8_t { pulse_width, period, frame_gap, end_dwell, state_width, state_latency, para_state };
-inline constexpr std::size_t kRuleCount = 7;
-inline constexpr std::size_t kBaseRules = 4;  // the rules every spec has; the rest need states
+enum class Rule : std::uint8_t {
+  pulse_width,
+  period,
+  frame_gap,
+  end_dwell,
+  state_width,
+  state_latency,
+  para_state,
+  register_mismatch
+};
+inline constexpr std::size_t kRuleCount = 8;
+inline constexpr std::size_t kBaseRules = 4;  // the rules every spec has; the rest need states or registers
 std::string_view rule_name(Rule r);
-inline bool is_state_rule(Rule r) { return static_cast<std::size_t>(r) >= kBaseRules; }
+inline bool is_optional_rule(Rule r) { return static_cast<std::size_t>(r) >= kBaseRules; }
 
 struct Violation {
   Rule rule = Rule::pulse_width;

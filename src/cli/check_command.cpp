@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <atomic>
 #include <iostream>
 #include <sstream>
@@ -25,7 +26,21 @@ struct CheckOptions {
   bool quiet = false;
   std::string state_signal, states, sensors;
   bool infer_states = false;
+  std::string clock = "16MHz";
+  bool no_registers = false;
 };
+
+// "16MHz", "8 MHz", "16000000" → Hz
+double parse_clock(const std::string& text) {
+  double v = 0;
+  auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+  std::string unit = r.ptr ? std::string(r.ptr, text.data() + text.size()) : "";
+  while (!unit.empty() && unit.front() == ' ') unit.erase(0, 1);
+  const double scale = unit.empty() || unit == "Hz" ? 1 : unit == "kHz" ? 1e3 : unit == "MHz" ? 1e6 : -1;
+  if (r.ec != std::errc() || scale < 0 || !(v > 0))
+    throw CLI::ValidationError("--clock", "'" + text + "' is not a clock such as 16MHz");
+  return v * scale;
+}
 
 // Checks every file, several at once; outcomes keep the order of the files.
 std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions& a) {
@@ -64,6 +79,8 @@ int run(const CheckOptions& o) {
   a.states_log = o.states;
   a.sensors_log = o.sensors;
   a.infer_states = o.infer_states;
+  a.clock_hz = parse_clock(o.clock);
+  a.registers = !o.no_registers;
 
   std::vector<FileOutcome> outcomes = check_all(o, a);
   bool errors = false, failed = false;
@@ -119,6 +136,9 @@ Run setup_check(CLI::App& app) {
                 "A log of the six ultrasonic distances: servoscope computes the states (alone), or checks para-state "
                 "against --state-signal/--states.");
   g->add_flag("--infer-states", o->infer_states, "No state source: classify each pulse to the state whose window holds it.");
+  auto* t = app.add_option_group("registers", "Timer1 register traces in a simavr VCD (OCR1AL/H, ICR1L/H, TCCR1A/B):");
+  t->add_option("--clock", o->clock, "The MCU clock, which a VCD does not record.")->capture_default_str();
+  t->add_flag("--no-registers", o->no_registers, "Do not compare the pin with the width the registers give.");
   app.footer(
       "Rules: pulse-width, period, frame-gap, end-dwell; with states also state-width, state-latency, para-state\n"
       "(see specs/README.md).\n"
