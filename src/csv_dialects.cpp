@@ -31,30 +31,32 @@ std::vector<std::string_view> split(std::string_view line, char sep) {
   return out;
 }
 
-bool parse_decimal(std::string_view s, char point, Decimal& d) {
-  const char* p = s.data();
-  const char* e = p + s.size();
-  if (p == e) return false;
-  d.negative = false;
-  if (*p == '+' || *p == '-') d.negative = *p++ == '-';
-  // up to 18 digits fit 64 bits with room; further ones only move the exponent
-  constexpr std::uint64_t kRoom = 100000000000000000ull;
+namespace {
+// The careful digit loop, for numbers of more than 18 significant digits.
+bool parse_decimal_long(const char* p, const char* e, char point, Decimal& d) {
+  constexpr std::uint64_t kRoom = 100000000000000000ull;  // 18 digits fit 64 bits with room
   std::uint64_t m = 0;
   int exp = 0;
   bool any = false;
-  for (unsigned d; p < e && (d = static_cast<unsigned>(*p - '0')) < 10; ++p, any = true) {
-    if (m < kRoom) m = m * 10 + d;
-    else ++exp;
+  for (unsigned c; p < e && (c = static_cast<unsigned>(*p - '0')) < 10; ++p, any = true) {
+    if (m < kRoom) m = m * 10 + c;
+    else ++exp;  // digits beyond what 64 bits hold only move the exponent
   }
-  if (p < e && *p == point) {
-    for (unsigned d; ++p < e && (d = static_cast<unsigned>(*p - '0')) < 10; any = true) {
+  if (p < e && *p == point)
+    for (unsigned c; ++p < e && (c = static_cast<unsigned>(*p - '0')) < 10; any = true)
       if (m < kRoom) {
-        m = m * 10 + d;
+        m = m * 10 + c;
         --exp;
       }
-    }
-  }
   if (!any) return false;
+  d.mantissa = m;
+  d.exp10 = exp;
+  return parse_exponent(p, e, d);
+}
+}  // namespace
+
+// An exponent part, if any, added to d.exp10; the rest must be empty.
+bool parse_exponent(const char* p, const char* e, Decimal& d) {
   if (p < e && (*p == 'e' || *p == 'E')) {
     ++p;
     bool neg = false;
@@ -63,12 +65,34 @@ bool parse_decimal(std::string_view s, char point, Decimal& d) {
     int x = 0;
     for (; p < e && static_cast<unsigned>(*p - '0') < 10; ++p)
       if (x < 10000) x = x * 10 + (*p - '0');
-    exp += neg ? -x : x;
+    d.exp10 += neg ? -x : x;
   }
-  if (p != e) return false;
+  return p == e;
+}
+
+bool parse_decimal(std::string_view s, char point, Decimal& d) {
+  const char* p = s.data();
+  const char* const e = p + s.size();
+  if (p == e) return false;
+  d.negative = false;
+  if (*p == '+' || *p == '-') d.negative = *p++ == '-';
+  const char* const start = p;
+  // the common case, a field of at most 18 digits: no overflow checks needed
+  std::uint64_t m = 0;
+  unsigned c;
+  for (; p < e && (c = static_cast<unsigned>(*p - '0')) < 10; ++p) m = m * 10 + c;
+  std::ptrdiff_t digits = p - start, frac = 0;
+  if (p < e && *p == point) {
+    const char* const f = ++p;
+    for (; p < e && (c = static_cast<unsigned>(*p - '0')) < 10; ++p) m = m * 10 + c;
+    frac = p - f;
+    digits += frac;
+  }
+  if (digits > 18) return parse_decimal_long(start, e, point, d);
+  if (digits == 0) return false;
   d.mantissa = m;
-  d.exp10 = exp;
-  return true;
+  d.exp10 = -static_cast<int>(frac);
+  return parse_exponent(p, e, d);
 }
 
 bool femtos_of(const Decimal& d, double scale_exp10, Femtos& out) {

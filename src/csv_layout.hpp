@@ -46,6 +46,7 @@ struct Decimal {
   bool negative = false;
 };
 bool parse_decimal(std::string_view s, char point, Decimal& d);
+bool parse_exponent(const char* p, const char* e, Decimal& d);
 // The decimal × 10^scale_exp10 seconds in femtoseconds, exactly (rounded half
 // up below a femtosecond); false when it does not fit.
 bool femtos_of(const Decimal& d, double scale_exp10, Femtos& out);

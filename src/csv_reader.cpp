@@ -154,11 +154,16 @@ class CsvReader final : public Reader {
     std::size_t n = 0;
     const char* p = text.data();
     const char* const end = p + text.size();
-    while (n < need_cols_) {
+    const char sep = L_.sep;  // a local: the compiler cannot keep a member in a register across char stores
+    const std::size_t need = need_cols_;
+    while (n < need) {
       const char* q = p;
-      while (q < end && *q != L_.sep) ++q;
+      while (q < end && *q != sep) ++q;
       starts_[n] = static_cast<std::size_t>(p - text.data());
-      fields_[n++] = csv::trim(std::string_view(p, static_cast<std::size_t>(q - p)));
+      std::string_view f(p, static_cast<std::size_t>(q - p));
+      // most fields need no trimming: test the ends before calling trim
+      if (!f.empty() && (f.front() <= ' ' || f.front() == '"' || f.back() <= ' ' || f.back() == '"')) f = csv::trim(f);
+      fields_[n++] = f;
       if (q == end) break;
       p = q + 1;
     }
