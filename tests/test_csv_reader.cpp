@@ -199,6 +199,42 @@ INSTANTIATE_TEST_SUITE_P(
         DialectCase{"ltspice", "ltspice", ltspice, 10e-6}),
     [](const auto& info) { return std::string(info.param.name); });
 
+TEST(CsvReader, TdsTwoChannelPcSoftwareLayout) {
+  // columns 1–5 are CH1, 7–11 CH2 (here the pulse is on CH2, twice as wide)
+  Gen g;
+  std::string one = tek_tds(g);
+  Gen g2;
+  g2.width = 1.5e-3;
+  std::string two = tek_tds(g2);
+  std::string s;
+  std::size_t a = 0, b = 0;
+  while (a < one.size()) {
+    auto ea = one.find("\r\n", a), eb = two.find("\r\n", b);
+    std::string l2 = two.substr(b, eb - b);
+    if (auto p = l2.find("CH1"); p != std::string::npos) l2.replace(p, 3, "CH2");
+    s += one.substr(a, ea - a) + "," + l2 + "\r\n";
+    a = ea + 2;
+    b = eb + 2;
+  }
+  const std::string path = test::write_file("tds-two.csv", s);
+  FileResult ch2 = measure(path, "CH2");
+  EXPECT_EQ(ch2.format, "tek-tds");
+  EXPECT_NEAR(ch2.timescale.seconds(ch2.width.max()), 1.5e-3, 10e-6);
+  FileResult ch1 = measure(path);
+  EXPECT_EQ(ch1.signal, "CH1");
+  EXPECT_NEAR(ch1.timescale.seconds(ch1.width.max()), 2.040e-3, 10e-6);
+}
+
+TEST(CsvReader, MdoZeroIndexSetsTheTimeOrigin) {
+  Gen g;
+  std::string s = tek_mdo(g);
+  s.insert(s.find("Record Length"), "Zero Index,100.5\n");
+  FileResult r = measure(test::write_file("mdo-zero.csv", s));
+  ASSERT_EQ(r.pulses(), 5u);
+  // the record starts 100.5 samples of 10 µs before the scope's zero
+  EXPECT_EQ(r.start, -1'005'000'000);  // ps
+}
+
 TEST(CsvReader, TdsAtTheSeedPapersFiguresMeasuresAndChecks) {
   Spec spec = load_spec(test::source_path("specs/hobby-servo-180.toml"));
   for (double width : {2.040e-3, 1.020e-3}) {
