@@ -47,6 +47,8 @@ add_library(servoscope_core STATIC
   src/checker.cpp
   src/states.cpp
   src/timer1.cpp
+  src/timer1_pin.cpp
+  src/timer_trace_reader.cpp
   src/analysis.cpp
   src/report_text.cpp
   src/report_json.cpp

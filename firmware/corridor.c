@@ -56,24 +56,12 @@ AVR_MCU_VCD_PORT_PIN('B', 1, "OC1A");
 #define CLOCK_SELECT (1 << CS11)
 #endif
 
-static volatile uint8_t segment, frames_left, done, stop_request;
-static volatile uint16_t frames;
-static uint16_t pending_ticks, current_ticks;
+#include "corridor_control.h"
 
-static uint16_t ticks_of(uint8_t state) {
-  uint16_t t = spec_state_ticks[state];
-#ifdef FAULT_STATE_TABLE
-  if (state == 5) t = 4400;
-#endif
-#ifdef FAULT_END_DWELL
-  if (state >= 7 && state <= 10) t = 2000;
-#endif
-  return t;
-}
+static corridor_ctl ctl;
+static volatile uint8_t stop_request;
 
-static void set_width(uint16_t ticks) {
-  if (ticks == current_ticks) return;
-  current_ticks = ticks;
+static void hal_write_ocr1a(uint16_t ticks) {
   OCR1A = ticks - 1; /* the pin is high for OCR1A + 1 ticks */
 #ifdef SIMAVR_TIMER1_WORKAROUND
   TCCR1B &= (uint8_t)~CLOCK_SELECT;
@@ -81,41 +69,28 @@ static void set_width(uint16_t ticks) {
 #endif
 }
 
+static void hal_write_portd(uint8_t state) { PORTD = state; }
+static void hal_stop_timer(void) { TCCR1B = 0; }
+
 ISR(TIMER1_OVF_vect) {
-  set_width(pending_ticks);
-  if (segment >= CORRIDOR_SEGMENTS) {
-    TCCR1B = 0; /* the run is over: stop the signal */
-    done = 1;
-    return;
-  }
-  const corridor_segment* g = &corridor_scenario[segment];
-  const uint8_t state = corridor_decide(g->cm);
-  PORTD = state;
-  pending_ticks = ticks_of(state);
-  ++frames;
+  corridor_on_top(&ctl);
 #ifdef FAULT_TIMER_STOP
-  if (frames == 100) stop_request = 1;
+  if (ctl.frames == 100) stop_request = 1;
 #endif
-  if (--frames_left == 0) {
-    ++segment;
-    if (segment < CORRIDOR_SEGMENTS) frames_left = corridor_scenario[segment].frames;
-  }
 }
 
 int main(void) {
   DDRB = 1 << PB1;
   DDRD = 0xff;
   PORTD = 0; /* state 0: no decision yet */
-  segment = 0;
-  frames_left = corridor_scenario[0].frames;
+  corridor_init(&ctl);
   ICR1 = SPEC_FRAME_TICKS - 1;
-  current_ticks = pending_ticks = spec_state_ticks[0];
-  OCR1A = current_ticks - 1;
+  OCR1A = ctl.current_ticks - 1;
   TCCR1A = (1 << COM1A1) | (1 << WGM11); /* non-inverting, mode 14 */
   TCCR1B = (1 << WGM13) | (1 << WGM12) | CLOCK_SELECT;
   TIMSK1 = 1 << TOIE1;
   sei();
-  while (!done) {
+  while (!*(volatile uint8_t*)&ctl.done) { /* set by the interrupt */
     if (stop_request) {
       stop_request = 0;
       TCCR1B &= (uint8_t)~CLOCK_SELECT; /* the timer stops: no pulses */

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "servoscope/csv_reader.hpp"
+#include "servoscope/timer_trace_reader.hpp"
 #include "servoscope/vcd_reader.hpp"
 
 namespace servoscope {
@@ -21,6 +22,7 @@ const std::vector<FormatInfo>& known_formats() {
       {"dsview", "DSView CSV (; Sample rate, Time(s), change rows)", ".csv"},
       {"generic", "a header row naming the columns, time first (time, time_ms, Time (us)…)", ".csv"},
       {"ltspice", "LTspice waveform text export (tab separated)", ".txt"},
+      {"timer-trace", "firmware Timer1 register writes (docs/timer-trace.md); the OC1A pin is reconstructed", ".txt"},
   };
   return list;
 }
@@ -31,6 +33,7 @@ std::string detect_format(const std::string& file, std::string_view head) {
   while (i < head.size() && (head[i] == ' ' || head[i] == '\t' || head[i] == '\r' || head[i] == '\n')) ++i;
   if (i == head.size()) throw InputError({file, 0, 0}, "empty file: nothing to read");
   if (head[i] == '$') return "vcd";
+  if (looks_like_timer_trace(head.substr(i))) return "timer-trace";
   std::string csv = detect_csv_dialect(head);
   if (!csv.empty()) return csv;
   if (head.find('\0') != std::string_view::npos)
@@ -43,6 +46,7 @@ std::string detect_format(const std::string& file, std::string_view head) {
 std::unique_ptr<Reader> make_reader(std::string_view format, const std::string& file, CaptureSink& sink,
                                     Warnings& warnings, const AnalogOptions& analog) {
   if (format == "vcd") return make_vcd_reader(file, sink, warnings);
+  if (format == "timer-trace") return make_timer_trace_reader(file, sink, warnings);
   for (auto d : csv_dialects())
     if (format == d) return make_csv_reader(std::string(format), file, sink, warnings, analog);
   throw InputError({file, 0, 0}, fmt::format("unknown format '{}'; see `servoscope formats`", format));

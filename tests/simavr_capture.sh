@@ -13,8 +13,10 @@ SERVOSCOPE=$bin "$root/scripts/capture-simavr" "$out"
   echo "firmware/corridor_states.h is out of date: run scripts/capture-simavr" >&2; exit 1; }
 for f in "$out"/*; do
   name=$(basename "$f")
-  cmp "$f" "$root/captures/simavr/$name" || {
-    echo "captures/simavr/$name differs from what its sources produce now: run scripts/capture-simavr" >&2; exit 1; }
+  committed=$root/captures/simavr/$name
+  [ "$name" = corridor-trace.txt ] && committed=$root/captures/timer-trace/corridor.txt
+  cmp "$f" "$committed" || {
+    echo "${committed#$root/} differs from what its sources produce now: run scripts/capture-simavr" >&2; exit 1; }
 done
 "$bin" check "$out/sweep.vcd" --spec "$root/specs/hobby-servo-180.toml" --junit "$out/sweep.xml" --quiet
 grep -q 'failures="0"' "$out/sweep.xml"
@@ -32,3 +34,11 @@ assert d["verdict"] == "pass"
 assert "register-mismatch" in d["rules"], "the Timer1 registers were not compared with the pin"
 print(f"corridor: {d['count']} pulses, all 12 states present, pass")
 PY
+# the host build's timer trace: the chip's pin, rebuilt from the register writes, passes too
+"$bin" check "$out/corridor-trace.txt" --spec "$root/specs/corridor-robot.toml" --state-signal PORTD \
+  --sensors "$out/corridor-sensors.csv" --junit "$out/trace.xml" --quiet
+grep -q 'failures="0"' "$out/trace.xml"
+# and agrees with simavr's pin within one CPU cycle per pulse, but for the documented artefacts
+"$bin" measure "$out/corridor-trace.txt" --pulses --json "$out/trace.json" >/dev/null
+"$bin" measure "$out/corridor.vcd" --pulses --json "$out/pin.json" >/dev/null
+/usr/bin/python3 "$root/tests/compare_trace_pin.py" "$out/trace.json" "$out/pin.json"
