@@ -36,6 +36,7 @@ add_library(servoscope_core STATIC
   src/file_source.cpp
   src/formats.cpp
   src/vcd_reader.cpp
+  src/vcd_writer.cpp
   src/csv_dialects.cpp
   src/csv_reader.cpp
   src/analog_edges.cpp
@@ -65,6 +66,7 @@ add_executable(servoscope
   src/cli/signals_command.cpp
   src/cli/para_command.cpp
   src/cli/spec_command.cpp
+  src/cli/generate_command.cpp
   src/cli/output_file.cpp
 )
 target_link_libraries(servoscope PRIVATE servoscope_core CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)

@@ -104,8 +104,11 @@ void Timer1Pin::write(std::uint64_t cycle, T1Reg r, std::uint8_t v) {
     running_ = regs_.prescaler() != 0;
     if (running_ && !was) {
       base_ = cycle;  // the counter resumes, the prescaler with it
-      if (pin_ < 0 && regs_.com1a() >= 2) set_pin(cycle, regs_.com1a() == 2 ? 1 : 0);
-      if (fast_pwm() && tcnt_ == 0) ocr_latched_ = regs_.ocr1a;
+      // starting at BOTTOM: the PWM output takes its BOTTOM level at once
+      if ((fast_pwm() || phase_correct()) && tcnt_ == 0 && regs_.com1a() >= 2) {
+        ocr_latched_ = regs_.ocr1a;
+        set_pin(cycle, regs_.com1a() == 2 ? 1 : 0);
+      }
     }
   }
   if (commits && !(fast_pwm() || phase_correct())) ocr_latched_ = regs_.ocr1a;  // unbuffered

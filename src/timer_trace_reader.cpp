@@ -157,6 +157,7 @@ class TimerTraceReader final : public Reader {
       else signal_probe_[probes[k].signal - 1] = static_cast<int>(k);
     }
     sink_.on_start(0);
+    pin_.reset(0);
   }
 
   std::string file_;

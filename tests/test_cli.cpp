@@ -353,3 +353,41 @@ TEST_F(Cli, CsvFormatsAndBadCsv) {
   EXPECT_EQ(forced.status, 2);
   EXPECT_FALSE(forced.err.empty());
 }
+
+// ---- firmware timer traces ---------------------------------------------------
+
+TEST_F(Cli, TimerTraceIsCheckedAndBecomesAVcd) {
+  const std::string trace = test::source_path("captures/timer-trace/corridor.txt");
+  auto c = run("check " + trace + " --spec " + test::source_path("specs/corridor-robot.toml") +
+               " --state-signal PORTD --json -");
+  EXPECT_EQ(c.status, 0) << c.err;
+  auto j = nlohmann::json::parse(c.out);
+  EXPECT_EQ(j["format"], "timer-trace");
+  EXPECT_EQ(j["count"], 211);
+  EXPECT_DOUBLE_EQ(j["resolution_s"].get<double>(), 62.5e-9);
+  auto g = run("generate --from-trace " + trace + " --to vcd -o chip.vcd");
+  EXPECT_EQ(g.status, 0) << g.err;
+  auto m = nlohmann::json::parse(run("measure chip.vcd --signal OC1A --json -").out);
+  EXPECT_EQ(m["count"], 211);
+  EXPECT_DOUBLE_EQ(m["width_s"]["max"].get<double>(), j["width_s"]["max"].get<double>());
+  EXPECT_DOUBLE_EQ(m["period_s"]["mean"].get<double>(), j["period_s"]["mean"].get<double>());
+}
+
+TEST_F(Cli, BadTimerTracesNameTheLine) {
+  const std::string head = "# servoscope timer-trace 1\n# clock_hz 16000000\ncycle,register,value\n";
+  struct Case {
+    std::string text, error;
+  } cases[] = {
+      {head + "10,TCCR1A,0x82\n5,TCCR1B,0x1a\n", "t.txt:5:1: error: cycle 5 goes back from 10"},
+      {head + "0,OCR2A,3\n", "t.txt:4:3: error: unknown register 'OCR2A' (Timer1's, or one named in `# signals`)"},
+      {head + "0,TCCR1A,0x182\n", "t.txt:4:10: error: TCCR1A is an 8-bit register: 386 is too large"},
+      {"# servoscope timer-trace 1\ncycle,register,value\n", "t.txt:2:1: error: the header has no `# clock_hz` line"},
+      {"# servoscope timer-trace 1\n# clock_hz 16000000\n", "t.txt:2: error: timer trace without its `cycle,register,value` header row"},
+  };
+  for (auto& c : cases) {
+    test::write_file("cli/t.txt", c.text);
+    auto r = run("measure t.txt");
+    EXPECT_EQ(r.status, 2) << c.text;
+    EXPECT_EQ(r.err, c.error + "\n");
+  }
+}

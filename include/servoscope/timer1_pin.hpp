@@ -26,6 +26,8 @@ class Timer1Pin {
   void write(std::uint64_t cycle, T1Reg r, std::uint8_t v);
   void write16(std::uint64_t cycle, bool icr, std::uint16_t v);
   void run_until(std::uint64_t cycle);
+  // The pin's level out of reset (low), before any write.
+  void reset(std::uint64_t cycle) { set_pin(cycle, 0); }
 
  private:
   void sync(std::uint64_t cycle);  // bring tcnt_ to `cycle` without passing an event

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   add("measure", "Measure every pulse of one signal: width, period, duty, frequency.", setup_measure);
   add("check", "Check captures against a spec file; text, JSON and JUnit reports.", setup_check);
   add("para", "The Para-analyzer: evidence μ, λ to one of 12 states, over a grid, or over a sensor log.", setup_para);
+  add("generate", "Write waveforms: the OC1A pin a firmware timer trace makes, as a VCD.", setup_generate);
   add("spec", "Check a spec file and show what it asks for; --c-header writes its state table for firmware.", setup_spec);
   add("signals", "List the signals a capture declares, with the names --signal accepts.", setup_signals);
   add("formats", "List the capture formats servoscope reads.", setup_formats);
