@@ -64,8 +64,7 @@ json result_json(const FileResult& r, const Spec* spec) {
                     {"relation", std::string(1, v.relation)},
                     {"line", v.line ? json(v.line) : json(nullptr)},
                     {"state", v.state >= 0 ? json(v.state) : json(nullptr)},
-                    {"within_resolution", v.relation != '!' && v.relation != '~' && v.rule != Rule::para_state &&
-                                              std::llabs(static_cast<Femtos>(v.measured) * r.timescale.fs_per_tick - v.limit) <= r.resolution}});
+                    {"within_resolution", within_resolution(r, v)}});
   if (v_expected_needed(r)) {
     std::size_t k = 0;
     for (auto& v : r.violations.kept()) {

@@ -63,6 +63,11 @@ std::string resolution_notes(const FileResult& r, const Spec& s) {
 
 }  // namespace
 
+bool within_resolution(const FileResult& r, const Violation& v) {
+  if (v.relation != '<' && v.relation != '>') return false;  // not a measured limit
+  return std::llabs(static_cast<Femtos>(v.measured) * r.timescale.fs_per_tick - v.limit) <= r.resolution;
+}
+
 std::string state_label(int s) { return fmt::format("state {} {}", s, para::state_symbol(s)); }
 
 std::string violation_line(const FileResult& r, const Violation& v) {
@@ -81,8 +86,7 @@ std::string violation_line(const FileResult& r, const Violation& v) {
   else
     what = fmt::format("{} {} {}", measured, v.relation, format_duration(seconds_from_femtos(v.limit), res));
   std::string tail = v.state >= 0 && v.rule != Rule::para_state ? " (" + state_label(v.state) + ")" : "";
-  if (v.relation != '!' && v.relation != '~' && v.rule != Rule::para_state && r.resolution > r.timescale.fs_per_tick &&
-      std::llabs(static_cast<Femtos>(v.measured) * r.timescale.fs_per_tick - v.limit) <= r.resolution)
+  if (r.resolution > r.timescale.fs_per_tick && within_resolution(r, v))
     tail += fmt::format(" (within the {} resolution)", format_duration(seconds_from_femtos(r.resolution), 1e-15, 0));
   return fmt::format("{}: violation: {} {} at {}{}", where, rule_name(v.rule), what, at, tail);
 }

@@ -6,16 +6,11 @@
 #include <charconv>
 #include <cmath>
 
+#include "csv_layout.hpp"
 #include "servoscope/diagnostic.hpp"
 
 namespace servoscope {
-namespace {
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '"')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r' || s.back() == '"')) s.remove_suffix(1);
-  return s;
-}
-}  // namespace
+using csv::trim;
 
 CsvLog::CsvLog(const std::string& path) : path_(path), in_(path, std::ios::binary) {
   if (!in_) throw InputError({path, 0, 0}, "cannot open");

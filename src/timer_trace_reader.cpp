@@ -6,16 +6,13 @@
 #include <cstring>
 #include <vector>
 
+#include "csv_layout.hpp"
 #include "servoscope/timer1_pin.hpp"
 
 namespace servoscope {
 namespace {
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
+using csv::trim;
 
 bool integer(std::string_view s, std::uint64_t& v) {
   int base = 10;

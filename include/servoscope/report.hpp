@@ -20,6 +20,9 @@ struct FileOutcome {
 
 // "file:123: violation: pulse-width 2.503 ms > 2.020 ms at 1.900030 s"
 std::string violation_line(const FileResult& r, const Violation& v);
+// A limit violated by no more than the capture's resolution (a scope's
+// sample interval): a finer capture could give the other verdict.
+bool within_resolution(const FileResult& r, const Violation& v);
 
 void write_measure_text(std::ostream& out, const FileResult& r);
 void write_spec_text(std::ostream& out, const Spec& spec);
