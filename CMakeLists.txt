@@ -49,6 +49,7 @@ add_library(servoscope_core STATIC
   src/states.cpp
   src/timer1.cpp
   src/timer1_pin.cpp
+  src/register_check.cpp
   src/timer_trace_reader.cpp
   src/analysis.cpp
   src/report_text.cpp

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "servoscope/formats.hpp"
+#include "servoscope/register_check.hpp"
 #include "servoscope/sensor_log.hpp"
 #include "servoscope/signal_select.hpp"
 
@@ -141,6 +142,7 @@ class Pipeline final : public CaptureSink, public PulseSink {
         r_.checked[static_cast<std::size_t>(Rule::para_state)] = expected_feed_ != nullptr;
       }
       r_.checked[static_cast<std::size_t>(Rule::register_mismatch)] = !reg_of_.empty();
+      if (!reg_of_.empty()) registers_.emplace(h.timescale, opt_.clock_hz, r_.violations);
     }
     if (opt_.listener) opt_.listener->on_start(r_.signal, h.timescale);
     return probes;
@@ -148,7 +150,7 @@ class Pipeline final : public CaptureSink, public PulseSink {
 
   void on_value(std::size_t probe, Tick t, Value v, std::uint32_t line) override {
     if (probe >= reg_first_) {
-      if (v.known) timer1_.write(t, reg_of_[probe - reg_first_].second, static_cast<std::uint8_t>(v.bits));
+      if (v.known && registers_) registers_->write(t, reg_of_[probe - reg_first_].second, static_cast<std::uint8_t>(v.bits));
       return;
     }
     if (probe > 0) return state_value(probe - 1, t, v, line);
@@ -177,6 +179,7 @@ class Pipeline final : public CaptureSink, public PulseSink {
     detector_.finish();
     if (checker_) checker_->end(end);
     if (states_) states_->end(end);
+    if (registers_) r_.register_artefacts = registers_->artefacts();
     r_.state_widths = states_ ? states_->widths() : r_.state_widths;
   }
 
@@ -188,7 +191,7 @@ class Pipeline final : public CaptureSink, public PulseSink {
       if (logged) checker_->set_state(logged->at(p.rise));
       checker_->on_pulse(p);
       if (states_) states_->on_pulse(p, logged, expected_feed_ ? &expected_ : nullptr);
-      if (!reg_of_.empty()) check_registers(p, logged ? logged->at(p.rise) : -1);
+      if (registers_) registers_->on_pulse(p, logged ? logged->at(p.rise) : -1);
       logged_.forget_before(p.rise);
       expected_.forget_before(p.rise);
     }
@@ -196,23 +199,6 @@ class Pipeline final : public CaptureSink, public PulseSink {
   }
 
  private:
-  // The width the Timer1 registers in force at the rise give, against the pin.
-  void check_registers(const Pulse& p, int state) {
-    const Timer1Regs& regs = timer1_.at(p.rise);
-    if (auto cycles = regs.high_cycles()) {
-      const double fs_per_cycle = 1e15 / opt_.clock_hz;
-      const auto expected = static_cast<Femtos>(std::llround(static_cast<double>(*cycles) * fs_per_cycle));
-      const Femtos measured = p.width() * ts_.fs_per_tick;
-      // one timer tick, and the capture's own grid (simavr floors cycles to 10 ns)
-      const Femtos tolerance = static_cast<Femtos>(regs.prescaler() * fs_per_cycle) + ts_.fs_per_tick;
-      if (std::llabs(measured - expected) > tolerance) {
-        if (timer1_.restarted_within(p.rise - ts_.ceil_ticks(tolerance), p.fall)) ++r_.register_artefacts;
-        else r_.violations.add({Rule::register_mismatch, p.rise, p.width(), expected, '~', p.line, state});
-      }
-    }
-    timer1_.forget_before(p.rise);
-  }
-
   bool has_logged() const { return !opt_.state_signal.empty() || logged_feed_ != nullptr; }
 
   void advance(Tick t) {
@@ -254,7 +240,7 @@ class Pipeline final : public CaptureSink, public PulseSink {
   std::vector<Value> state_bits_;
   std::size_t reg_first_ = SIZE_MAX;                    // first register probe
   std::vector<std::pair<std::uint32_t, T1Reg>> reg_of_;  // register probes: signal, register
-  Timer1History timer1_;
+  std::optional<RegisterCheck> registers_;
 };
 
 }  // namespace

@@ -148,7 +148,7 @@ class CsvReader final : public Reader {
   }
 
   void data(std::string_view text, std::uint32_t line) {
-    if (text.empty() || csv::trim(text).empty()) return;
+    if (text.empty() || ((text.front() == ' ' || text.front() == '\t') && csv::trim(text).empty())) return;
     if (text.front() == ';' || text.front() == '#') return;  // comments
     // split only as far as the columns needed (a few fields: no allocation)
     std::size_t n = 0;
