@@ -26,6 +26,11 @@
  *   FAULT_STATE_TABLE state 5 commands 2.2 ms                → state-width, pulse-width
  *   FAULT_END_DWELL   left turns (7–10) saturate at 0°       → end-dwell
  *   FAULT_TIMER_STOP  the timer stops for 100 ms mid-run     → frame-gap
+ *   FAULT_UNBUFFERED  CTC mode 4 toggling OC1A, each compare loading the next
+ *                     phase's length; a new width is written to OCR1A at once,
+ *                     in the middle of the frame's low phase, though CTC does
+ *                     not buffer OCR1A: that frame is cut short, a double
+ *                     pulse                                 → period
  */
 #include <avr/interrupt.h>
 #include <avr/io.h>
@@ -63,7 +68,7 @@ static volatile uint8_t stop_request;
 
 static void hal_write_ocr1a(uint16_t ticks) {
   OCR1A = ticks - 1; /* the pin is high for OCR1A + 1 ticks */
-#ifdef SIMAVR_TIMER1_WORKAROUND
+#if defined(SIMAVR_TIMER1_WORKAROUND) && !defined(FAULT_UNBUFFERED)
   TCCR1B &= (uint8_t)~CLOCK_SELECT;
   TCCR1B |= CLOCK_SELECT;
 #endif
@@ -72,23 +77,45 @@ static void hal_write_ocr1a(uint16_t ticks) {
 static void hal_write_portd(uint8_t state) { PORTD = state; }
 static void hal_stop_timer(void) { TCCR1B = 0; }
 
+#ifdef FAULT_UNBUFFERED
+static volatile uint8_t phase_high;
+
+/* Each compare match has just toggled OC1A: load the length of the phase it began. */
+ISR(TIMER1_COMPA_vect) {
+  phase_high ^= 1;
+  if (phase_high) {
+    OCR1A = ctl.current_ticks - 1;
+  } else {
+    OCR1A = SPEC_FRAME_TICKS - ctl.current_ticks - 1;
+    corridor_on_top(&ctl); /* its hal_write_ocr1a lands in this low phase */
+  }
+}
+#else
 ISR(TIMER1_OVF_vect) {
   corridor_on_top(&ctl);
 #ifdef FAULT_TIMER_STOP
   if (ctl.frames == 100) stop_request = 1;
 #endif
 }
+#endif
 
 int main(void) {
   DDRB = 1 << PB1;
   DDRD = 0xff;
   PORTD = 0; /* state 0: no decision yet */
   corridor_init(&ctl);
+#ifdef FAULT_UNBUFFERED
+  OCR1A = 99; /* a short first low phase, then the first pulse */
+  TCCR1A = 1 << COM1A0;                 /* toggle OC1A on compare match */
+  TCCR1B = (1 << WGM12) | CLOCK_SELECT; /* mode 4: CTC, TOP = OCR1A */
+  TIMSK1 = 1 << OCIE1A;
+#else
   ICR1 = SPEC_FRAME_TICKS - 1;
   OCR1A = ctl.current_ticks - 1;
   TCCR1A = (1 << COM1A1) | (1 << WGM11); /* non-inverting, mode 14 */
   TCCR1B = (1 << WGM13) | (1 << WGM12) | CLOCK_SELECT;
   TIMSK1 = 1 << TOIE1;
+#endif
   sei();
   while (!*(volatile uint8_t*)&ctl.done) { /* set by the interrupt */
     if (stop_request) {

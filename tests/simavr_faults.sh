@@ -26,4 +26,5 @@ expect fault-prescaler frame-gap pulse-width
 expect fault-state-table state-width pulse-width
 expect fault-end-dwell end-dwell
 expect fault-timer-stop frame-gap
+expect fault-unbuffered period
 exit $status
