@@ -57,6 +57,13 @@ bool parse_decimal_long(const char* p, const char* e, char point, Decimal& d) {
 
 // An exponent part, if any, added to d.exp10; the rest must be empty.
 bool parse_exponent(const char* p, const char* e, Decimal& d) {
+  // the usual form, e±dd, in one step
+  if (e - p == 4 && (*p == 'e' || *p == 'E') && (p[1] == '-' || p[1] == '+') &&
+      static_cast<unsigned>(p[2] - '0') < 10 && static_cast<unsigned>(p[3] - '0') < 10) {
+    const int x = (p[2] - '0') * 10 + (p[3] - '0');
+    d.exp10 += p[1] == '-' ? -x : x;
+    return true;
+  }
   if (p < e && (*p == 'e' || *p == 'E')) {
     ++p;
     bool neg = false;

@@ -157,8 +157,8 @@ class CsvReader final : public Reader {
     const char sep = L_.sep;  // a local: the compiler cannot keep a member in a register across char stores
     const std::size_t need = need_cols_;
     while (n < need) {
-      const char* q = p;
-      while (q < end && *q != sep) ++q;
+      const char* q = static_cast<const char*>(std::memchr(p, sep, static_cast<std::size_t>(end - p)));
+      if (!q) q = end;
       starts_[n] = static_cast<std::size_t>(p - text.data());
       std::string_view f(p, static_cast<std::size_t>(q - p));
       // most fields need no trimming: test the ends before calling trim
