@@ -183,7 +183,7 @@ void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcome
       if (all > shown[i])
         out << fmt::format("{}: … {} more {} violation{} ({})\n", r.file, all - shown[i],
                            rule_name(static_cast<Rule>(i)), all - shown[i] == 1 ? "" : "s",
-                           r.violations.complete()
+                           r.violations.cap() == 0 || all <= r.violations.cap()
                                ? "all are in --json"
                                : fmt::format("--json keeps the first {} of each rule; --max-violations 0 keeps all",
                                              r.violations.cap()));
