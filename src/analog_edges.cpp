@@ -5,11 +5,6 @@
 
 namespace servoscope {
 
-std::optional<std::pair<double, double>> AnalogEdges::levels() const {
-  if (!ready_ || flat_) return std::nullopt;
-  return std::make_pair(low_, high_);
-}
-
 Tick AnalogEdges::cross(Tick t0, double v0, Tick t1, double v1, double ref) {
   if (v1 == v0) return t1;
   const double f = std::clamp((ref - v0) / (v1 - v0), 0.0, 1.0);

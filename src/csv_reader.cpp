@@ -64,7 +64,6 @@ class CsvReader final : public Reader {
   bool done() const override { return done_; }
 
  private:
-  struct Chan;
   struct Out final : AnalogEdges::Output {
     CsvReader* r;
     std::size_t probe;

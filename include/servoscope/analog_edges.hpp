@@ -49,8 +49,6 @@ class AnalogEdges {
       : opt_(o), out_(out), min_width_(ts.ceil_ticks(o.min_width)) {}
   void sample(Tick t, double v, std::uint32_t line);
   void finish();
-  // The state levels in use (after the first block, or given).
-  std::optional<std::pair<double, double>> levels() const;
   bool flat() const { return flat_; }  // one level only: no edges
 
  private:
