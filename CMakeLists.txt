@@ -37,6 +37,14 @@ add_library(servoscope_core STATIC
   src/formats.cpp
   src/vcd_reader.cpp
   src/vcd_writer.cpp
+  src/schedule.cpp
+  src/pulse_train.cpp
+  src/analog_model.cpp
+  src/waveform.cpp
+  src/waveform_vcd.cpp
+  src/waveform_scope_csv.cpp
+  src/waveform_logic_csv.cpp
+  src/waveform_timer_trace.cpp
   src/csv_dialects.cpp
   src/csv_reader.cpp
   src/analog_edges.cpp

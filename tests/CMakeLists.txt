@@ -33,3 +33,8 @@ servoscope_test(test_states)
 servoscope_test(test_csv_reader)
 servoscope_test(test_timer1)
 servoscope_test(test_timer1_pin)
+servoscope_test(test_generate)
+# The VCDs the generator writes, read by sigrok-cli, vcd2fst and simavr.
+add_test(NAME generate.vcd_read_by_other_tools
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/generated_vcd_tools.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
+set_tests_properties(generate.vcd_read_by_other_tools PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -391,3 +391,74 @@ TEST_F(Cli, BadTimerTracesNameTheLine) {
     EXPECT_EQ(r.err, c.error + "\n");
   }
 }
+
+// The generator as a user runs it: each format byte for byte (the layout is
+// the instrument's, so it must not drift), read back and checked.
+TEST_F(Cli, GenerateEveryFormatGolden) {
+  for (const char* to : {"vcd", "tek-tds", "tek-mdo", "rigol", "siglent", "keysight", "picoscope", "generic", "ltspice",
+                         "saleae", "sigrok", "dsview", "timer-trace"}) {
+    const std::string digital = std::string(to) == "vcd" ? " --state-signal PORTD" : std::string(to) == "timer-trace" ? " --state-signal PORTD" : "";
+    const std::string sampled = std::string(to) == "vcd" || std::string(to) == "timer-trace" ? "" : " --sample-interval 500us";
+    auto r = run(fmt::format("generate --spec {} --schedule '25ms state=3; 20ms state=7' --to {}{}{} -o gen.out",
+                             test::source_path("specs/corridor-robot.toml"), to, digital, sampled));
+    ASSERT_EQ(r.status, 0) << to << ": " << r.err;
+    EXPECT_NE(r.err.find(fmt::format("({}): 3 pulses over 45.000 ms", to)), std::string::npos) << r.err;
+    golden(fmt::format("generate-{}.txt", to), file("gen.out"));
+    auto m = run("measure gen.out --json -");
+    ASSERT_EQ(m.status, 0) << to << ": " << m.err;
+    auto j = nlohmann::json::parse(m.out);
+    EXPECT_EQ(j["format"], to);
+    EXPECT_EQ(j["count"], 3) << to;
+  }
+}
+
+TEST_F(Cli, GenerateThenCheckFindsTheScheduledFaults) {
+  auto g = run("generate --spec hobby.toml --schedule '1s angle=90; 100ms width=2.5ms; 60ms off; 1.5s angle=180; 0.3s angle=90'"
+               " --to tek-tds --noise 0.05 --rise-time 15us -o bad.csv");
+  ASSERT_EQ(g.status, 0) << g.err;
+  auto c = run("check bad.csv --spec hobby.toml");
+  EXPECT_EQ(c.status, 1);
+  EXPECT_NE(c.out.find("(7 violations: pulse-width 5, frame-gap 1, end-dwell 1)"), std::string::npos) << c.out;
+  ASSERT_EQ(run("generate --spec hobby.toml --schedule '1s angle=90' --to keysight -o good.csv").status, 0);
+  EXPECT_EQ(run("check good.csv --spec hobby.toml").status, 0);
+
+  // States on a VCD: the corridor from its sensor log passes every state rule.
+  auto s = run(fmt::format("generate --spec {0}/specs/corridor-robot.toml --sensors {0}/captures/simavr/corridor-sensors.csv"
+                           " --state-signal PORTD -o corridor.vcd",
+                           SERVOSCOPE_SOURCE_DIR));
+  ASSERT_EQ(s.status, 0) << s.err;
+  auto cs = run(fmt::format("check corridor.vcd --spec {}/specs/corridor-robot.toml --state-signal PORTD --json -", SERVOSCOPE_SOURCE_DIR));
+  EXPECT_EQ(cs.status, 0) << cs.out;
+  auto j = nlohmann::json::parse(cs.out);
+  ASSERT_EQ(j["states"].size(), 12u);
+  for (auto& st : j["states"]) {
+    EXPECT_GT(st["pulses"].get<int>(), 0) << st["id"];
+    EXPECT_EQ(st["verdict"], "pass") << st["id"];
+  }
+}
+
+TEST_F(Cli, GenerateRefusesWhatItCannotDo) {
+  auto bad = run("generate --spec hobby.toml --schedule '1s angle=90; 2x angle=3' -o never.vcd");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--schedule:1:14: error: '2x' is not a duration"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir + "/never.vcd"));
+  auto noise = run("generate --spec hobby.toml --schedule '1s angle=90' --to vcd --noise 0.1 -o never.vcd");
+  EXPECT_EQ(noise.status, 2);
+  EXPECT_NE(noise.err.find("applies to the scope formats only, not --to vcd"), std::string::npos) << noise.err;
+  auto fmt_ = run("generate --spec hobby.toml --schedule '1s angle=90' -o never.csv");
+  EXPECT_EQ(fmt_.status, 2);
+  EXPECT_NE(fmt_.err.find("give the output format"), std::string::npos) << fmt_.err;
+  auto state = run("generate --spec hobby.toml --schedule '1s state=2' -o never.vcd");
+  EXPECT_EQ(state.status, 2);
+  EXPECT_NE(state.err.find("--schedule:1:1: error: state=2 but"), std::string::npos) << state.err;
+  auto slow = run("generate --spec hobby.toml --schedule '1s angle=90' --to timer-trace --prescaler 1 -o never.trace");
+  EXPECT_EQ(slow.status, 2);
+  EXPECT_NE(slow.err.find("Timer1 counts to 65536; pick another prescaler"), std::string::npos) << slow.err;
+  auto sim = run("generate --spec hobby.toml --schedule '1s angle=90' --pin iogD_2 -o sim.vcd");
+  EXPECT_EQ(sim.status, 0);
+  EXPECT_NE(sim.err.find("simavr 1.6 reads VCD times as microseconds: add --clock-hz 1e6"), std::string::npos) << sim.err;
+  auto help = run("generate --help");
+  EXPECT_EQ(help.status, 0);
+  for (const char* s : {"angle=DEG, width=DURATION, state=N", "tek-tds", "timer-trace", "--rise-time", "--seed"})
+    EXPECT_NE(help.out.find(s), std::string::npos) << s;
+}

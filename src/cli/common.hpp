@@ -30,6 +30,19 @@ inline Femtos parse_duration(const std::string& text, const char* option) {
   return femtos_from_seconds(v * scale);
 }
 
+// "0,5" → (0, 5): two levels in volts, LOW < HIGH; throws a usage error.
+inline std::pair<double, double> parse_levels(const std::string& text) {
+  auto comma = text.find(',');
+  double lo = 0, hi = 0;
+  auto ok = [](const std::string& s, double& v) {
+    auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+    return r.ec == std::errc() && r.ptr == s.data() + s.size();
+  };
+  if (comma == std::string::npos || !ok(text.substr(0, comma), lo) || !ok(text.substr(comma + 1), hi) || !(hi > lo))
+    throw CLI::ValidationError("--levels", "'" + text + "' must be LOW,HIGH in volts with LOW < HIGH");
+  return {lo, hi};
+}
+
 inline void add_capture_options(CLI::App& app, CaptureOptions& o) {
   app.add_option("--signal,-s", o.signal,
                  "Signal to measure: name, dotted path, a bit of a vector (PORTD[1]), id:CODE, or a scope channel's "
@@ -54,18 +67,7 @@ inline AnalysisOptions analysis_options(const CaptureOptions& o) {
   a.analog.mid = o.mid / 100;
   a.analog.hysteresis = o.hysteresis / 100;
   if (!o.min_width.empty()) a.analog.min_width = parse_duration(o.min_width, "--min-width");
-  if (!o.levels.empty()) {
-    auto comma = o.levels.find(',');
-    double lo = 0, hi = 0;
-    auto ok = [](const std::string& s, double& v) {
-      auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-      return r.ec == std::errc() && r.ptr == s.data() + s.size();
-    };
-    if (comma == std::string::npos || !ok(o.levels.substr(0, comma), lo) || !ok(o.levels.substr(comma + 1), hi) ||
-        !(hi > lo))
-      throw CLI::ValidationError("--levels", "'" + o.levels + "' must be LOW,HIGH in volts with LOW < HIGH");
-    a.analog.levels = std::make_pair(lo, hi);
-  }
+  if (!o.levels.empty()) a.analog.levels = parse_levels(o.levels);
   return a;
 }
 

@@ -4,15 +4,22 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "common.hpp"
 #include "output_file.hpp"
 #include "servoscope/formats.hpp"
+#include "servoscope/schedule.hpp"
 #include "servoscope/vcd_writer.hpp"
+#include "servoscope/waveform.hpp"
 
 namespace servoscope::cli {
 namespace {
 
 struct GenerateOptions {
-  std::string from_trace, to = "vcd", out;
+  std::string from_trace, spec, schedule, sensors, to, out;
+  std::string clock_hz, period, sample_interval, jitter, rise_time, levels;
+  WaveOptions wave;
+  double overshoot_pct = 0;
+  CLI::App* app = nullptr;
 };
 
 // Every signal of the capture, change by change, into a VCD.
@@ -41,9 +48,8 @@ class ToVcd final : public CaptureSink {
   std::unique_ptr<VcdWriter> writer_;
 };
 
-int run(const GenerateOptions& o) {
-  if (o.from_trace.empty()) throw CLI::ValidationError("generate", "give --from-trace TRACE (a firmware timer trace)");
-  if (o.to != "vcd") throw CLI::ValidationError("--to", "only vcd is written so far");
+int run_from_trace(const GenerateOptions& o) {
+  if (o.to != "vcd") throw CLI::ValidationError("--to", "--from-trace writes a VCD only");
   OutputFile out(o.out);
   ToVcd sink(out.stream(), o.from_trace);
   Warnings w;
@@ -53,16 +59,159 @@ int run(const GenerateOptions& o) {
   return 0;
 }
 
+// The format from -o's extension when --to is not given: .vcd, or a
+// timer trace for .trace; CSV needs --to, there being many dialects.
+std::string format_for(const GenerateOptions& o) {
+  if (!o.to.empty()) return o.to;
+  if (o.out.ends_with(".vcd")) return "vcd";
+  if (o.out.ends_with(".trace")) return "timer-trace";
+  throw CLI::ValidationError("--to", "give the output format (see `servoscope generate --help` for the list)");
+}
+
+int run(GenerateOptions o) {
+  if (!o.from_trace.empty()) {
+    if (o.to.empty()) o.to = "vcd";
+    return run_from_trace(o);
+  }
+  if (o.spec.empty()) throw CLI::ValidationError("generate", "give --spec SPEC with --schedule or --sensors, or --from-trace TRACE");
+  if (o.schedule.empty() == o.sensors.empty()) throw CLI::ValidationError("generate", "give one of --schedule and --sensors");
+  const std::string format = format_for(o);
+  const WaveFormat* f = find_wave_format(format);
+
+  // Options that only some formats take are refused elsewhere, not ignored.
+  auto only = [&](const char* opt, bool ok, const char* which) {
+    if (o.app->count(opt) > 0 && !ok) throw CLI::ValidationError(opt, fmt::format("applies to {} only, not --to {}", which, format));
+  };
+  const bool analog = f->analog, sampled = format != "vcd" && format != "timer-trace";
+  for (const char* opt : {"--levels", "--vscale", "--noise", "--rise-time", "--overshoot", "--ringing", "--offset"})
+    only(opt, analog, "the scope formats");
+  for (const char* opt : {"--sample-interval", "--record-length", "--trigger-position"})
+    only(opt, sampled, "the CSV formats");
+  only("--prescaler", format == "timer-trace", "timer-trace");
+  only("--jitter", format != "timer-trace", "the VCD and CSV formats (a timer does not jitter)");
+  only("--state-signal", format == "vcd" || format == "timer-trace", "vcd and timer-trace");
+  only("--pin", format == "vcd", "vcd");
+  only("--clock-hz", format == "vcd" || format == "timer-trace", "vcd and timer-trace");
+
+  WaveOptions& w = o.wave;
+  if (!o.clock_hz.empty()) {
+    double hz = 0;
+    auto r = std::from_chars(o.clock_hz.data(), o.clock_hz.data() + o.clock_hz.size(), hz);
+    if (r.ec != std::errc() || r.ptr != o.clock_hz.data() + o.clock_hz.size() || !(hz >= 1) || hz > 1e15 ||
+        hz != std::floor(hz) || 1'000'000'000'000'000 % static_cast<std::int64_t>(hz) != 0)
+      throw CLI::ValidationError("--clock-hz", "'" + o.clock_hz + "' must be a whole number of Hz dividing 10^15 (16e6, 8000000, 1e9)");
+    w.clock_hz = static_cast<std::uint32_t>(std::min(hz, 4e9));
+    w.clock = 1'000'000'000'000'000 / static_cast<std::int64_t>(hz);
+  }
+  if (!o.sample_interval.empty()) {
+    w.sample_interval = parse_duration(o.sample_interval, "--sample-interval");
+    if (w.sample_interval <= 0) throw CLI::ValidationError("--sample-interval", "must be longer than 0");
+  }
+  if (!o.jitter.empty()) w.jitter = parse_duration(o.jitter, "--jitter");
+  if (!o.rise_time.empty()) w.rise_time = seconds_from_femtos(parse_duration(o.rise_time, "--rise-time"));
+  w.overshoot = o.overshoot_pct / 100;
+  if (!o.levels.empty()) std::tie(w.low, w.high) = parse_levels(o.levels);
+  const Femtos period = o.period.empty() ? 0 : parse_duration(o.period, "--period");
+
+  const Spec spec = load_spec(o.spec);
+  const Schedule schedule = o.sensors.empty() ? load_schedule(o.schedule) : schedule_from_sensors(o.sensors, spec);
+  const PulseTrain train = plan_pulses(schedule, spec, period);
+  if (format == "timer-trace" && !w.state_signal.empty() && w.state_signal.find_first_of(" ,#") != std::string::npos)
+    throw CLI::ValidationError("--state-signal", "a register name has no blanks, commas or #");
+
+  // simavr 1.6 feeds a VCD to the chip's IRQs named <ioctl>_<index>
+  // (iogD_2: pin D2) and reads its time stamps as microseconds, whatever
+  // the timescale says (measured: a 10 us file runs ten times too fast).
+  if (format == "vcd" && w.pin_name.size() >= 6 && w.pin_name[4] == '_' && w.clock != 1'000'000'000)
+    std::cerr << "servoscope: warning: '" << w.pin_name
+              << "' looks like a simavr --input IRQ; simavr 1.6 reads VCD times as microseconds: add --clock-hz 1e6\n";
+
+  OutputFile out(o.out);
+  WaveResult r;
+  try {
+    r = make_wave_writer(format)->write(out.stream(), train, w);
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError("generate", e.what());
+  }
+  out.commit();
+  const double res = seconds_from_femtos(r.resolution);
+  std::cerr << fmt::format("servoscope: wrote {} ({}): {} pulses over {}, {} rows, resolution {}\n",
+                           o.out == "-" ? "standard output" : o.out, format, r.truth.pulses.size(),
+                           format_duration(seconds_from_femtos(train.end), 1e-6), r.rows, format_duration(res, res, 0));
+  return 0;
+}
+
+std::string format_list() {
+  std::string s;
+  for (const auto& f : wave_formats()) s += fmt::format("  {:<12} {}\n", f.name, f.description);
+  return s;
+}
+
 }  // namespace
 
 Run setup_generate(CLI::App& app) {
   auto o = std::make_shared<GenerateOptions>();
-  app.add_option("--from-trace", o->from_trace, "A firmware timer trace (docs/timer-trace.md): its rebuilt OC1A pin and logged registers.")
-      ->required();
-  app.add_option("--to", o->to, "Output format.")->capture_default_str()->check(CLI::IsMember({"vcd"}));
+  o->app = &app;
+  auto* in = app.add_option_group("what to draw");
+  in->add_option("--spec", o->spec, "The servo's spec: pulse range, angle mapping, frame period, [[state]] widths.");
+  in->add_option("--schedule", o->schedule,
+                 "A schedule file, or the schedule inline: segments of DURATION COMMAND separated by ';' or new lines,\n"
+                 "COMMAND one of angle=DEG, width=DURATION, state=N (the spec's [[state]]) or off:\n"
+                 "  '0.5s state=1; 2s angle=180; 100ms width=2.5ms; 60ms off'");
+  in->add_option("--sensors", o->sensors,
+                 "A sensor log (time_s,s1..s6): the Para-analyzer's state for each row, its [[state]] width.");
+  in->add_option("--from-trace", o->from_trace, "Instead: a firmware timer trace (docs/timer-trace.md) to its rebuilt OC1A pin as a VCD.");
+  app.add_option("--to", o->to, "Output format (default from -o: .vcd, .trace):\n" + format_list())
+      ->check(CLI::IsMember([] {
+        std::vector<std::string> v;
+        for (const auto& f : wave_formats()) v.emplace_back(f.name);
+        return v;
+      }()));
   app.add_option("-o,--output", o->out, "Output file (- for standard output).")->required();
-  app.footer("Example:\n  servoscope generate --from-trace captures/timer-trace/corridor.txt --to vcd -o corridor-chip.vcd\n"
-             "The VCD shows what the real chip would put on OC1A; GTKWave and servoscope read it.");
+  app.add_option("--period", o->period, "Frame period instead of the spec's [period].nominal_ms (default 20ms).");
+  app.add_option("--seed", o->wave.seed, "Seed of the noise and jitter, for reproducible files.")->capture_default_str();
+  app.add_option("--jitter", o->jitter, "Timing jitter: Gaussian σ on every edge (e.g. 2us).");
+
+  auto* dig = app.add_option_group("digital", "VCD and timer trace:");
+  dig->add_option("--clock-hz", o->clock_hz, "VCD: edges on this clock's grid (default 1 ns). Timer trace: the CPU clock (default 16e6).");
+  dig->add_option("--pin", o->wave.pin_name, "VCD: the pin's signal name.")->capture_default_str();
+  dig->add_option("--state-signal", o->wave.state_signal,
+                  "Also write the commanded state as an 8-bit signal of this name (e.g. PORTD), for check --state-signal.");
+  dig->add_option("--prescaler", o->wave.prescaler, "Timer trace: the Timer1 prescaler (1, 8, 64, 256, 1024).")
+      ->capture_default_str()
+      ->check(CLI::IsMember({1, 8, 64, 256, 1024}));
+
+  auto* rec = app.add_option_group("record", "CSV formats: the record:");
+  rec->add_option("--sample-interval", o->sample_interval, "Sample interval (default 10us for scopes, 1us for logic analysers).");
+  rec->add_option("--record-length", o->wave.record_length, "Samples in the record (default: the whole schedule).")
+      ->check(CLI::PositiveNumber);
+  rec->add_option("--trigger-position", o->wave.trigger_position,
+                  "Where the trigger (the first rising edge) sits in the record, 0..1 (default: the record starts at 0).")
+      ->check(CLI::Range(0.0, 1.0));
+
+  auto* an = app.add_option_group("analog", "Scope formats: the front end's impairments:");
+  an->add_option("--levels", o->levels, "Low and high level in volts, LOW,HIGH (default 0,5).");
+  an->add_option("--vscale", o->wave.vscale, "Vertical scale, V/div; samples are quantised to 1/25 div, 8 bits (default: fits 6 div).")
+      ->check(CLI::PositiveNumber);
+  an->add_option("--noise", o->wave.noise, "Gaussian noise σ in volts (default 1 % of the amplitude; 0 for none).")
+      ->check(CLI::NonNegativeNumber);
+  an->add_option("--rise-time", o->rise_time, "10–90 % rise and fall time (default 0: ideal edges).");
+  an->add_option("--overshoot", o->overshoot_pct, "Overshoot in % of the amplitude, with damped ringing after it.")
+      ->check(CLI::Range(0.0, 100.0));
+  an->add_option("--ringing", o->wave.ring_hz, "Ringing frequency in Hz (default: a cycle per two rise times).")
+      ->check(CLI::PositiveNumber);
+  an->add_option("--offset", o->wave.offset, "DC offset in volts.");
+
+  app.footer(
+      "Examples:\n"
+      "  servoscope generate --spec specs/hobby-servo-180.toml --schedule '1s angle=0; 1s angle=90; 1s angle=180' -o sweep.vcd\n"
+      "  servoscope generate --spec specs/hobby-servo-180.toml --schedule '100ms width=2.04ms' --to tek-tds \\\n"
+      "      --sample-interval 10us --noise 0.04 --rise-time 20us -o F0000CH1.CSV\n"
+      "  servoscope generate --spec specs/corridor-robot.toml --sensors captures/simavr/corridor-sensors.csv \\\n"
+      "      --state-signal PORTD -o corridor.vcd\n"
+      "  servoscope generate --spec specs/hobby-servo-180.toml --schedule sweep.txt --to timer-trace --prescaler 8 -o sweep.trace\n"
+      "  servoscope generate --from-trace captures/timer-trace/corridor.txt -o corridor-chip.vcd\n"
+      "Every file reads back with `servoscope measure` and `check`; the noise and jitter are reproducible with --seed.");
   return [o] { return run(*o); };
 }
 

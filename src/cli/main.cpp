@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
       "  servoscope measure capture.vcd                      width, period, duty of every pulse\n"
       "  servoscope check capture.vcd --spec specs/hobby-servo-180.toml --junit report.xml\n"
       "  servoscope signals capture.vcd                      what the capture holds\n"
+      "  servoscope generate --spec SPEC --schedule '1s angle=90; 1s angle=180' --to tek-tds -o F0000CH1.CSV\n"
       "\n"
       "Exit status: 0 all checks pass, 1 a violation was found, 2 bad input or usage.",
       "servoscope"};
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
   add("measure", "Measure every pulse of one signal: width, period, duty, frequency.", setup_measure);
   add("check", "Check captures against a spec file; text, JSON and JUnit reports.", setup_check);
   add("para", "The Para-analyzer: evidence μ, λ to one of 12 states, over a grid, or over a sensor log.", setup_para);
-  add("generate", "Write waveforms: the OC1A pin a firmware timer trace makes, as a VCD.", setup_generate);
+  add("generate", "Write servo waveforms from a spec and a schedule: VCD, scope and logic CSV, Timer1 traces.", setup_generate);
   add("spec", "Check a spec file and show what it asks for; --c-header writes its state table for firmware.", setup_spec);
   add("signals", "List the signals a capture declares, with the names --signal accepts.", setup_signals);
   add("formats", "List the capture formats servoscope reads.", setup_formats);
