@@ -67,6 +67,15 @@ add_library(servoscope_core STATIC
 target_include_directories(servoscope_core PUBLIC include)
 target_link_libraries(servoscope_core PUBLIC fmt::fmt PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
+# Plots and the HTML report: gnuplot through gnuplot-iostream (which needs Boost).
+find_package(Boost REQUIRED COMPONENTS iostreams system filesystem)
+add_library(servoscope_plot STATIC
+  src/plot_data.cpp
+  src/plot.cpp
+  src/report_html.cpp
+)
+target_link_libraries(servoscope_plot PUBLIC servoscope_core PRIVATE Boost::iostreams Boost::system Boost::filesystem)
+
 # The command-line tool: a thin layer over the library; only it includes CLI11.
 add_executable(servoscope
   src/cli/main.cpp
@@ -76,9 +85,11 @@ add_executable(servoscope
   src/cli/para_command.cpp
   src/cli/spec_command.cpp
   src/cli/generate_command.cpp
+  src/cli/plot_command.cpp
+  src/cli/plots.cpp
   src/cli/output_file.cpp
 )
-target_link_libraries(servoscope PRIVATE servoscope_core CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)
+target_link_libraries(servoscope PRIVATE servoscope_core servoscope_plot CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)
 set_target_properties(servoscope PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # Benchmark input generator (scripts/bench); never part of the tool.

@@ -52,6 +52,7 @@ void AnalogEdges::decide_levels() {
   lower_ = mid_ - opt_.hysteresis * amp / 2;
   r10_ = low_ + 0.1 * amp;
   r90_ = low_ + 0.9 * amp;
+  if (opt_.tap) opt_.tap->levels(low_, high_, lower_, mid_, upper_);
   for (auto& b : buffer_) process(b.t, b.v, b.line);
   buffer_.clear();
   buffer_.shrink_to_fit();
@@ -95,6 +96,7 @@ void AnalogEdges::deliver(Tick t, int level, std::uint32_t line) {
 }
 
 void AnalogEdges::process(Tick t, double v, std::uint32_t line) {
+  if (opt_.tap && t >= opt_.tap_from && t <= opt_.tap_to) opt_.tap->sample(t, v);
   if (have_prev_) {
     // reference crossings between the previous sample and this one
     if (prev_v_ < mid_ && v >= mid_) up_mid_ = cross(prev_t_, prev_v_, t, v, mid_), have_up_mid_ = true;
@@ -131,6 +133,7 @@ void AnalogEdges::process(Tick t, double v, std::uint32_t line) {
       deliver(t, next, line);  // the level at the start is known, not an edge in time
     } else {
       edge_t_ = next == 1 ? (have_up_mid_ ? up_mid_ : t) : (have_down_mid_ ? down_mid_ : t);
+      if (opt_.tap && edge_t_ >= opt_.tap_from && edge_t_ <= opt_.tap_to) opt_.tap->crossing(edge_t_, next);
       deliver(edge_t_, next, line);
       pending_metrics_ = EdgeMetrics{next == 1, -1, 0};
       have_metrics_ = true;

@@ -190,7 +190,10 @@ class Pipeline final : public CaptureSink, public PulseSink {
       const StateTracker* logged = has_logged() ? &logged_ : nullptr;
       if (logged) checker_->set_state(logged->at(p.rise));
       checker_->on_pulse(p);
-      if (states_) states_->on_pulse(p, logged, expected_feed_ ? &expected_ : nullptr);
+      if (states_) {
+        const int counted = states_->on_pulse(p, logged, expected_feed_ ? &expected_ : nullptr);
+        if (opt_.listener) opt_.listener->on_state(counted);
+      }
       if (registers_) registers_->on_pulse(p, logged ? logged->at(p.rise) : -1);
       logged_.forget_before(p.rise);
       expected_.forget_before(p.rise);

@@ -6,9 +6,8 @@
 #include "servoscope/report.hpp"
 
 namespace servoscope {
-namespace {
 
-std::string xml(std::string_view s) {
+std::string xml_escape(std::string_view s) {
   std::string out;
   out.reserve(s.size());
   for (char c : s) {
@@ -26,13 +25,16 @@ std::string xml(std::string_view s) {
   return out;
 }
 
+namespace {
+
+
 constexpr std::size_t kFirst = 10;  // violations quoted in a failure
 
 
 // One testcase: passed, skipped, or failed with the first violations quoted.
 void testcase(std::ostream& out, const FileResult& r, const std::string& name, bool checked, std::uint64_t n,
               const std::function<bool(const Violation&)>& mine, std::string_view type) {
-  out << fmt::format("    <testcase classname=\"{}\" name=\"{}\" file=\"{}\"", xml(r.file), xml(name), xml(r.file));
+  out << fmt::format("    <testcase classname=\"{}\" name=\"{}\" file=\"{}\"", xml_escape(r.file), xml_escape(name), xml_escape(r.file));
   if (!checked) {
     out << ">\n      <skipped message=\"rule not in the spec\"/>\n    </testcase>\n";
     return;
@@ -51,7 +53,7 @@ void testcase(std::ostream& out, const FileResult& r, const std::string& name, b
   }
   if (n > std::min<std::size_t>(quoted, kFirst)) body += fmt::format("… {} violations in all\n", n);
   out << fmt::format(">\n      <failure type=\"{}\" message=\"{} violation{}; first: {}\">{}</failure>\n    </testcase>\n",
-                     type, n, n == 1 ? "" : "s", xml(first), xml(body));
+                     type, n, n == 1 ? "" : "s", xml_escape(first), xml_escape(body));
 }
 
 // The rules judged per state.
@@ -100,19 +102,19 @@ void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, co
                      all.failures, errors);
   for (auto& o : outcomes) {
     if (!o.result) {
-      out << fmt::format("  <testsuite name=\"{}\" tests=\"1\" failures=\"0\" errors=\"1\" skipped=\"0\">\n", xml(o.file));
-      out << fmt::format("    <testcase classname=\"{}\" name=\"read\" file=\"{}\">\n", xml(o.file), xml(o.file));
-      out << fmt::format("      <error type=\"input\" message=\"{}\"/>\n", xml(o.error));
+      out << fmt::format("  <testsuite name=\"{}\" tests=\"1\" failures=\"0\" errors=\"1\" skipped=\"0\">\n", xml_escape(o.file));
+      out << fmt::format("    <testcase classname=\"{}\" name=\"read\" file=\"{}\">\n", xml_escape(o.file), xml_escape(o.file));
+      out << fmt::format("      <error type=\"input\" message=\"{}\"/>\n", xml_escape(o.error));
       out << "    </testcase>\n  </testsuite>\n";
       continue;
     }
     const FileResult& r = *o.result;
     const Counts c = count(r);
     out << fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"0\" skipped=\"{}\">\n",
-                       xml(r.file), c.tests, c.failures, c.skipped);
+                       xml_escape(r.file), c.tests, c.failures, c.skipped);
     out << fmt::format("    <properties><property name=\"spec\" value=\"{}\"/><property name=\"signal\" value=\"{}\"/>"
                        "<property name=\"pulses\" value=\"{}\"/></properties>\n",
-                       xml(spec.path), xml(r.signal), r.pulses());
+                       xml_escape(spec.path), xml_escape(r.signal), r.pulses());
     for (std::size_t i = 0; i < kRuleCount; ++i) {
       const Rule rule = static_cast<Rule>(i);
       if (is_optional_rule(rule) && !r.checked[i]) continue;

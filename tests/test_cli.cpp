@@ -462,3 +462,79 @@ TEST_F(Cli, GenerateRefusesWhatItCannotDo) {
   for (const char* s : {"angle=DEG, width=DURATION, state=N", "tek-tds", "timer-trace", "--rise-time", "--seed"})
     EXPECT_NE(help.out.find(s), std::string::npos) << s;
 }
+
+// Plots as a user asks for them, and what happens without gnuplot.
+TEST_F(Cli, PlotEveryKindAndCheckWithPlotAndHtml) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not installed";
+  const std::string corridor = fmt::format("{0}/captures/simavr/corridor.vcd --spec {0}/specs/corridor-robot.toml "
+                                           "--state-signal PORTD --sensors {0}/captures/simavr/corridor-sensors.csv",
+                                           SERVOSCOPE_SOURCE_DIR);
+  auto p = run("plot " + corridor + " --kind all -o corridor.svg");
+  EXPECT_EQ(p.status, 0) << p.err;
+  for (const char* k : {"timeline", "histogram", "period", "lattice"}) {
+    EXPECT_NE(p.out.find(fmt::format("wrote corridor-{}.svg", k)), std::string::npos) << p.out;
+    EXPECT_GT(file(fmt::format("corridor-{}.svg", k)).size(), 1000u) << k;
+  }
+  EXPECT_EQ(p.out.find("zoom"), std::string::npos);  // a VCD has no samples: zoom is left out of "all"
+  auto z = run("plot sweep.vcd --kind zoom -o z.svg");
+  EXPECT_EQ(z.status, 2);
+  EXPECT_NE(z.err.find("the zoom plot needs a scope capture"), std::string::npos) << z.err;
+
+  // check --plot and --html on a failing scope capture from the generator
+  ASSERT_EQ(run("generate --spec hobby.toml --schedule '1s angle=90; 100ms width=2.5ms; 60ms off; 1.5s angle=180; 0.3s angle=90'"
+                " --to tek-tds -o F0001CH1.CSV").status, 0);
+  auto c = run("check F0001CH1.CSV --spec hobby.toml --plot tds.png --plot-kind timeline,zoom --html report.html");
+  EXPECT_EQ(c.status, 1) << c.err;
+  EXPECT_NE(c.out.find("plot: tds-timeline.png"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("plot: tds-zoom.png"), std::string::npos) << c.out;
+  EXPECT_EQ(file("tds-zoom.png").substr(1, 3), "PNG");
+  const std::string html = file("report.html");
+  EXPECT_NE(html.find("FAIL — 1 file: 0 passed, 1 failed (pulse-width 5, frame-gap 1, end-dwell 1)"), std::string::npos);
+  EXPECT_EQ(std::count(html.begin(), html.end(), '\n') > 50, true);
+  for (const char* s : {"pulse-width: 5", "frame-gap: 1", "end-dwell: 1", "50 % reference", "<td>100101</td>"})
+    EXPECT_NE(html.find(s), std::string::npos) << s;
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+
+  // headless chromium renders it: the DOM holds the verdict and the four figures
+  if (std::system("command -v chromium >/dev/null 2>&1") == 0) {
+    auto dom = test::temp_dir() / "dom.html";
+    const std::string cmd = fmt::format("cd '{}' && timeout 90 chromium --headless --no-sandbox --disable-gpu --dump-dom "
+                                        "file://{}/report.html >'{}' 2>/dev/null",
+                                        dir, dir, dom.string());
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    const std::string d = test::read_file(dom.string());
+    EXPECT_NE(d.find("id=\"verdict\">FAIL"), std::string::npos) << d.substr(0, 500);
+    std::size_t svgs = 0;
+    for (std::size_t at = 0; (at = d.find("<svg", at)) != std::string::npos; ++at) ++svgs;
+    EXPECT_EQ(svgs, 4u);  // timeline, histogram, period, zoom; the hobby spec has no states, so no lattice
+  }
+}
+
+TEST_F(Cli, AMillionPulsesAreReducedBeforeGnuplot) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not installed";
+  // 200 000 pulses (4000 s at 20 ms): the SVG holds at most 2 × 1000 columns, not 200 000 points.
+  ASSERT_EQ(run("generate --spec hobby.toml --schedule '2000s angle=45; 2000s angle=135' -o long.vcd").status, 0);
+  auto p = run("plot long.vcd --spec hobby.toml -o long.svg");
+  EXPECT_EQ(p.status, 0) << p.err;
+  const std::string svg = file("long.svg");
+  EXPECT_NE(svg.find("min–max per column"), std::string::npos);
+  EXPECT_LT(svg.size(), 200'000u);
+  EXPECT_NE(svg.find("200000 pulses"), std::string::npos);
+}
+
+TEST_F(Cli, NoGnuplotExits2NamingThePackageAndKeepsTheReports) {
+  const std::string cmd = fmt::format("cd '{}' && SERVOSCOPE_GNUPLOT=/nonexistent/gnuplot '{}' check sweep.vcd --spec hobby.toml "
+                                      "--json ng.json --junit ng.xml --plot ng.svg --html ng.html >ng.out 2>ng.err",
+                                      dir, SERVOSCOPE_BINARY);
+  const int rc = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(rc), 2);
+  EXPECT_NE(file("ng.err").find("gnuplot-nox"), std::string::npos) << file("ng.err");
+  EXPECT_NE(file("ng.out").find("1 file: 1 passed, 0 failed"), std::string::npos);  // the text report
+  EXPECT_GT(file("ng.json").size(), 100u);
+  EXPECT_NE(file("ng.xml").find("failures=\"0\""), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir + "/ng.svg"));
+  EXPECT_FALSE(fs::exists(dir + "/ng.html"));
+  const std::string plot = fmt::format("cd '{}' && PATH=/nonexistent '{}' plot sweep.vcd -o x.svg 2>pe.err", dir, SERVOSCOPE_BINARY);
+  EXPECT_EQ(WEXITSTATUS(std::system(plot.c_str())), 2);
+  EXPECT_NE(file("pe.err").find("gnuplot is not installed"), std::string::npos) << file("pe.err");
+}

@@ -20,7 +20,19 @@
 
 namespace servoscope {
 
+// Sees what AnalogEdges decided and the samples it decided it from, within a
+// window of ticks: what a zoom plot draws.
+class AnalogTap {
+ public:
+  virtual ~AnalogTap() = default;
+  virtual void levels(double low, double high, double lower, double mid, double upper) = 0;
+  virtual void sample(Tick t, double v) = 0;   // every sample in the window
+  virtual void crossing(Tick t, int level) = 0;  // every edge in the window (before the glitch filter)
+};
+
 struct AnalogOptions {
+  AnalogTap* tap = nullptr;
+  Tick tap_from = 0, tap_to = -1;  // the window, in the capture's ticks
   std::optional<std::pair<double, double>> levels;  // LOW, HIGH volts
   double mid = 0.5;          // reference, fraction of the amplitude
   double hysteresis = 0.10;  // band width, fraction of the amplitude

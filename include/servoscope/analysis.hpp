@@ -20,6 +20,9 @@ namespace servoscope {
 class PulseListener : public PulseSink {
  public:
   virtual void on_start(const std::string& signal, Timescale ts) = 0;
+  // The Para-analyzer state the next pulse is counted in (when states are
+  // known: -1 none), called just before on_pulse.
+  virtual void on_state(int /*state*/) {}
 };
 
 struct AnalysisOptions {

@@ -59,6 +59,9 @@ class JsonPulseWriter final : public PulseListener {
   std::string buf_;
 };
 
+// Text for XML and HTML: & < > " ' escaped, control characters blanked.
+std::string xml_escape(std::string_view s);
+
 void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& spec);
 
 }  // namespace servoscope

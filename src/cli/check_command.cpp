@@ -6,11 +6,18 @@
 #include <iostream>
 #include <sstream>
 #include <thread>
+#include <array>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <cstdlib>
 
 #include "commands.hpp"
 #include "common.hpp"
 #include "output_file.hpp"
+#include "plots.hpp"
 #include "servoscope/report.hpp"
+#include "servoscope/report_html.hpp"
 
 namespace servoscope::cli {
 namespace {
@@ -28,6 +35,7 @@ struct CheckOptions {
   bool infer_states = false;
   std::string clock = "16MHz";
   bool no_registers = false;
+  std::string plot, plot_kind = "timeline", html;
 };
 
 // "16MHz", "8 MHz", "16000000" → Hz
@@ -43,14 +51,18 @@ double parse_clock(const std::string& text) {
 }
 
 // Checks every file, several at once; outcomes keep the order of the files.
-std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions& a) {
+// `recorders`, when not empty, gather each file's plot data.
+std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions& a,
+                                   std::vector<std::unique_ptr<PlotRecorder>>& recorders) {
   std::vector<FileOutcome> out(o.files.size());
   std::atomic<std::size_t> next{0};
   auto work = [&] {
     for (std::size_t i; (i = next++) < o.files.size();) {
       out[i].file = o.files[i];
       try {
-        out[i].result = analyse(o.files[i], a);
+        AnalysisOptions ai = a;
+        if (!recorders.empty()) ai.listener = recorders[i].get();
+        out[i].result = analyse(o.files[i], ai);
       } catch (const InputError& e) {
         out[i].error = e.what();
       } catch (const std::exception& e) {
@@ -67,11 +79,70 @@ std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions&
   return out;
 }
 
+// The HTML report: each file's plots drawn as SVG into a scratch directory
+// and inlined, the lattice once at the end when the spec has states.
+void write_html(const std::string& path, const std::vector<FileOutcome>& outcomes, const Spec& spec,
+                const std::vector<std::unique_ptr<PlotRecorder>>& recorders, const AnalysisOptions& a) {
+  namespace fs = std::filesystem;
+  OutputFile html(path);
+  std::string tmpl = (fs::temp_directory_path() / "servoscope-html-XXXXXX").string();
+  if (!::mkdtemp(tmpl.data())) throw std::runtime_error("cannot make a temporary directory for the plots");
+  const fs::path dir = tmpl;
+  struct Cleanup {
+    fs::path d;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(d, ec);
+    }
+  } cleanup{dir};
+  auto read = [](const std::string& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  const std::array<std::pair<PlotKind, const char*>, 4> per_file{
+      {{PlotKind::timeline, "Pulse width against time: the spec's band (green) and tolerance (yellow), state windows, violations."},
+       {PlotKind::histogram, "Pulse widths, per state when states are known, with each state's window."},
+       {PlotKind::period, "Frame period and its jitter about the nominal."},
+       {PlotKind::zoom, "One pulse as sampled: state levels, the 50 % reference with its hysteresis band, the crossings."}}};
+  std::vector<std::vector<HtmlFigure>> figures(outcomes.size());
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    if (!outcomes[i].result) continue;
+    PlotRequest req;
+    for (auto& [k, caption] : per_file) {
+      if (!plot_applies(k, *outcomes[i].result, &spec)) continue;
+      req.kinds = {k};
+      for (const auto& p : draw_plots(req, *outcomes[i].result, *recorders[i], &spec, a, (dir / fmt::format("f{}.svg", i)).string(), false))
+        figures[i].push_back({caption, read(p)});
+    }
+  }
+  std::vector<HtmlFigure> shared;
+  if (!spec.states.empty()) {
+    PlotContext c;
+    c.spec = &spec;
+    if (!a.sensors_log.empty()) {
+      c.trajectory = load_trajectory(a.sensors_log, spec);
+      c.trajectory_source = a.sensors_log;
+    }
+    const std::string p = (dir / "lattice.svg").string();
+    render_plot(PlotKind::lattice, c, p);
+    shared.push_back({"The Para-analyzer's lattice for the spec's control values" +
+                          std::string(c.trajectory.empty() ? "." : ", with the sensor log's (μ, λ) trajectory."),
+                      read(p)});
+  }
+  std::ostringstream page;
+  write_html_report(page, outcomes, spec, figures, shared);
+  html.write(page.str());
+  html.commit();
+}
+
 int run(const CheckOptions& o) {
   const Spec spec = load_spec(o.spec);
   OutputFile json, junit;
   if (!o.json.empty()) json = OutputFile(o.json);
   if (!o.junit.empty()) junit = OutputFile(o.junit);
+  const std::vector<PlotKind> plot_kinds = o.plot.empty() ? std::vector<PlotKind>{} : parse_plot_kinds(o.plot_kind, "--plot-kind");
   AnalysisOptions a = analysis_options(o.capture);
   a.spec = &spec;
   a.max_violations = o.max_violations;
@@ -82,7 +153,10 @@ int run(const CheckOptions& o) {
   a.clock_hz = parse_clock(o.clock);
   a.registers = !o.no_registers;
 
-  std::vector<FileOutcome> outcomes = check_all(o, a);
+  std::vector<std::unique_ptr<PlotRecorder>> recorders;
+  if (!o.plot.empty() || !o.html.empty())
+    for (std::size_t i = 0; i < o.files.size(); ++i) recorders.push_back(std::make_unique<PlotRecorder>(&spec));
+  std::vector<FileOutcome> outcomes = check_all(o, a, recorders);
   bool errors = false, failed = false;
   for (auto& oc : outcomes) {
     if (!oc.result) {
@@ -109,6 +183,26 @@ int run(const CheckOptions& o) {
       junit.commit();
     }
   }
+  // Plots after the reports: a missing gnuplot costs the plots, not the verdict.
+  if (!recorders.empty() && !errors) {
+    try {
+      if (!o.plot.empty()) {
+        PlotRequest req;
+        req.kinds = plot_kinds;
+        req.explicit_kinds = false;
+        for (std::size_t i = 0; i < outcomes.size(); ++i)
+          for (const auto& p : draw_plots(req, *outcomes[i].result, *recorders[i], &spec, a, o.plot, outcomes.size() > 1))
+            if (!o.quiet && !json.is_stdout()) std::cout << "plot: " << p << "\n";
+      }
+      if (!o.html.empty()) {
+        write_html(o.html, outcomes, spec, recorders, a);
+        if (!o.quiet && !json.is_stdout()) std::cout << "html report: " << o.html << "\n";
+      }
+    } catch (const PlotError& e) {
+      print_error(std::string("servoscope: error: ") + e.what());
+      return 2;
+    }
+  }
   return errors ? 2 : failed ? 1 : 0;
 }
 
@@ -121,6 +215,11 @@ Run setup_check(CLI::App& app) {
   add_capture_options(app, o->capture);
   app.add_option("--json", o->json, "Write the results as JSON to this file (- for standard output).");
   app.add_option("--junit", o->junit, "Write JUnit XML for the CI's test report (one testcase per file and rule).");
+  auto* p = app.add_option_group("plots", "Plots (drawn by gnuplot, Debian package gnuplot-nox):");
+  p->add_option("--plot", o->plot, "Plot each file: .svg, .png or .pdf (-FILESTEM added for several files, -KIND for several kinds).");
+  p->add_option("--plot-kind", o->plot_kind, "Kinds for --plot: timeline, histogram, period, lattice, zoom (comma-separated).")
+      ->capture_default_str();
+  p->add_option("--html", o->html, "Write a one-file HTML report: verdict, tables, violations and the plots as inline SVG.");
   app.add_option("--jobs,-j", o->jobs, "Files checked at once (default: all cores).");
   app.add_option("--max-violations", o->max_violations,
                  "Violations kept per file for the reports; all are counted (0 = keep all).")

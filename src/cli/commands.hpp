@@ -15,6 +15,7 @@ Run setup_formats(CLI::App& app);
 Run setup_para(CLI::App& app);
 Run setup_spec(CLI::App& app);
 Run setup_generate(CLI::App& app);
+Run setup_plot(CLI::App& app);
 
 // Prints a library error (already "file:line:col: error: …") to stderr.
 void print_error(const std::string& message);

@@ -1,10 +1,12 @@
 // servoscope: checks servo signals against their manufacturer's timing.
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <map>
 
 #include "commands.hpp"
 #include "servoscope/diagnostic.hpp"
+#include "servoscope/plot.hpp"
 
 int main(int argc, char** argv) {
   using namespace servoscope::cli;
@@ -18,6 +20,8 @@ int main(int argc, char** argv) {
       "\n"
       "Exit status: 0 all checks pass, 1 a violation was found, 2 bad input or usage.",
       "servoscope"};
+  // gnuplot runs behind a pipe: a gnuplot that dies must give an error, not a SIGPIPE.
+  std::signal(SIGPIPE, SIG_IGN);
   app.set_version_flag("--version", "servoscope 0.1.0");
   app.require_subcommand(1);
   app.fallthrough();
@@ -30,6 +34,7 @@ int main(int argc, char** argv) {
   add("check", "Check captures against a spec file; text, JSON and JUnit reports.", setup_check);
   add("para", "The Para-analyzer: evidence μ, λ to one of 12 states, over a grid, or over a sensor log.", setup_para);
   add("generate", "Write servo waveforms from a spec and a schedule: VCD, scope and logic CSV, Timer1 traces.", setup_generate);
+  add("plot", "Plot a capture: width timeline, histogram, period and jitter, Para-analyzer lattice, pulse zoom.", setup_plot);
   add("spec", "Check a spec file and show what it asks for; --c-header writes its state table for firmware.", setup_spec);
   add("signals", "List the signals a capture declares, with the names --signal accepts.", setup_signals);
   add("formats", "List the capture formats servoscope reads.", setup_formats);
@@ -53,6 +58,9 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const servoscope::InputError& e) {
     print_error(e.what());
+    return 2;
+  } catch (const servoscope::PlotError& e) {
+    print_error(std::string("servoscope: error: ") + e.what());
     return 2;
   } catch (const std::exception& e) {
     print_error(std::string("servoscope: error: ") + e.what());

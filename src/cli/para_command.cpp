@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "servoscope/plot.hpp"
 #include "output_file.hpp"
 #include "servoscope/diagnostic.hpp"
 #include "servoscope/para.hpp"
@@ -17,7 +18,7 @@ using nlohmann::json;
 
 struct ParaOptions {
   std::vector<std::string> evidence;  // MU LAMBDA
-  std::string grid, sensors, spec, control, chain, json;
+  std::string grid, sensors, spec, control, chain, json, lattice;
 };
 
 [[noreturn]] void usage(const std::string& msg) { throw CLI::ValidationError("para", msg); }
@@ -48,8 +49,8 @@ std::string action_text(int state, const Spec* spec) {
 }
 
 int run(const ParaOptions& o) {
-  const int modes = (!o.evidence.empty()) + (!o.grid.empty()) + (!o.sensors.empty());
-  if (modes != 1) usage("give MU LAMBDA, or --grid STEP, or --sensors LOG.csv (one of them)");
+  const int modes = (!o.evidence.empty()) + (!o.grid.empty()) + (!o.sensors.empty() && o.lattice.empty()) + (!o.lattice.empty());
+  if (modes != 1) usage("give MU LAMBDA, or --grid STEP, or --sensors LOG.csv, or --lattice OUT (one of them)");
   if (!o.evidence.empty() && o.evidence.size() != 2) usage("give two values: MU LAMBDA");
 
   std::optional<Spec> spec;
@@ -76,6 +77,19 @@ int run(const ParaOptions& o) {
   const char* chain_name = chain == para::Chain::seed ? "seed" : "canonical";
   const std::string control_text = fmt::format("{},{},{},{}", para::format_permille(c.c1), para::format_permille(c.c2),
                                                para::format_permille(c.c3), para::format_permille(c.c4));
+  if (!o.lattice.empty()) {
+    PlotContext pc;
+    pc.spec = sp;
+    pc.control = c;
+    pc.chain = chain;
+    if (!o.sensors.empty()) {
+      pc.trajectory = load_trajectory(o.sensors, *spec);
+      pc.trajectory_source = o.sensors;
+    }
+    render_plot(PlotKind::lattice, pc, o.lattice);
+    fmt::print("wrote {}\n", o.lattice);
+    return 0;
+  }
   OutputFile out;
   if (!o.json.empty()) out = OutputFile(o.json);
 
@@ -180,11 +194,15 @@ Run setup_para(CLI::App& app) {
   app.add_option("--chain", o->chain, "canonical (default): the reference chain; seed: the paper's code as printed, errata included.")
       ->check(CLI::IsMember({"canonical", "seed"}));
   app.add_option("--json", o->json, "Write JSON to this file (- for standard output).");
+  app.add_option("--lattice", o->lattice,
+                 "Draw the lattice: the 12 regions of the (μ, λ) square for the control values, and --sensors' trajectory "
+                 "(.svg, .png or .pdf; gnuplot).");
   app.footer(
       "Examples:\n"
       "  servoscope para 0.7 0.4 --spec specs/corridor-robot.toml   state 5, and the servo angle it commands\n"
       "  servoscope para --grid 0.01 --chain seed                     the seed's 1777 undecided points\n"
       "  servoscope para --sensors log.csv --spec specs/corridor-robot.toml\n"
+      "  servoscope para --lattice lattice.svg --spec specs/corridor-robot.toml --sensors log.csv\n"
       "Evidence is exact per-mille arithmetic, the same as the firmware's (include/servoscope/para_analyzer.h).");
   return [o] { return run(*o); };
 }
