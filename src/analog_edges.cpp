@@ -52,13 +52,15 @@ void AnalogEdges::decide_levels() {
   lower_ = mid_ - opt_.hysteresis * amp / 2;
   r10_ = low_ + 0.1 * amp;
   r90_ = low_ + 0.9 * amp;
+  quiet_hi_ = std::max({r90_, upper_, mid_});
+  quiet_lo_ = std::min({r10_, lower_, mid_});
   if (opt_.tap) opt_.tap->levels(low_, high_, lower_, mid_, upper_);
   for (auto& b : buffer_) process(b.t, b.v, b.line);
   buffer_.clear();
   buffer_.shrink_to_fit();
 }
 
-void AnalogEdges::sample(Tick t, double v, std::uint32_t line) {
+void AnalogEdges::sample_any(Tick t, double v, std::uint32_t line) {
   if (ready_) {
     if (!flat_) process(t, v, line);
     return;
@@ -145,6 +147,7 @@ void AnalogEdges::process(Tick t, double v, std::uint32_t line) {
     peak_ = v;
   }
   have_prev_ = true;
+  quiet_ok_ = !opt_.tap;
   prev_t_ = t;
   prev_v_ = v;
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "csv_fast_row.hpp"
 #include "csv_layout.hpp"
 #include "servoscope/csv_reader.hpp"
 
@@ -23,6 +24,10 @@ class CsvReader final : public Reader {
     const char* b = chunk.data();
     const char* e = b + chunk.size();
     while (b < e && !done_) {
+      if (fast_ && tail_.empty() && rows_ >= 2) {
+        b = fast_rows(b, e);
+        if (b == e) return;
+      }
       const char* nl = static_cast<const char*>(std::memchr(b, '\n', static_cast<std::size_t>(e - b)));
       if (!nl) {
         tail_.append(b, e);
@@ -79,6 +84,41 @@ class CsvReader final : public Reader {
     std::unique_ptr<AnalogEdges> edges;  // analog channels
     int last_level = -2;                 // digital channels
   };
+
+  // Whole `time,value[,…]` rows from p, as many as it can; returns where it
+  // stopped: the end, a row cut by the chunk's end, or a row it declines for
+  // the general path (which reads it, or reports what is wrong with it).
+  const char* fast_rows(const char* p, const char* const e) {
+    AnalogEdges& edges = *chans_[0].edges;
+    const double scale = chans_[0].scale;
+    const char sep = L_.sep;
+    const int exp10 = static_cast<int>(time_exp10_);
+    while (p < e) {
+      csv::Decimal dt, dv;
+      const char* q = csv::scan_decimal(p, e, dt);
+      if (!q || q == e || *q != sep) return p;
+      q = csv::scan_decimal(q + 1, e, dv);
+      if (!q) return p;
+      if (q < e && *q == '\r') ++q;
+      if (q == e) return p;
+      if (*q != '\n') {
+        if (*q != sep) return p;
+        q = static_cast<const char*>(std::memchr(q, '\n', static_cast<std::size_t>(e - q)));
+        if (!q) return p;
+      }
+      Femtos fs;
+      double v;
+      if (!csv::femtos_of(dt, exp10, fs) || !csv::decimal_to_double(dv, v)) return p;
+      const Tick t = fs >= 0 ? fs / kFsPerTick : -((-fs + kFsPerTick - 1) / kFsPerTick);
+      if (t < last_t_) return p;
+      ++line_;
+      last_t_ = t;
+      ++rows_;
+      edges.sample(t, v * scale, line_);
+      p = q + 1;
+    }
+    return p;
+  }
 
   void line(std::string_view text) {
     ++line_;
@@ -137,6 +177,9 @@ class CsvReader final : public Reader {
     time_exp10_ = std::round(std::log10(L_.time_scale));
     time_exp10_ok_ = std::fabs(std::pow(10.0, time_exp10_) / L_.time_scale - 1) < 1e-12;
     if (L_.uniform) sink_.on_resolution(L_.dt);
+    // the hot path: one analog channel right after a time column in units of 10^k s
+    fast_ = !L_.digital && !L_.uniform && L_.has_time_col && L_.time_col == 0 && !L_.decimal_comma && chans_.size() == 1 &&
+            chans_[0].col == 1 && chans_[0].edges && time_exp10_ok_;
     for (std::size_t i = L_.first_data; i < head_text_.size(); ++i) data(head_text_[i], static_cast<std::uint32_t>(i + 1));
     head_text_.clear();
     head_text_.shrink_to_fit();
@@ -278,6 +321,7 @@ class CsvReader final : public Reader {
   Femtos last_rebuilt_ = 0;
   double time_exp10_ = 0;
   bool time_exp10_ok_ = false;
+  bool fast_ = false;
 };
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <functional>
+#include <random>
 
 #include "servoscope/analysis.hpp"
 #include "servoscope/csv_reader.hpp"
@@ -274,6 +275,50 @@ TEST(CsvReader, EveryChunkSizeGivesTheSamePulses) {
     const std::string whole = run(text.size());
     EXPECT_EQ(run(1), whole);
     EXPECT_EQ(run(777), whole);
+  }
+}
+
+// The hot path (time,value rows scanned in one pass, SWAR digits) must read
+// exactly what the general path reads. Quoting the time field sends every
+// row through the general path, so the two files must give the same edges,
+// for numbers written every way instruments write them, cut at every chunk.
+TEST(CsvReader, FastRowsReadExactlyWhatTheGeneralPathReads) {
+  std::mt19937_64 rng(181);
+  const char* time_formats[] = {"{:.6e}", "{:.9e}", "{:+.4E}", "{:.12f}", "{:.7f}", "{}", "{:.3e}", "{:.15f}"};
+  const char* value_formats[] = {"{:.4e}", "{:.2f}", "{:+.6E}", "{}", "{:.11f}", "{:.1e}", "{:.0f}", " {:.5f}"};
+  for (int trial = 0; trial < 12; ++trial) {
+    std::string fast = "time,v,extra\n", general = fast;
+    const int tf = static_cast<int>(rng() % 8), vf = static_cast<int>(rng() % 8);
+    const bool crlf = rng() % 2, trailing = rng() % 2;
+    std::normal_distribution<double> noise(0, 0.08);
+    for (int i = 0; i < 4000; ++i) {
+      const double t = -1e-3 + i * 2.5e-6;
+      const double v = (i % 800 > 100 && i % 800 < 700 ? 3.3 : 0.0) + noise(rng);
+      const std::string ts = fmt::format(fmt::runtime(time_formats[tf]), t), vs = fmt::format(fmt::runtime(value_formats[vf]), v);
+      const std::string rest = std::string(trailing ? ",7," : "") + (crlf ? "\r\n" : "\n");
+      fast += ts + "," + vs + rest;
+      general += "\"" + ts + "\"," + vs + rest;
+    }
+    auto edges = [](const std::string& text, std::size_t chunk) {
+      struct Sink final : CaptureSink {
+        std::string out;
+        std::vector<Probe> on_header(const CaptureHeader&) override { return {Probe{0, -1}}; }
+        void on_value(std::size_t, Tick t, Value v, std::uint32_t line) override { out += fmt::format("{}={}:{} ", t, v.bits, line); }
+        void on_start(Tick t) override { out += fmt::format("start {} ", t); }
+        void on_end(Tick s, Tick e) override { out += fmt::format("end {} {}", s, e); }
+      } sink;
+      Warnings w;
+      auto reader = make_reader("generic", "t.csv", sink, w);
+      for (std::size_t i = 0; i < text.size(); i += chunk) reader->feed(std::string_view(text).substr(i, chunk));
+      reader->finish();
+      return sink.out;
+    };
+    const std::string want = edges(general, general.size());
+    SCOPED_TRACE(fmt::format("time {} value {} crlf {} trailing {}", time_formats[tf], value_formats[vf], crlf, trailing));
+    EXPECT_GT(std::count(want.begin(), want.end(), '='), 8);  // edges were found
+    EXPECT_EQ(edges(fast, fast.size()), want);
+    EXPECT_EQ(edges(fast, 1 + rng() % 97), want);
+    EXPECT_EQ(edges(fast, 4096), want);
   }
 }
 

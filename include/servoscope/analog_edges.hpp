@@ -11,6 +11,7 @@
 // Levels come from the first samples (up to kLevelSamples), buffered; the
 // rest streams through in constant memory.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -59,7 +60,17 @@ class AnalogEdges {
 
   AnalogEdges(const AnalogOptions& o, Timescale ts, Output& out)
       : opt_(o), out_(out), min_width_(ts.ceil_ticks(o.min_width)) {}
-  void sample(Tick t, double v, std::uint32_t line);
+  void sample(Tick t, double v, std::uint32_t line) {
+    // Most samples sit on a settled level, beyond every reference, as did
+    // the one before: nothing can cross, only the peak moves.
+    if (quiet_ok_ && ((state_ == 1 && v > quiet_hi_ && prev_v_ > quiet_hi_) || (state_ == 0 && v < quiet_lo_ && prev_v_ < quiet_lo_))) {
+      peak_ = state_ == 1 ? std::max(peak_, v) : std::min(peak_, v);
+      prev_t_ = t;
+      prev_v_ = v;
+      return;
+    }
+    sample_any(t, v, line);
+  }
   void finish();
   bool flat() const { return flat_; }  // one level only: no edges
 
@@ -69,6 +80,7 @@ class AnalogEdges {
     float v;
     std::uint32_t line;
   };
+  void sample_any(Tick t, double v, std::uint32_t line);
   void decide_levels();
   void process(Tick t, double v, std::uint32_t line);
   void deliver(Tick t, int level, std::uint32_t line);
@@ -80,6 +92,8 @@ class AnalogEdges {
   std::vector<Buffered> buffer_;
   bool ready_ = false, flat_ = false;
   double low_ = 0, high_ = 0, mid_ = 0, upper_ = 0, lower_ = 0, r10_ = 0, r90_ = 0;
+  double quiet_hi_ = 0, quiet_lo_ = 0;  // beyond these (both samples) nothing can cross
+  bool quiet_ok_ = false;               // levels known, a previous sample, no tap
   int state_ = -1;  // -1 unknown, 0 low, 1 high
   bool have_prev_ = false;
   Tick prev_t_ = 0;

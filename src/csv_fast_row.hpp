@@ -1,0 +1,109 @@
+// Internal to the CSV reader: the hot path for the rows that make up nearly
+// every large export — `time,value[,…]` with plain decimal or scientific
+// numbers. It scans a row once, parsing digits as it finds the separators,
+// eight fraction digits at a time (SWAR), and declines (returns nullptr) on
+// anything unusual, which the general path then reads or reports.
+#pragma once
+#include <cstdint>
+#include <cstring>
+
+#include "csv_layout.hpp"
+
+namespace servoscope::csv {
+
+// Eight bytes at p: how many of the leading ones are ASCII digits (0..8).
+inline unsigned leading_digits8(std::uint64_t v) {
+  // a byte is a digit when its high nibble is 3 and adding 6 keeps it 3
+  const std::uint64_t hi = v & 0xF0F0F0F0F0F0F0F0ull, hi6 = (v + 0x0606060606060606ull) & 0xF0F0F0F0F0F0F0F0ull;
+  const std::uint64_t bad = (hi ^ 0x3030303030303030ull) | (hi6 ^ 0x3030303030303030ull);
+  return bad ? static_cast<unsigned>(__builtin_ctzll(bad)) >> 3 : 8u;
+}
+
+// The value of the first n (1..8) digit bytes of v, the first byte most significant.
+inline std::uint64_t digits8_value(std::uint64_t v, unsigned n) {
+  v <<= 8 * (8 - n);  // the n digits into the low-order places of an 8-digit number
+  v = (v & 0x0F0F0F0F0F0F0F0Full) * 2561 >> 8;
+  v = (v & 0x00FF00FF00FF00FFull) * 6553601 >> 16;
+  return (v & 0x0000FFFF0000FFFFull) * 42949672960001ull >> 32;
+}
+
+inline constexpr std::uint64_t kPow10u[9] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
+
+// [spaces][+-]digits[.digits][(e|E)[+-]digits] with at most 18 significant
+// digits: the first byte after it, or nullptr. Never reads at or past e.
+// The byte-at-a-time form, for what the SWAR form below does not take.
+inline const char* scan_decimal_scalar(const char* p, const char* e, Decimal& d) {
+  while (p < e && *p == ' ') ++p;
+  if (p == e) return nullptr;
+  d.negative = *p == '-';
+  if (*p == '-' || *p == '+') ++p;
+  std::uint64_t m = 0;
+  int digits = 0, frac = 0;
+  for (unsigned c; p < e && (c = static_cast<unsigned>(*p - '0')) < 10; ++p, ++digits) m = m * 10 + c;
+  if (p < e && *p == '.')
+    for (unsigned c; ++p < e && (c = static_cast<unsigned>(*p - '0')) < 10; ++digits, ++frac) m = m * 10 + c;
+  if (digits == 0 || digits > 18) return nullptr;
+  d.mantissa = m;
+  d.exp10 = -frac;
+  if (p < e && (*p == 'e' || *p == 'E')) {
+    ++p;
+    const bool neg = p < e && *p == '-';
+    if (p < e && (*p == '-' || *p == '+')) ++p;
+    int x = 0, n = 0;
+    for (unsigned c; p < e && (c = static_cast<unsigned>(*p - '0')) < 10 && n < 4; ++p, ++n) x = x * 10 + static_cast<int>(c);
+    if (n == 0 || (p < e && static_cast<unsigned>(*p - '0') < 10)) return nullptr;
+    d.exp10 += neg ? -x : x;
+  }
+  return p;
+}
+
+// The same, with the integer and fraction digits taken eight at a time and
+// the usual e±dd exponent in one step, when 24 bytes are there to read.
+inline const char* scan_decimal(const char* const start, const char* e, Decimal& d) {
+  const char* p = start;
+  if (e - p < 24) return scan_decimal_scalar(start, e, d);
+  if (*p == ' ') return scan_decimal_scalar(start, e, d);
+  d.negative = *p == '-';
+  p += *p == '-' || *p == '+';
+  std::uint64_t v;
+  std::memcpy(&v, p, 8);
+  const unsigned n1 = leading_digits8(v);
+  if (n1 == 8) return scan_decimal_scalar(start, e, d);
+  std::uint64_t m = n1 ? digits8_value(v, n1) : 0;
+  p += n1;
+  unsigned n2 = 0;
+  if (*p == '.') {
+    std::memcpy(&v, ++p, 8);
+    n2 = leading_digits8(v);
+    if (n2 == 8 || n1 + n2 > 18) return scan_decimal_scalar(start, e, d);
+    if (n2) m = m * kPow10u[n2] + digits8_value(v, n2);
+    p += n2;
+  }
+  if (n1 + n2 == 0) return nullptr;
+  d.mantissa = m;
+  d.exp10 = -static_cast<int>(n2);
+  if ((*p | 0x20) == 'e') {
+    const unsigned a = static_cast<unsigned>(p[2] - '0'), b = static_cast<unsigned>(p[3] - '0');
+    if ((p[1] == '-' || p[1] == '+') && a < 10 && b < 10 && static_cast<unsigned>(p[4] - '0') >= 10) {
+      const int x = static_cast<int>(a * 10 + b);
+      d.exp10 += p[1] == '-' ? -x : x;
+      return p + 4;
+    }
+    return scan_decimal_scalar(start, e, d);
+  }
+  return p;
+}
+
+// The decimal as a double in one correctly rounded operation, when exact
+// inputs allow it (mantissa below 2^53, |exponent| ≤ 22); else false.
+inline bool decimal_to_double(const Decimal& d, double& out) {
+  static constexpr double p10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                     1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  if (d.mantissa >= (1ull << 53) || d.exp10 < -22 || d.exp10 > 22) return false;
+  const double m = static_cast<double>(d.mantissa);
+  out = d.exp10 >= 0 ? m * p10[d.exp10] : m / p10[-d.exp10];
+  if (d.negative) out = -out;
+  return true;
+}
+
+}  // namespace servoscope::csv
