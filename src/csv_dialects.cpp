@@ -193,9 +193,15 @@ double unit_scale(std::string_view u, char base) {
   u = trim(u);
   if (u.size() >= 2 && (u.front() == '(' || u.front() == '[')) u = u.substr(1, u.size() - 2);
   u = trim(u);
-  std::string s(u);
+  // µ (either code point) as u
+  std::string s;
   for (std::string_view micro : {"\xC2\xB5", "\xCE\xBC"})
-    if (s.starts_with(micro)) s = "u" + s.substr(micro.size());
+    if (u.starts_with(micro)) {
+      s.push_back('u');
+      u.remove_prefix(micro.size());
+      break;
+    }
+  s.append(u.data(), u.size());
   if (s.empty()) return 0;
   const char last = static_cast<char>(std::tolower(static_cast<unsigned char>(s.back())));
   const std::string lower = [&] {
