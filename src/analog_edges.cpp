@@ -55,6 +55,7 @@ void AnalogEdges::decide_levels() {
   quiet_hi_ = std::max({r90_, upper_, mid_});
   quiet_lo_ = std::min({r10_, lower_, mid_});
   if (opt_.tap) opt_.tap->levels(low_, high_, lower_, mid_, upper_);
+  out_.levels(AnalogLevels{low_, high_, lower_, mid_, upper_, opt_.levels.has_value()});
   for (auto& b : buffer_) process(b.t, b.v, b.line);
   buffer_.clear();
   buffer_.shrink_to_fit();

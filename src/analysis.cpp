@@ -164,6 +164,10 @@ class Pipeline final : public CaptureSink, public PulseSink {
 
   void on_resolution(Femtos res) override { r_.resolution = std::max(res, ts_.fs_per_tick); }
 
+  void on_levels(std::size_t probe, const AnalogLevels& l) override {
+    if (probe == 0) r_.levels = l;
+  }
+
   void on_edge_metrics(std::size_t probe, const EdgeMetrics& m) override {
     if (probe != 0) return;
     if (m.transition >= 0) (m.rising ? r_.rise_time : r_.fall_time).add(m.transition);

@@ -76,6 +76,7 @@ class CsvReader final : public Reader {
       r->sink_.on_value(probe, t, Value{static_cast<std::uint64_t>(level), true}, line);
     }
     void metrics(const EdgeMetrics& m) override { r->sink_.on_edge_metrics(probe, m); }
+    void levels(const AnalogLevels& l) override { r->sink_.on_levels(probe, l); }
   };
   struct Chan {
     std::size_t col = 0;

@@ -42,6 +42,12 @@ json result_json(const FileResult& r, const Spec* spec) {
     j["duty"] = nullptr;
     j["frequency_hz"] = nullptr;
   }
+  if (r.levels)
+    j["levels_v"] = {{"low", r.levels->low},
+                     {"high", r.levels->high},
+                     {"reference", r.levels->mid},
+                     {"hysteresis", {r.levels->lower, r.levels->upper}},
+                     {"from", r.levels->given ? "given" : "histogram"}};
   if (r.rise_time.count()) j["rise_time_s"] = stats_json(r, r.rise_time);
   if (r.fall_time.count()) j["fall_time_s"] = stats_json(r, r.fall_time);
   if (r.overshoot_n) j["overshoot"] = {{"max", r.overshoot_max}, {"mean", r.overshoot_sum / static_cast<double>(r.overshoot_n)}};

@@ -31,6 +31,11 @@ std::string header_line(const FileResult& r) {
 
 std::string transition_lines(const FileResult& r) {
   std::string out;
+  if (r.levels) {
+    const AnalogLevels& l = *r.levels;
+    out += fmt::format("  levels   low {:.4g} V, high {:.4g} V ({}); reference {:.4g} V, hysteresis {:.4g} … {:.4g} V\n", l.low,
+                       l.high, l.given ? "given" : "histogram modes", l.mid, l.lower, l.upper);
+  }
   for (auto [label, d] : {std::pair{"rise", &r.rise_time}, std::pair{"fall", &r.fall_time}})
     if (d->count()) out += stats_row(r, label, *d);
   if (r.overshoot_n)

@@ -277,6 +277,22 @@ TEST(Generate, ImpairmentsAreMeasured) {
   EXPECT_NEAR(r.read.timescale.seconds_f(r.read.rise_time.mean()), 20e-6, 2e-6);
   EXPECT_NEAR(r.read.overshoot_max, 0.10, 0.02);
   for (auto& [rise, fall] : r.pulses) EXPECT_NEAR(static_cast<double>(fall - rise), 1.5e12, 1e9);
+  // the levels are the histogram's modes, the reference halfway, the band 10 %
+  ASSERT_TRUE(r.read.levels);
+  EXPECT_NEAR(r.read.levels->low, 0.0, 0.05);
+  EXPECT_NEAR(r.read.levels->high, 5.0, 0.05);
+  EXPECT_NEAR(r.read.levels->mid, 2.5, 0.05);
+  EXPECT_NEAR(r.read.levels->upper - r.read.levels->lower, 0.5, 0.01);
+  EXPECT_FALSE(r.read.levels->given);
+  // a DC offset moves the levels, not the widths
+  WaveOptions off = o;
+  off.offset = 1.5;
+  const RoundTrip ro = round_trip("tek-tds", parse_schedule("200ms angle=90", "s"), hobby(), off);
+  ASSERT_TRUE(ro.read.levels);
+  EXPECT_NEAR(ro.read.levels->low, 1.5, 0.05);
+  EXPECT_NEAR(ro.read.levels->high, 6.5, 0.05);
+  ASSERT_EQ(ro.pulses.size(), 10u);
+  for (auto& [rise, fall] : ro.pulses) EXPECT_NEAR(static_cast<double>(fall - rise), 1.5e12, 1e9);
 
   // Jitter: widths spread by about √2 σ, and a seed makes the file the same.
   WaveOptions j;

@@ -56,6 +56,7 @@ class AnalogEdges {
     virtual ~Output() = default;
     virtual void edge(Tick t, int level, std::uint32_t line) = 0;
     virtual void metrics(const EdgeMetrics& m) = 0;
+    virtual void levels(const AnalogLevels&) {}
   };
 
   AnalogEdges(const AnalogOptions& o, Timescale ts, Output& out)

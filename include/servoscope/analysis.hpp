@@ -4,6 +4,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "servoscope/analog_edges.hpp"
@@ -59,6 +60,7 @@ struct FileResult {
 
   Femtos resolution = 0;     // time resolution: the tick, or a scope's sample interval
   DurationStats rise_time, fall_time;  // 10–90 % transitions of analog edges
+  std::optional<AnalogLevels> levels;  // analog captures: where the edges were taken
   double overshoot_max = 0, overshoot_sum = 0;  // fractions of the amplitude
   std::uint64_t overshoot_n = 0;
 

@@ -49,6 +49,13 @@ struct Value {
 
 struct EdgeMetrics;  // analog_edges.hpp
 
+// Where an analog channel's edges were taken: the state levels (histogram
+// modes, or given), the reference and its hysteresis band, in volts.
+struct AnalogLevels {
+  double low = 0, high = 0, lower = 0, mid = 0, upper = 0;
+  bool given = false;  // --levels, not the histogram
+};
+
 class CaptureSink {
  public:
   virtual ~CaptureSink() = default;
@@ -64,6 +71,8 @@ class CaptureSink {
   // it is coarser than the tick; and the transition of each analog edge.
   virtual void on_resolution(Femtos) {}
   virtual void on_edge_metrics(std::size_t /*probe*/, const EdgeMetrics&) {}
+  // An analog channel's state levels and reference band, once decided (volts).
+  virtual void on_levels(std::size_t /*probe*/, const AnalogLevels&) {}
   // End of input: the first and last time stamps the capture holds.
   virtual void on_end(Tick start, Tick end) = 0;
 };
