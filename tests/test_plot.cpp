@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <fstream>
 #include <random>
 #include <set>
 #include <sstream>
@@ -228,6 +229,30 @@ TEST(Plot, MissingGnuplotIsAPlotErrorNamingThePackage) {
     EXPECT_NE(std::string(e.what()).find("gnuplot-nox"), std::string::npos) << e.what();
   }
   ::unsetenv("SERVOSCOPE_GNUPLOT");
+}
+
+// The page around the figures, byte for byte (figures are gnuplot's and are
+// checked above): regenerate with SERVOSCOPE_UPDATE_GOLDEN=1.
+TEST(HtmlReport, GoldenPageForAFailingCapture) {
+  const std::string tight = test::write_file("tight-html.toml",
+                                             "name = \"tight\"\n[pulse]\nmin_ms = 1.1\nmax_ms = 1.9\ntolerance_us = 5\n"
+                                             "[period]\nmin_ms = 18\nmax_ms = 22\n[end_angle]\nzone_deg = 10\nmax_dwell_s = 0.05\n");
+  Spec spec = load_spec(tight);
+  spec.path = "tight.toml";  // the temporary directory's name is not part of the page
+  AnalysisOptions a;
+  a.spec = &spec;
+  std::vector<FileOutcome> outcomes(1);
+  outcomes[0].file = "captures/simavr/sweep.vcd";
+  outcomes[0].result = analyse(test::source_path("captures/simavr/sweep.vcd"), a);
+  outcomes[0].result->file = "captures/simavr/sweep.vcd";
+  std::ostringstream page;
+  write_html_report(page, outcomes, spec, {}, {}, 20);
+  const std::string path = test::source_path("tests/golden/report-sweep-tight.html");
+  if (std::getenv("SERVOSCOPE_UPDATE_GOLDEN")) {
+    std::ofstream(path, std::ios::binary) << page.str();
+    return;
+  }
+  EXPECT_EQ(page.str(), test::read_file(path)) << "HTML differs from " << path;
 }
 
 TEST(HtmlReport, SelfContainedWithTablesAndFigures) {

@@ -241,7 +241,8 @@ Run setup_check(CLI::App& app) {
   app.footer(
       "Rules: pulse-width, period, frame-gap, end-dwell; with states also state-width, state-latency, para-state\n"
       "(see specs/README.md).\n"
-      "Example:\n  servoscope check captures/simavr/sweep.vcd --spec specs/hobby-servo-180.toml --junit servo.xml\n"
+      "Examples:\n  servoscope check captures/simavr/sweep.vcd --spec specs/hobby-servo-180.toml --junit servo.xml\n"
+      "  servoscope check F0000CH1.CSV --spec specs/hobby-servo-180.toml --plot tds.svg --html report.html\n"
       "Exit status: 0 every file passes, 1 a violation was found, 2 a file or the spec could not be read.");
   return [o] { return run(*o); };
 }
