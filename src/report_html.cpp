@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <sstream>
 
@@ -145,18 +146,21 @@ void write_html_report(std::ostream& out, const std::vector<FileOutcome>& outcom
       for (const auto& fg : figures[f])
         out << "<figure>" << inline_svg(fg.svg, ++fig) << "<figcaption>" << esc(fg.caption) << "</figcaption></figure>\n";
     if (r.violations.total()) {
+      // up to max_violations of each rule, so that a flood of one hides no other; in time order
+      std::vector<const Violation*> rows;
+      std::array<std::size_t, kRuleCount> taken{};
+      for (const auto& v : r.violations.kept())
+        if (taken[static_cast<std::size_t>(v.rule)]++ < max_violations) rows.push_back(&v);
+      std::stable_sort(rows.begin(), rows.end(), [](const Violation* a, const Violation* b) { return a->at < b->at; });
+      const bool all = rows.size() == r.violations.total();
       out << fmt::format("<h3>Violations ({} in all{})</h3>\n", r.violations.total(),
-                         r.violations.kept().size() > max_violations || !r.violations.complete()
-                             ? fmt::format(", the first {} listed", std::min(max_violations, r.violations.kept().size()))
-                             : "");
+                         all ? "" : fmt::format("; the first {} of each rule listed", max_violations));
       out << "<table><tr><th class=\"l\">rule</th><th>time</th><th>source line</th><th class=\"l\">what</th></tr>\n";
-      std::size_t n = 0;
-      for (const auto& v : r.violations.kept()) {
-        if (n++ == max_violations) break;
-        const std::string line = violation_line(r, v);
+      for (const Violation* v : rows) {
+        const std::string line = violation_line(r, *v);
         const auto what = line.find("violation: ");
-        out << fmt::format("<tr><td class=\"l\">{}</td><td>{}</td><td>{}</td><td class=\"l\">{}</td></tr>\n", rule_name(v.rule),
-                           esc(format_instant(r.timescale.seconds(v.at), r.timescale.tick_seconds())), v.line,
+        out << fmt::format("<tr><td class=\"l\">{}</td><td>{}</td><td>{}</td><td class=\"l\">{}</td></tr>\n", rule_name(v->rule),
+                           esc(format_instant(r.timescale.seconds(v->at), r.timescale.tick_seconds())), v->line,
                            esc(what == std::string::npos ? line : line.substr(what + 11)));
       }
       out << "</table>\n";

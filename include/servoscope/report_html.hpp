@@ -17,9 +17,10 @@ struct HtmlFigure {
 };
 
 // `figures[i]` belong to `outcomes[i]`; `shared` (e.g. the lattice) come after
-// the files. At most `max_violations` rows per file are listed.
+// the files. At most `max_violations` violations of each rule and file are
+// listed, in time order.
 void write_html_report(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& spec,
                        const std::vector<std::vector<HtmlFigure>>& figures, const std::vector<HtmlFigure>& shared,
-                       std::size_t max_violations = 200);
+                       std::size_t max_violations = 100);
 
 }  // namespace servoscope
