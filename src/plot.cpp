@@ -138,7 +138,9 @@ void Script::run() {
   fs::remove(out_, ec);
   {
     // gnuplot-iostream owns the pipe to the child; closing it waits for gnuplot.
-    Gnuplot gp(fmt::format("'{}' 2>'{}'", gnuplot, err.string()));
+    // "|| true": gnuplot's own messages (in err) say what failed; its exit
+    // status would only make gnuplot-iostream print a line of its own.
+    Gnuplot gp(fmt::format("'{}' 2>'{}' || true", gnuplot, err.string()));
     gp << cmd_.str() << "unset output\nexit\n";
     gp.flush();
   }
@@ -162,6 +164,7 @@ void Script::run() {
 // line through the means once reduced.
 std::string series_plot(Script& s, const MinMaxSeries& m, const Timescale& ts, double scale, double offset, const char* colour,
                         const std::string& title) {
+  if (m.count() == 0) return fmt::format("NaN with points lc rgb '{}' title {}", colour, q(title + ": none"));
   const bool reduced = std::any_of(m.bins().begin(), m.bins().end(), [](const auto& b) { return b.n > 1; });
   if (!reduced) {
     s.data(series_rows(m, ts, scale, offset));
@@ -173,6 +176,12 @@ std::string series_plot(Script& s, const MinMaxSeries& m, const Timescale& ts, d
   return fmt::format("'-' using 1:3:4 with filledcurves fc rgb '{0}' fs transparent solid 0.35 noborder title {1}, "
                      "'-' using 1:2 with lines lc rgb '{0}' title 'mean per column'",
                      colour, q(title + " (min–max per column)"));
+}
+
+// The capture's span on the time axis (seconds).
+std::string time_range(const FileResult& r) {
+  const double a = r.timescale.seconds(r.start), b = r.timescale.seconds(r.end);
+  return b > a ? fmt::format("set xrange [{}:{}]\n", a, b) : fmt::format("set xrange [{}:{}]\n", a, a + 1);
 }
 
 // The y range of the width axis: the data and the spec's band with margins.
@@ -204,7 +213,7 @@ void timeline(const PlotContext& c, const std::string& out) {
   g << "set title " << q(fmt::format("{} — {}: {} pulses, {}", fs::path(res.file).filename().string(), res.signal,
                                      res.pulses(), res.passed() ? "pass" : fmt::format("FAIL ({} violations)", res.violations.total())))
     << "\n";
-  g << "set xlabel 'time (s)'\nset ylabel 'pulse width (ms)'\nset grid lc rgb '#dddddd'\nset autoscale xfix\n";
+  g << "set xlabel 'time (s)'\nset ylabel 'pulse width (ms)'\nset grid lc rgb '#dddddd'\n" << time_range(res);
   g << fmt::format("set yrange [{}:{}]\nset ytics nomirror\n", ylo, yhi);
   g << "set key below horizontal\n";
   int obj = 0;
@@ -338,7 +347,10 @@ void histogram(const PlotContext& c, const std::string& out) {
                         rec.states_known ? kStateColour[static_cast<std::size_t>(st)] : kDataColour, q(title));
     s.data(rows);
   }
-  if (plot.empty()) plot = "plot NaN title 'no pulses in the range'";
+  if (plot.empty()) {
+    g << "set yrange [0:1]\n";
+    plot = "plot NaN title 'no pulses in the range'";
+  }
   s.plot(plot);
   s.run();
 }
@@ -353,7 +365,8 @@ void period(const PlotContext& c, const std::string& out) {
   const double nominal = spec && spec->has_period ? seconds_from_femtos(spec->period_nominal) : ts.seconds_f(res.period.mean());
   g << "set multiplot layout 2,1 title " << q(fmt::format("{} — frame period and jitter", fs::path(res.file).filename().string()))
     << "\n";
-  g << "set grid lc rgb '#dddddd'\nset key below horizontal\nset ylabel 'period (ms)'\nset format x ''\nset autoscale xfix\n";
+  g << "set grid lc rgb '#dddddd'\nset key below horizontal\nset ylabel 'period (ms)'\nset format x ''\n" << time_range(res);
+  if (res.period.count() == 0) g << "set yrange [0:1]\n";
   g << "set lmargin 10\nset rmargin 4\n";
   if (spec && spec->has_period) {
     for (Femtos x : {spec->period_min, spec->period_max})

@@ -220,6 +220,26 @@ TEST(Plot, ZoomShowsLevelsReferenceAndCrossings) {
   EXPECT_THROW(zoom_on_pulse(test::source_path("captures/simavr/sweep.vcd"), AnalysisOptions{}, v, 0, 100), InputError);
 }
 
+TEST(Plot, CapturesWithoutPulsesOrPeriodsStillPlot) {
+  if (!have_gnuplot()) GTEST_SKIP() << "gnuplot not installed";
+  Spec spec = load_spec(test::source_path("specs/hobby-servo-180.toml"));
+  for (const std::string& text : {std::string("time,v\n0,0\n1e-3,0\n2e-3,0\n"),  // a flat line: no pulse
+                                 std::string("time,v\n0,0\n1e-3,5\n2.5e-3,0\n3e-3,0\n")}) {  // one pulse: no period
+    const std::string csv = test::write_file("few.csv", text);
+    PlotRecorder rec(&spec);
+    AnalysisOptions a;
+    a.spec = &spec;
+    a.listener = &rec;
+    FileResult r = analyse(csv, a);
+    PlotContext pc = context(&r, &rec, &spec);
+    for (PlotKind k : {PlotKind::timeline, PlotKind::histogram, PlotKind::period}) {
+      const std::string out = (test::temp_dir() / fmt::format("few-{}.svg", plot_kind_name(k))).string();
+      EXPECT_NO_THROW(render_plot(k, pc, out)) << plot_kind_name(k) << " with " << r.pulses() << " pulses";
+      EXPECT_EQ(xml_error(out), "");
+    }
+  }
+}
+
 TEST(Plot, MissingGnuplotIsAPlotErrorNamingThePackage) {
   ::setenv("SERVOSCOPE_GNUPLOT", "/nonexistent/gnuplot", 1);
   try {
