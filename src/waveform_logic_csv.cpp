@@ -3,6 +3,7 @@
 // writes every sample, with the rate in its comment header.
 #include <fmt/format.h>
 
+#include <stdexcept>
 #include <string>
 
 #include "servoscope/waveform.hpp"
@@ -35,6 +36,8 @@ class LogicCsvWriter final : public WaveWriter {
       p.fall = std::max((p.fall + dt - 1) / dt * dt, p.rise + dt);
     }
     const std::int64_t n = train.end / dt + 1;
+    if (dialect_ == "sigrok" && n > 200'000'000)
+      throw std::invalid_argument(fmt::format("{} rows of a sample each is too many: give a longer --sample-interval", n));
     std::erase_if(train.pulses, [&](const PlannedPulse& p) { return p.fall > (n - 1) * dt; });
     const double dt_s = seconds_from_femtos(dt);
     const std::string rate = rate_text(1.0 / dt_s);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include "analog_model.hpp"
@@ -14,6 +15,8 @@
 namespace servoscope {
 
 namespace {
+
+constexpr std::int64_t kMaxSamples = 200'000'000;  // a 200 M-point record, ≈ 5 GB of CSV
 
 struct Record {
   std::int64_t n = 0;        // samples
@@ -192,6 +195,9 @@ class ScopeCsvWriter final : public WaveWriter {
     const Femtos trig = train.pulses.empty() ? 0 : train.pulses.front().rise;
     Femtos start = 0;
     r.n = o.record_length > 0 ? o.record_length : train.end / r.dt + 1;
+    if (r.n > kMaxSamples)
+      throw std::invalid_argument(fmt::format("{} samples is more than a scope records ({} at most): give a longer "
+                                              "--sample-interval or a --record-length", r.n, kMaxSamples));
     if (o.trigger_position >= 0) {
       r.trigger = std::llround(o.trigger_position * static_cast<double>(r.n));
       start = trig - r.trigger * r.dt;

@@ -454,6 +454,10 @@ TEST_F(Cli, GenerateRefusesWhatItCannotDo) {
   auto slow = run("generate --spec hobby.toml --schedule '1s angle=90' --to timer-trace --prescaler 1 -o never.trace");
   EXPECT_EQ(slow.status, 2);
   EXPECT_NE(slow.err.find("Timer1 counts to 65536; pick another prescaler"), std::string::npos) << slow.err;
+  auto huge = run("generate --spec hobby.toml --schedule '10s angle=90' --to tek-tds --sample-interval 10ns -o never.csv");
+  EXPECT_EQ(huge.status, 2);
+  EXPECT_NE(huge.err.find("1000000001 samples is more than a scope records"), std::string::npos) << huge.err;
+  EXPECT_FALSE(fs::exists(dir + "/never.csv"));
   auto sim = run("generate --spec hobby.toml --schedule '1s angle=90' --pin iogD_2 -o sim.vcd");
   EXPECT_EQ(sim.status, 0);
   EXPECT_NE(sim.err.find("simavr 1.6 reads VCD times as microseconds: add --clock-hz 1e6"), std::string::npos) << sim.err;
