@@ -345,6 +345,7 @@ TEST_F(Cli, CsvFormatsAndBadCsv) {
   for (const char* d : {"tek-tds", "tek-mdo", "rigol", "siglent", "keysight", "picoscope", "saleae", "sigrok", "dsview",
                         "generic", "ltspice"})
     EXPECT_NE(f.out.find(d), std::string::npos) << d;
+  EXPECT_NE(f.out.find("servoscope generate --to writes: vcd, tek-tds,"), std::string::npos) << f.out;
   test::write_file("cli/back.csv", "time,v\n0.001,0\n0.002,5\n0.0015,0\n");
   auto b = run("measure back.csv");
   EXPECT_EQ(b.status, 2);

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "servoscope/waveform.hpp"
 #include "servoscope/formats.hpp"
 
 namespace servoscope::cli {
@@ -50,6 +51,9 @@ Run setup_signals(CLI::App& app) {
 Run setup_formats(CLI::App&) {
   return [] {
     for (auto& f : known_formats()) fmt::print("{:<12} {:<10} {}\n", f.id, f.extensions, f.description);
+    std::string written;
+    for (const auto& w : wave_formats()) written += (written.empty() ? "" : ", ") + std::string(w.name);
+    fmt::print("\nservoscope generate --to writes: {}\n", written);
     return 0;
   };
 }
