@@ -29,53 +29,40 @@ inline std::uint64_t digits8_value(std::uint64_t v, unsigned n) {
 
 inline constexpr std::uint64_t kPow10u[9] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
 
-// [spaces][+-]digits[.digits][(e|E)[+-]digits] with at most 18 significant
-// digits: the first byte after it, or nullptr. Never reads at or past e.
-// The byte-at-a-time form, for what the SWAR form below does not take.
-inline const char* scan_decimal_scalar(const char* p, const char* e, Decimal& d) {
-  while (p < e && *p == ' ') ++p;
-  if (p == e) return nullptr;
-  d.negative = *p == '-';
-  if (*p == '-' || *p == '+') ++p;
-  std::uint64_t m = 0;
-  int digits = 0, frac = 0;
-  for (unsigned c; p < e && (c = static_cast<unsigned>(*p - '0')) < 10; ++p, ++digits) m = m * 10 + c;
-  if (p < e && *p == '.')
-    for (unsigned c; ++p < e && (c = static_cast<unsigned>(*p - '0')) < 10; ++digits, ++frac) m = m * 10 + c;
-  if (digits == 0 || digits > 18) return nullptr;
-  d.mantissa = m;
-  d.exp10 = -frac;
-  if (p < e && (*p == 'e' || *p == 'E')) {
-    ++p;
-    const bool neg = p < e && *p == '-';
-    if (p < e && (*p == '-' || *p == '+')) ++p;
-    int x = 0, n = 0;
-    for (unsigned c; p < e && (c = static_cast<unsigned>(*p - '0')) < 10 && n < 4; ++p, ++n) x = x * 10 + static_cast<int>(c);
-    if (n == 0 || (p < e && static_cast<unsigned>(*p - '0') < 10)) return nullptr;
-    d.exp10 += neg ? -x : x;
-  }
-  return p;
+// A field from p up to the separator or the line's end, parsed as the
+// general path parses fields (blanks trimmed, csv::parse_decimal): the end of
+// the field, or nullptr. For what the SWAR form below does not take.
+[[gnu::cold, gnu::noinline]] inline const char* scan_decimal_field(const char* p, const char* e, char sep, Decimal& d) {
+  const char* end = p;
+  while (end < e && *end != sep && *end != '\n' && *end != '\r') ++end;
+  if (end == e) return nullptr;  // the field may go on in the next chunk
+  std::string_view f(p, static_cast<std::size_t>(end - p));
+  while (!f.empty() && f.front() == ' ') f.remove_prefix(1);
+  while (!f.empty() && f.back() == ' ') f.remove_suffix(1);
+  return parse_decimal(f, '.', d) ? end : nullptr;
 }
 
-// The same, with the integer and fraction digits taken eight at a time and
-// the usual e±dd exponent in one step, when 24 bytes are there to read.
-inline const char* scan_decimal(const char* const start, const char* e, Decimal& d) {
+// [+-]digits[.digits][(e|E)±dd] with at most 18 significant digits, the
+// digits taken eight at a time (SWAR) and the exponent in one step: the first
+// byte after it, or nullptr. Never reads at or past e; anything else (blanks,
+// long fractions, odd exponents, the last 24 bytes of a chunk) goes to
+// scan_decimal_field.
+inline const char* scan_decimal(const char* const start, const char* e, char sep, Decimal& d) {
   const char* p = start;
-  if (e - p < 24) return scan_decimal_scalar(start, e, d);
-  if (*p == ' ') return scan_decimal_scalar(start, e, d);
+  if (e - p < 24 || *p == ' ') return scan_decimal_field(start, e, sep, d);
   d.negative = *p == '-';
   p += *p == '-' || *p == '+';
   std::uint64_t v;
   std::memcpy(&v, p, 8);
   const unsigned n1 = leading_digits8(v);
-  if (n1 == 8) return scan_decimal_scalar(start, e, d);
+  if (n1 == 8) return scan_decimal_field(start, e, sep, d);
   std::uint64_t m = n1 ? digits8_value(v, n1) : 0;
   p += n1;
   unsigned n2 = 0;
   if (*p == '.') {
     std::memcpy(&v, ++p, 8);
     n2 = leading_digits8(v);
-    if (n2 == 8 || n1 + n2 > 18) return scan_decimal_scalar(start, e, d);
+    if (n2 == 8 || n1 + n2 > 18) return scan_decimal_field(start, e, sep, d);
     if (n2) m = m * kPow10u[n2] + digits8_value(v, n2);
     p += n2;
   }
@@ -89,7 +76,7 @@ inline const char* scan_decimal(const char* const start, const char* e, Decimal&
       d.exp10 += p[1] == '-' ? -x : x;
       return p + 4;
     }
-    return scan_decimal_scalar(start, e, d);
+    return scan_decimal_field(start, e, sep, d);
   }
   return p;
 }

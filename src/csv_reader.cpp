@@ -96,9 +96,9 @@ class CsvReader final : public Reader {
     const int exp10 = static_cast<int>(time_exp10_);
     while (p < e) {
       csv::Decimal dt, dv;
-      const char* q = csv::scan_decimal(p, e, dt);
+      const char* q = csv::scan_decimal(p, e, sep, dt);
       if (!q || q == e || *q != sep) return p;
-      q = csv::scan_decimal(q + 1, e, dv);
+      q = csv::scan_decimal(q + 1, e, sep, dv);
       if (!q) return p;
       if (q < e && *q == '\r') ++q;
       if (q == e) return p;
