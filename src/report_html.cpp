@@ -32,10 +32,7 @@ std::string inline_svg(std::string svg, int n) {
   return svg;
 }
 
-std::string dur(const FileResult& r, double s) {
-  const double res = r.resolution > r.timescale.fs_per_tick ? seconds_from_femtos(r.resolution) / 10 : r.timescale.tick_seconds();
-  return format_duration(s, res);
-}
+std::string dur(const FileResult& r, double s) { return format_file_duration(r, s); }
 
 std::string stats_row(const FileResult& r, const char* label, const DurationStats& d) {
   if (d.count() == 0) return fmt::format("<tr><th>{}</th><td>0</td><td></td><td></td><td></td><td></td></tr>\n", label);

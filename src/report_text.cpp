@@ -4,6 +4,7 @@
 #include "servoscope/report.hpp"
 
 namespace servoscope {
+
 namespace {
 
 // Digits down to a tenth of the resolution: interpolated scope edges resolve
@@ -12,6 +13,12 @@ double shown_resolution(const FileResult& r) {
   return r.resolution > r.timescale.fs_per_tick ? seconds_from_femtos(r.resolution) / 10 : r.timescale.tick_seconds();
 }
 std::string dur(const FileResult& r, double s) { return format_duration(s, shown_resolution(r)); }
+
+}  // namespace
+
+std::string format_file_duration(const FileResult& r, double seconds) { return dur(r, seconds); }
+
+namespace {
 
 std::string stats_row(const FileResult& r, const char* label, const DurationStats& d) {
   if (d.count() == 0) return fmt::format("  {:<8} {:>8}\n", label, 0);

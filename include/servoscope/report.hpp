@@ -24,6 +24,10 @@ std::string violation_line(const FileResult& r, const Violation& v);
 // sample interval): a finer capture could give the other verdict.
 bool within_resolution(const FileResult& r, const Violation& v);
 
+// A duration of this file as the reports print it: digits down to a tenth of
+// its resolution ("2.040 ms" on a 10 µs scope record, "1.50013 ms" at 10 ns).
+std::string format_file_duration(const FileResult& r, double seconds);
+
 void write_measure_text(std::ostream& out, const FileResult& r);
 void write_spec_text(std::ostream& out, const Spec& spec);
 // `max_lines` violation lines per rule and file are printed (0 = all).
