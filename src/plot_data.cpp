@@ -97,17 +97,21 @@ void PulseZoom::levels(double l, double h, double lo, double m, double up) {
 
 void PulseZoom::sample(Tick t, double v) { samples.add(t, v); }
 
-PulseZoom zoom_on_pulse(const std::string& file, const AnalysisOptions& options, const FileResult& first, Tick rise,
-                        Tick fall) {
-  const Tick w = std::max<Tick>(fall - rise, 1);
-  PulseZoom z(rise - w / 2, fall + w / 2);
-  AnalysisOptions o = options;
-  o.spec = nullptr;  // measurement only: the verdicts are the first pass's
+AnalysisOptions measurement_only(AnalysisOptions o) {
+  o.spec = nullptr;
   o.listener = nullptr;
   o.sensors_log.clear();
   o.states_log.clear();
   o.state_signal.clear();
   o.infer_states = false;
+  return o;
+}
+
+PulseZoom zoom_on_pulse(const std::string& file, const AnalysisOptions& options, const FileResult& first, Tick rise,
+                        Tick fall) {
+  const Tick w = std::max<Tick>(fall - rise, 1);
+  PulseZoom z(rise - w / 2, fall + w / 2);
+  AnalysisOptions o = measurement_only(options);
   o.analog.tap = &z;
   o.analog.tap_from = z.from;
   o.analog.tap_to = z.to;

@@ -98,6 +98,10 @@ class PulseZoom final : public AnalogTap {
   std::vector<std::pair<Tick, int>> crossings;
 };
 
+// The options of a pass that only measures again (the verdicts and states
+// are the first pass's): no spec, no listener, no state sources.
+AnalysisOptions measurement_only(AnalysisOptions o);
+
 // Runs the second pass: the samples around the pulse that rises at `rise`
 // and falls at `fall` (ticks of `first`'s timescale). Throws InputError for a
 // capture that has no samples (a VCD, a logic analyser's CSV).

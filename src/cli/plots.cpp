@@ -85,10 +85,8 @@ std::vector<std::string> draw_plots(const PlotRequest& req, const FileResult& r,
           }
         } f;
         f.at = rise;
-        AnalysisOptions a = analysis;
-        a.spec = nullptr;
+        AnalysisOptions a = measurement_only(analysis);
         a.listener = &f;
-        a.sensors_log.clear(), a.states_log.clear(), a.state_signal.clear(), a.infer_states = false;
         analyse(r.file, a);
         if (!f.have) throw PlotError(fmt::format("{}: no pulse rises at or after --zoom-at {}", r.file, req.zoom_at_text));
         rise = f.found.rise, fall = f.found.fall;
