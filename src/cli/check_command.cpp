@@ -38,18 +38,6 @@ struct CheckOptions {
   std::string plot, plot_kind = "timeline", html;
 };
 
-// "16MHz", "8 MHz", "16000000" → Hz
-double parse_clock(const std::string& text) {
-  double v = 0;
-  auto r = std::from_chars(text.data(), text.data() + text.size(), v);
-  std::string unit = r.ptr ? std::string(r.ptr, text.data() + text.size()) : "";
-  while (!unit.empty() && unit.front() == ' ') unit.erase(0, 1);
-  const double scale = unit.empty() || unit == "Hz" ? 1 : unit == "kHz" ? 1e3 : unit == "MHz" ? 1e6 : -1;
-  if (r.ec != std::errc() || scale < 0 || !(v > 0))
-    throw CLI::ValidationError("--clock", "'" + text + "' is not a clock such as 16MHz");
-  return v * scale;
-}
-
 // Checks every file, several at once; outcomes keep the order of the files.
 // `recorders`, when not empty, gather each file's plot data.
 std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions& a,
@@ -150,7 +138,7 @@ int run(const CheckOptions& o) {
   a.states_log = o.states;
   a.sensors_log = o.sensors;
   a.infer_states = o.infer_states;
-  a.clock_hz = parse_clock(o.clock);
+  a.clock_hz = parse_clock(o.clock, "--clock");
   a.registers = !o.no_registers;
 
   std::vector<std::unique_ptr<PlotRecorder>> recorders;

@@ -30,6 +30,18 @@ inline Femtos parse_duration(const std::string& text, const char* option) {
   return femtos_from_seconds(v * scale);
 }
 
+// "16MHz", "8 MHz", "16e6", "16000000" → Hz; throws a usage error.
+inline double parse_clock(const std::string& text, const char* option) {
+  double v = 0;
+  auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+  std::string unit = r.ptr ? std::string(r.ptr, text.data() + text.size()) : "";
+  while (!unit.empty() && unit.front() == ' ') unit.erase(0, 1);
+  const double scale = unit.empty() || unit == "Hz" ? 1 : unit == "kHz" ? 1e3 : unit == "MHz" ? 1e6 : -1;
+  if (r.ec != std::errc() || scale < 0 || !(v > 0) || !std::isfinite(v))
+    throw CLI::ValidationError(option, "'" + text + "' is not a clock such as 16MHz");
+  return v * scale;
+}
+
 // "0,5" → (0, 5): two levels in volts, LOW < HIGH; throws a usage error.
 inline std::pair<double, double> parse_levels(const std::string& text) {
   auto comma = text.find(',');

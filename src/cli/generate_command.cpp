@@ -95,10 +95,9 @@ int run(GenerateOptions o) {
 
   WaveOptions& w = o.wave;
   if (!o.clock_hz.empty()) {
-    double hz = 0;
-    auto r = std::from_chars(o.clock_hz.data(), o.clock_hz.data() + o.clock_hz.size(), hz);
-    if (r.ec != std::errc() || r.ptr != o.clock_hz.data() + o.clock_hz.size() || !(hz >= 1) || hz > 1e15 ||
-        hz != std::floor(hz) || 1'000'000'000'000'000 % static_cast<std::int64_t>(hz) != 0)
+    const double hz = parse_clock(o.clock_hz, "--clock-hz");
+    // a whole number of femtoseconds a cycle: the timer trace's rule
+    if (hz > 1e15 || hz != std::floor(hz) || 1'000'000'000'000'000 % static_cast<std::int64_t>(hz) != 0)
       throw CLI::ValidationError("--clock-hz", "'" + o.clock_hz + "' must be a whole number of Hz dividing 10^15 (16e6, 8000000, 1e9)");
     w.clock_hz = static_cast<std::uint32_t>(std::min(hz, 4e9));
     w.clock = 1'000'000'000'000'000 / static_cast<std::int64_t>(hz);
