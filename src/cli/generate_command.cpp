@@ -136,7 +136,7 @@ int run(GenerateOptions o) {
   const double res = seconds_from_femtos(r.resolution);
   std::cerr << fmt::format("servoscope: wrote {} ({}): {} pulses over {}, {} rows, resolution {}\n",
                            o.out == "-" ? "standard output" : o.out, format, r.truth.pulses.size(),
-                           format_duration(seconds_from_femtos(train.end), 1e-6), r.rows, format_duration(res, res, 0));
+                           format_duration(seconds_from_femtos(train.end), 1e-6), r.rows, format_duration(res, res / 100, 0));
   return 0;
 }
 
