@@ -56,21 +56,9 @@ double bin_time(const MinMaxSeries& s, std::size_t k, const MinMaxSeries::Bin& b
   return ts.seconds(s.origin()) + (static_cast<double>(k) + 0.5) * ts.seconds_f(static_cast<double>(s.bin_width()));
 }
 
-using Row4 = std::tuple<double, double, double, double>;
-
-std::vector<Row4> series_rows(const MinMaxSeries& s, const Timescale& ts, double scale, double offset = 0) {
-  std::vector<Row4> rows;
-  const auto& bins = s.bins();
-  for (std::size_t k = 0; k < bins.size(); ++k) {
-    const auto& b = bins[k];
-    if (b.n == 0) continue;
-    rows.emplace_back(bin_time(s, k, b, ts), (b.mean() - offset) * scale, (b.min - offset) * scale, (b.max - offset) * scale);
-  }
-  return rows;
-}
-
-// As series_rows, with a blank row where empty bins interrupt the series, so
-// that lines and envelopes do not bridge a lost signal.
+// A series' non-empty bins as rows of time, mean, min, max (× scale, less
+// offset), with a blank row where empty bins interrupt the series, so that
+// lines and envelopes do not bridge a lost signal.
 std::vector<std::vector<double>> gapped_rows(const MinMaxSeries& s, const Timescale& ts, double scale, double offset) {
   std::vector<std::vector<double>> rows;
   const auto& bins = s.bins();
@@ -167,7 +155,7 @@ std::string series_plot(Script& s, const MinMaxSeries& m, const Timescale& ts, d
   if (m.count() == 0) return fmt::format("NaN with points lc rgb '{}' title {}", colour, q(title + ": none"));
   const bool reduced = std::any_of(m.bins().begin(), m.bins().end(), [](const auto& b) { return b.n > 1; });
   if (!reduced) {
-    s.data(series_rows(m, ts, scale, offset));
+    s.data(gapped_rows(m, ts, scale, offset));
     return fmt::format("'-' using 1:2:3:4 with yerrorbars lc rgb '{}' pt 7 ps 0.35 title {}", colour, q(title));
   }
   const auto rows = gapped_rows(m, ts, scale, offset);
@@ -475,7 +463,7 @@ void zoom(const PlotContext& c, const std::string& out) {
                      q(fmt::format("{} {}", level ? "rise" : "fall", format_instant(ts.seconds(t), res_s))), rel(t),
                      level ? "left" : "right", level ? "0.4" : "-0.4", kViolationColour);
   }
-  std::vector<Row4> rows;
+  std::vector<std::tuple<double, double, double, double>> rows;
   const auto& bins = z.samples.bins();
   bool reduced = false;
   for (std::size_t k = 0; k < bins.size(); ++k) {
