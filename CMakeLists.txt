@@ -29,68 +29,39 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 
-# The library: readers, measurement, checks and report writers. It never prints.
-add_library(servoscope_core STATIC
-  src/time.cpp
-  src/diagnostic.cpp
-  src/file_source.cpp
-  src/formats.cpp
-  src/vcd_reader.cpp
-  src/vcd_writer.cpp
-  src/schedule.cpp
-  src/pulse_train.cpp
-  src/analog_model.cpp
-  src/waveform.cpp
-  src/waveform_vcd.cpp
-  src/waveform_scope_csv.cpp
-  src/waveform_logic_csv.cpp
-  src/waveform_timer_trace.cpp
-  src/csv_dialects.cpp
-  src/csv_reader.cpp
-  src/analog_edges.cpp
-  src/signal_select.cpp
-  src/pulse_detector.cpp
-  src/para.cpp
-  src/spec.cpp
-  src/sensor_log.cpp
-  src/checker.cpp
-  src/states.cpp
-  src/timer1.cpp
-  src/timer1_pin.cpp
-  src/register_check.cpp
-  src/timer_trace_reader.cpp
-  src/analysis.cpp
-  src/report_text.cpp
-  src/report_json.cpp
-  src/report_junit.cpp
-)
-target_include_directories(servoscope_core PUBLIC include)
-target_link_libraries(servoscope_core PUBLIC fmt::fmt PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+# The library, one target per pipeline stage (README: Layout). A stage links
+# only the stages below it, and its headers refuse to be included from a
+# stage below theirs (include/servoscope/base/stage.hpp), so a wrong include
+# fails the build. None of them prints.
+set(SERVOSCOPE_STAGES base para avr read measure check generate plot report cli)
 
-# Plots and the HTML report: gnuplot through gnuplot-iostream (which needs Boost).
+# servoscope_stage(NAME SOURCES… [LINKS targets…]): the library of stage NAME.
+function(servoscope_stage name)
+  cmake_parse_arguments(PARSE_ARGV 1 S "" "" "SOURCES;LINKS")
+  string(TOUPPER "${name}" upper)
+  add_library(servoscope_${name} STATIC ${S_SOURCES})
+  target_include_directories(servoscope_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_compile_definitions(servoscope_${name} PRIVATE SERVOSCOPE_STAGE=SERVOSCOPE_STAGE_${upper})
+  target_link_libraries(servoscope_${name} PUBLIC fmt::fmt ${S_LINKS})
+endfunction()
+
 find_package(Boost REQUIRED COMPONENTS iostreams system filesystem)
-add_library(servoscope_plot STATIC
-  src/plot_data.cpp
-  src/plot.cpp
-  src/report_html.cpp
-)
-target_link_libraries(servoscope_plot PUBLIC servoscope_core PRIVATE Boost::iostreams Boost::system Boost::filesystem)
+add_subdirectory(src/base)
+add_subdirectory(src/para)
+add_subdirectory(src/avr)
+add_subdirectory(src/read)
+add_subdirectory(src/measure)
+add_subdirectory(src/check)
+add_subdirectory(src/generate)
+add_subdirectory(src/plot)
+add_subdirectory(src/report)
 
-# The command-line tool: a thin layer over the library; only it includes CLI11.
-add_executable(servoscope
-  src/cli/main.cpp
-  src/cli/measure_command.cpp
-  src/cli/check_command.cpp
-  src/cli/signals_command.cpp
-  src/cli/para_command.cpp
-  src/cli/spec_command.cpp
-  src/cli/generate_command.cpp
-  src/cli/plot_command.cpp
-  src/cli/plots.cpp
-  src/cli/output_file.cpp
-)
-target_link_libraries(servoscope PRIVATE servoscope_core servoscope_plot CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)
-set_target_properties(servoscope PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# Everything but the command line: what a C++ program links to use servoscope.
+add_library(servoscope_core INTERFACE)
+target_link_libraries(servoscope_core INTERFACE servoscope_report servoscope_plot servoscope_generate
+                      servoscope_check servoscope_measure servoscope_read servoscope_avr servoscope_para servoscope_base)
+
+add_subdirectory(src/cli)
 
 # Benchmark input generator (scripts/bench); never part of the tool.
 add_executable(servoscope-bench-gen bench/make_vcd.cpp)

@@ -5,7 +5,7 @@
  * Each 20 ms frame, the Timer1 overflow (TOP) first writes to OCR1A the width
  * decided in the previous frame, then reads the six ultrasonic distances
  * (here a scripted corridor, corridor_scenario.h), runs the Para-analyzer
- * from the shared header (include/servoscope/para_analyzer.h) and writes the
+ * from the shared header (include/servoscope/para/para_analyzer.h) and writes the
  * new state number on PORTD; its width goes out at the next TOP. (Writing
  * first keeps the simulator work-around below at a fixed point of the
  * frame, before the slow 64-bit arithmetic of the decision.) Timer1

@@ -4,7 +4,7 @@
 #ifndef CORRIDOR_DECIDE_H
 #define CORRIDOR_DECIDE_H
 #include "corridor_states.h"
-#include "servoscope/para_analyzer.h"
+#include "servoscope/para/para_analyzer.h"
 
 static inline int32_t corridor_side(const uint8_t* cm) {
 #if SPEC_COMBINE_MEAN

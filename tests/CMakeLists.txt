@@ -35,7 +35,7 @@ servoscope_test(test_timer1)
 servoscope_test(test_timer1_pin)
 servoscope_test(test_generate)
 servoscope_test(test_plot)
-target_link_libraries(test_plot PRIVATE servoscope_plot)
+
 add_dependencies(test_plot servoscope)
 # The VCDs the generator writes, read by sigrok-cli, vcd2fst and simavr.
 add_test(NAME generate.vcd_read_by_other_tools

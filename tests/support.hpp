@@ -8,7 +8,7 @@
 #include <sstream>
 #include <string>
 
-#include "servoscope/capture.hpp"
+#include "servoscope/read/capture.hpp"
 
 namespace servoscope::test {
 

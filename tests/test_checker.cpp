@@ -2,8 +2,8 @@
 
 #include <random>
 
-#include "servoscope/checker.hpp"
-#include "servoscope/spec.hpp"
+#include "servoscope/check/checker.hpp"
+#include "servoscope/check/spec.hpp"
 #include "support.hpp"
 
 using namespace servoscope;

@@ -8,9 +8,9 @@
 #include <functional>
 #include <random>
 
-#include "servoscope/analysis.hpp"
-#include "servoscope/csv_reader.hpp"
-#include "servoscope/formats.hpp"
+#include "servoscope/check/analysis.hpp"
+#include "servoscope/read/csv_reader.hpp"
+#include "servoscope/read/formats.hpp"
 #include "support.hpp"
 
 using namespace servoscope;

@@ -7,9 +7,9 @@
 
 #include <random>
 
-#include "servoscope/analysis.hpp"
-#include "servoscope/schedule.hpp"
-#include "servoscope/waveform.hpp"
+#include "servoscope/check/analysis.hpp"
+#include "servoscope/generate/schedule.hpp"
+#include "servoscope/generate/waveform.hpp"
 #include "support.hpp"
 
 using namespace servoscope;

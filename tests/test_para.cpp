@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "servoscope/para.hpp"
+#include "servoscope/para/para.hpp"
 
 using namespace servoscope::para;
 

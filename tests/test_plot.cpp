@@ -10,8 +10,8 @@
 #include <set>
 #include <sstream>
 
-#include "servoscope/plot.hpp"
-#include "servoscope/report_html.hpp"
+#include "servoscope/plot/plot.hpp"
+#include "servoscope/report/report_html.hpp"
 #include "support.hpp"
 
 using namespace servoscope;

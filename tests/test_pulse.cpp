@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "servoscope/pulse.hpp"
+#include "servoscope/measure/pulse.hpp"
 
 using namespace servoscope;
 

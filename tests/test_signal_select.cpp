@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "servoscope/diagnostic.hpp"
-#include "servoscope/signal_select.hpp"
+#include "servoscope/base/diagnostic.hpp"
+#include "servoscope/read/signal_select.hpp"
 
 using namespace servoscope;
 

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "servoscope/diagnostic.hpp"
-#include "servoscope/spec.hpp"
+#include "servoscope/base/diagnostic.hpp"
+#include "servoscope/check/spec.hpp"
 #include "support.hpp"
 
 using namespace servoscope;

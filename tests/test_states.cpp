@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-#include "servoscope/analysis.hpp"
+#include "servoscope/check/analysis.hpp"
 #include "support.hpp"
 
 using namespace servoscope;

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "servoscope/time.hpp"
+#include "servoscope/base/time.hpp"
 
 using namespace servoscope;
 

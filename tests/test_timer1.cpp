@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "servoscope/register_check.hpp"
-#include "servoscope/timer1.hpp"
+#include "servoscope/check/register_check.hpp"
+#include "servoscope/avr/timer1.hpp"
 
 using namespace servoscope;
 

@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "servoscope/timer1_pin.hpp"
+#include "servoscope/avr/timer1_pin.hpp"
 
 using namespace servoscope;
 

@@ -3,10 +3,10 @@
 
 #include <fmt/format.h>
 
-#include "servoscope/analysis.hpp"
-#include "servoscope/formats.hpp"
-#include "servoscope/signal_select.hpp"
-#include "servoscope/vcd_reader.hpp"
+#include "servoscope/check/analysis.hpp"
+#include "servoscope/read/formats.hpp"
+#include "servoscope/read/signal_select.hpp"
+#include "servoscope/read/vcd_reader.hpp"
 #include "support.hpp"
 
 namespace test = servoscope::test;

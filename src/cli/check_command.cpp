@@ -16,8 +16,8 @@
 #include "common.hpp"
 #include "output_file.hpp"
 #include "plots.hpp"
-#include "servoscope/report.hpp"
-#include "servoscope/report_html.hpp"
+#include "servoscope/report/report.hpp"
+#include "servoscope/report/report_html.hpp"
 
 namespace servoscope::cli {
 namespace {

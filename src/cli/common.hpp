@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "servoscope/analysis.hpp"
+#include "servoscope/check/analysis.hpp"
 
 namespace servoscope::cli {
 

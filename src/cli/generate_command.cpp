@@ -6,10 +6,10 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "output_file.hpp"
-#include "servoscope/formats.hpp"
-#include "servoscope/schedule.hpp"
-#include "servoscope/vcd_writer.hpp"
-#include "servoscope/waveform.hpp"
+#include "servoscope/read/formats.hpp"
+#include "servoscope/generate/schedule.hpp"
+#include "servoscope/generate/vcd_writer.hpp"
+#include "servoscope/generate/waveform.hpp"
 
 namespace servoscope::cli {
 namespace {

@@ -5,8 +5,8 @@
 #include <map>
 
 #include "commands.hpp"
-#include "servoscope/diagnostic.hpp"
-#include "servoscope/plot.hpp"
+#include "servoscope/base/diagnostic.hpp"
+#include "servoscope/plot/plot.hpp"
 
 int main(int argc, char** argv) {
   using namespace servoscope::cli;

@@ -6,7 +6,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "output_file.hpp"
-#include "servoscope/report.hpp"
+#include "servoscope/report/report.hpp"
 
 namespace servoscope::cli {
 namespace {

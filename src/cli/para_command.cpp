@@ -4,12 +4,12 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "servoscope/plot.hpp"
+#include "servoscope/plot/plot.hpp"
 #include "output_file.hpp"
-#include "servoscope/diagnostic.hpp"
-#include "servoscope/para.hpp"
-#include "servoscope/sensor_log.hpp"
-#include "servoscope/spec.hpp"
+#include "servoscope/base/diagnostic.hpp"
+#include "servoscope/para/para.hpp"
+#include "servoscope/read/sensor_log.hpp"
+#include "servoscope/check/spec.hpp"
 
 namespace servoscope::cli {
 namespace {
@@ -203,7 +203,7 @@ Run setup_para(CLI::App& app) {
       "  servoscope para --grid 0.01 --chain seed                     the seed's 1777 undecided points\n"
       "  servoscope para --sensors log.csv --spec specs/corridor-robot.toml\n"
       "  servoscope para --lattice lattice.svg --spec specs/corridor-robot.toml --sensors log.csv\n"
-      "Evidence is exact per-mille arithmetic, the same as the firmware's (include/servoscope/para_analyzer.h).");
+      "Evidence is exact per-mille arithmetic, the same as the firmware's (include/servoscope/para/para_analyzer.h).");
   return [o] { return run(*o); };
 }
 

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "servoscope/plot.hpp"
-#include "servoscope/report.hpp"
+#include "servoscope/plot/plot.hpp"
+#include "servoscope/report/report.hpp"
 
 namespace servoscope::cli {
 

@@ -3,8 +3,8 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "servoscope/waveform.hpp"
-#include "servoscope/formats.hpp"
+#include "servoscope/generate/waveform.hpp"
+#include "servoscope/read/formats.hpp"
 
 namespace servoscope::cli {
 namespace {

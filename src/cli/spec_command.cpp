@@ -5,9 +5,9 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "servoscope/para.hpp"
-#include "servoscope/report.hpp"
-#include "servoscope/spec.hpp"
+#include "servoscope/para/para.hpp"
+#include "servoscope/report/report.hpp"
+#include "servoscope/check/spec.hpp"
 
 namespace servoscope::cli {
 namespace {

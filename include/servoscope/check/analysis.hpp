@@ -1,0 +1,81 @@
+// One capture file, end to end: read it, follow the chosen signal, measure
+// every pulse and, given a spec, check it. Constant memory whatever the
+// file's length; results in ticks, formatted only by the report writers.
+#pragma once
+#define SERVOSCOPE_HEADER_STAGE SERVOSCOPE_STAGE_CHECK
+#include "servoscope/base/stage.hpp"
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "servoscope/read/analog_edges.hpp"
+#include "servoscope/check/checker.hpp"
+#include "servoscope/base/diagnostic.hpp"
+#include "servoscope/measure/pulse.hpp"
+#include "servoscope/check/spec.hpp"
+#include "servoscope/check/states.hpp"
+#include "servoscope/avr/timer1.hpp"
+
+namespace servoscope {
+
+// Receives every pulse as it is measured (e.g. the --pulses writer).
+class PulseListener : public PulseSink {
+ public:
+  virtual void on_start(const std::string& signal, Timescale ts) = 0;
+  // The Para-analyzer state the next pulse is counted in (when states are
+  // known: -1 none), called just before on_pulse.
+  virtual void on_state(int /*state*/) {}
+};
+
+struct AnalysisOptions {
+  std::string signal;                  // query; "" = the only 1-bit signal
+  std::string format;                  // "" = detect from the content
+  Polarity polarity = Polarity::high;
+  const Spec* spec = nullptr;          // no spec: measure only
+  std::size_t max_violations = 1000;   // kept in full; all are counted
+  PulseListener* listener = nullptr;
+
+  // Where the Para-analyzer state comes from (at most one of the first three;
+  // sensors may also come with a state signal or log, to check para-state):
+  std::string state_signal;  // a signal of the capture: vector, bit, or "B0,B1,B2,B3" (LSB first)
+  std::string states_log;    // CSV time_s,state
+  bool infer_states = false; // classify each pulse by its width
+  std::string sensors_log;   // CSV time_s + six distances: states computed here
+
+  AnalogOptions analog;      // scope captures: levels, reference, hysteresis, glitch filter
+
+  // Timer1 register traces (simavr's OCR1AL/H, ICR1L/H, TCCR1A/B) in a VCD:
+  // each pulse is compared with the width the registers give.
+  bool registers = true;
+  double clock_hz = 16e6;    // the MCU clock; VCDs do not say it
+};
+
+struct FileResult {
+  std::string file, format, signal;
+  Timescale timescale;
+  Tick start = 0, end = 0;
+  DurationStats width, period;
+  ViolationLog violations;
+  std::array<bool, kRuleCount> checked{};  // rules the spec enables
+  Warnings warnings;
+
+  Femtos resolution = 0;     // time resolution: the tick, or a scope's sample interval
+  DurationStats rise_time, fall_time;  // 10–90 % transitions of analog edges
+  std::optional<AnalogLevels> levels;  // analog captures: where the edges were taken
+  double overshoot_max = 0, overshoot_sum = 0;  // fractions of the amplitude
+  std::uint64_t overshoot_n = 0;
+
+  std::uint64_t register_artefacts = 0;  // pulses in frames where the firmware restarted Timer1
+
+  std::string state_source;  // how states were known ("" = not at all)
+  std::array<DurationStats, 13> state_widths;  // pulse widths by state 0..12
+
+  std::uint64_t pulses() const { return width.count(); }
+  bool passed() const { return violations.total() == 0; }
+};
+
+// Throws InputError for input that cannot be read.
+FileResult analyse(const std::string& file, const AnalysisOptions& options);
+
+}  // namespace servoscope

@@ -1,0 +1,68 @@
+// A servo's timing spec, read from TOML (schema in specs/README.md). Every
+// duration is held in femtoseconds so comparisons with capture ticks are exact.
+#pragma once
+#define SERVOSCOPE_HEADER_STAGE SERVOSCOPE_STAGE_CHECK
+#include "servoscope/base/stage.hpp"
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "servoscope/para/para.hpp"
+#include "servoscope/read/evidence.hpp"
+#include "servoscope/base/time.hpp"
+
+namespace servoscope {
+
+// [[state]]: what one Para-analyzer state commands, as a pulse window.
+struct StateSpec {
+  int id = 0;               // 1..12
+  std::string action;
+  std::optional<double> angle_deg;
+  Femtos width = 0;         // from width_ms, or from angle_deg through [angle]
+  Femtos tolerance = 0;     // tolerance_us, default [pulse].tolerance_us
+  std::uint32_t line = 0;
+  Femtos lo() const { return width - tolerance; }
+  Femtos hi() const { return width + tolerance; }
+};
+
+struct Spec {
+  std::string path;
+  std::string name;
+
+  // [pulse]: the manufacturer's pulse range and how far beyond it is allowed
+  Femtos pulse_min = 0, pulse_max = 0, tolerance = 0;
+
+  // [period]: frame period limits; optional (rule `period` is off without it)
+  bool has_period = false;
+  Femtos period_nominal = 0, period_min = 0, period_max = 0;
+  // [period].max_gap_ms: longest time without a rising edge (rule `frame-gap`)
+  bool has_gap = false;
+  Femtos max_gap = 0;
+
+  // [angle]: min_deg at pulse_min, linear to max_deg at pulse_max
+  double angle_min = 0.0, angle_max = 180.0;
+
+  // [end_angle]: optional (rule `end-dwell` is off without it)
+  bool has_end_dwell = false;
+  double zone_deg = 0.0;
+  Femtos max_dwell = 0;
+
+  // [para]: the Para-analyzer's control values and chain, and how long a
+  // state change may take to reach the pulse (frames)
+  pa_control control = PA_CONTROL_DEFAULT;
+  para::Chain chain = para::Chain::canonical;
+  int latency_periods = 2;
+  std::vector<StateSpec> states;  // sorted by id
+  EvidenceSpec evidence;
+
+  const StateSpec* state(int id) const;
+  double angle_of(double width_s) const;
+  // The end zone as a pulse-width distance from pulse_min / pulse_max.
+  Femtos end_zone_width() const;
+};
+
+// Throws InputError located at the offending line of the spec file.
+Spec load_spec(const std::string& path);
+
+}  // namespace servoscope

@@ -1,0 +1,118 @@
+// From sampled volts to logic edges, the IEEE 181 way:
+//   state levels  the modes of the lower and upper halves of the amplitude
+//                 histogram (or given: --levels LOW,HIGH)
+//   edges         the 50 % reference (configurable) with a hysteresis band
+//                 (default 10 % of the amplitude, centred on it) so noise makes
+//                 no edges; the edge time is the last crossing of the
+//                 reference before the band was left, linearly interpolated
+//                 between the two samples around it
+//   metrics       10–90 % transition time and overshoot of each edge
+//   glitches      optional: two edges closer than min_width are both dropped
+// Levels come from the first samples (up to kLevelSamples), buffered; the
+// rest streams through in constant memory.
+#pragma once
+#define SERVOSCOPE_HEADER_STAGE SERVOSCOPE_STAGE_READ
+#include "servoscope/base/stage.hpp"
+#include <algorithm>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "servoscope/read/capture.hpp"
+#include "servoscope/base/time.hpp"
+
+namespace servoscope {
+
+// Sees what AnalogEdges decided and the samples it decided it from, within a
+// window of ticks: what a zoom plot draws.
+class AnalogTap {
+ public:
+  virtual ~AnalogTap() = default;
+  virtual void levels(double low, double high, double lower, double mid, double upper) = 0;
+  virtual void sample(Tick t, double v) = 0;   // every sample in the window
+  virtual void crossing(Tick t, int level) = 0;  // every edge in the window (before the glitch filter)
+};
+
+struct AnalogOptions {
+  AnalogTap* tap = nullptr;
+  Tick tap_from = 0, tap_to = -1;  // the window, in the capture's ticks
+  std::optional<std::pair<double, double>> levels;  // LOW, HIGH volts
+  double mid = 0.5;          // reference, fraction of the amplitude
+  double hysteresis = 0.10;  // band width, fraction of the amplitude
+  Femtos min_width = 0;      // glitch filter (0 = off)
+};
+
+struct EdgeMetrics {
+  bool rising = true;
+  Tick transition = -1;   // 10–90 % (rising) or 90–10 % (falling) time; -1 unknown
+  double overshoot = 0;   // beyond the level the edge went to, fraction of the amplitude
+};
+
+class AnalogEdges {
+ public:
+  static constexpr std::size_t kLevelSamples = 1u << 18;
+
+  // `emit(t, level)` is called for each edge (level 0 or 1) and `metrics` for
+  // its transition time and overshoot once known.
+  struct Output {
+    virtual ~Output() = default;
+    virtual void edge(Tick t, int level, std::uint32_t line) = 0;
+    virtual void metrics(const EdgeMetrics& m) = 0;
+    virtual void levels(const AnalogLevels&) {}
+  };
+
+  AnalogEdges(const AnalogOptions& o, Timescale ts, Output& out)
+      : opt_(o), out_(out), min_width_(ts.ceil_ticks(o.min_width)) {}
+  void sample(Tick t, double v, std::uint32_t line) {
+    // Most samples sit on a settled level, beyond every reference, as did
+    // the one before: nothing can cross, only the peak moves.
+    if (quiet_ok_ && ((state_ == 1 && v > quiet_hi_ && prev_v_ > quiet_hi_) || (state_ == 0 && v < quiet_lo_ && prev_v_ < quiet_lo_))) {
+      peak_ = state_ == 1 ? std::max(peak_, v) : std::min(peak_, v);
+      prev_t_ = t;
+      prev_v_ = v;
+      return;
+    }
+    sample_any(t, v, line);
+  }
+  void finish();
+  bool flat() const { return flat_; }  // one level only: no edges
+
+ private:
+  struct Buffered {
+    Tick t;
+    float v;
+    std::uint32_t line;
+  };
+  void sample_any(Tick t, double v, std::uint32_t line);
+  void decide_levels();
+  void process(Tick t, double v, std::uint32_t line);
+  void deliver(Tick t, int level, std::uint32_t line);
+  static Tick cross(Tick t0, double v0, Tick t1, double v1, double ref);
+
+  AnalogOptions opt_;
+  Output& out_;
+  Tick min_width_;
+  std::vector<Buffered> buffer_;
+  bool ready_ = false, flat_ = false;
+  double low_ = 0, high_ = 0, mid_ = 0, upper_ = 0, lower_ = 0, r10_ = 0, r90_ = 0;
+  double quiet_hi_ = 0, quiet_lo_ = 0;  // beyond these (both samples) nothing can cross
+  bool quiet_ok_ = false;               // levels known, a previous sample, no tap
+  int state_ = -1;  // -1 unknown, 0 low, 1 high
+  bool have_prev_ = false;
+  Tick prev_t_ = 0;
+  double prev_v_ = 0;
+  Tick up_mid_ = 0, down_mid_ = 0, up10_ = 0, down90_ = 0;
+  bool have_up_mid_ = false, have_down_mid_ = false, have_up10_ = false, have_down90_ = false;
+  bool want90_ = false, want10_ = false;
+  Tick edge_t_ = 0;
+  double peak_ = 0;
+  EdgeMetrics pending_metrics_;
+  bool have_metrics_ = false;
+  // glitch filter: an edge held until the next one shows it is not a glitch
+  bool held_ = false;
+  Tick held_t_ = 0;
+  int held_level_ = 0;
+  std::uint32_t held_line_ = 0;
+};
+
+}  // namespace servoscope

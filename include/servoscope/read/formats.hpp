@@ -1,0 +1,37 @@
+// The registry of capture formats: one reader per format, chosen from the
+// file's first bytes (the extension only breaks ties).
+#pragma once
+#define SERVOSCOPE_HEADER_STAGE SERVOSCOPE_STAGE_READ
+#include "servoscope/base/stage.hpp"
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "servoscope/read/analog_edges.hpp"
+#include "servoscope/read/capture.hpp"
+#include "servoscope/base/diagnostic.hpp"
+
+namespace servoscope {
+
+struct FormatInfo {
+  std::string_view id;           // as given to --format
+  std::string_view description;
+  std::string_view extensions;   // for the listing only
+};
+
+const std::vector<FormatInfo>& known_formats();
+
+// The format of a file whose first bytes are `head`; throws InputError when
+// nothing matches.
+std::string detect_format(const std::string& file, std::string_view head);
+
+std::unique_ptr<Reader> make_reader(std::string_view format, const std::string& file, CaptureSink& sink,
+                                    Warnings& warnings, const AnalogOptions& analog = {});
+
+// Reads `file` in chunks through the reader of `format` ("" = detect) and
+// returns the format used. Throws InputError for unreadable files.
+std::string read_capture(const std::string& file, std::string_view format, CaptureSink& sink, Warnings& warnings,
+                         const AnalogOptions& analog = {});
+
+}  // namespace servoscope

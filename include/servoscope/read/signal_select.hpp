@@ -1,0 +1,26 @@
+// Choosing the signal to measure: by name, dotted path, path suffix, bit of a
+// vector ("PORTD[1]") or identifier code ("id:!"); with no query, the only
+// 1-bit signal. Declarations sharing an identifier are one signal.
+#pragma once
+#define SERVOSCOPE_HEADER_STAGE SERVOSCOPE_STAGE_READ
+#include "servoscope/base/stage.hpp"
+#include <string>
+#include <string_view>
+
+#include "servoscope/read/capture.hpp"
+
+namespace servoscope {
+
+struct SignalChoice {
+  Probe probe;
+  std::string display;  // "PORTD[1]", "tb.dut.clk"
+};
+
+// Throws InputError (located at the file) listing the candidates when the
+// query matches none, several, or a signal that is not one bit.
+SignalChoice select_signal(const CaptureHeader& header, const std::string& file, std::string_view query);
+
+// Like select_signal, but the whole value of a signal of any width.
+SignalChoice select_value(const CaptureHeader& header, const std::string& file, std::string_view query);
+
+}  // namespace servoscope

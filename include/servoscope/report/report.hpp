@@ -1,0 +1,73 @@
+// Report writers: human text, JSON and JUnit XML. They format ticks as
+// seconds; nothing else in the library does.
+#pragma once
+#define SERVOSCOPE_HEADER_STAGE SERVOSCOPE_STAGE_REPORT
+#include "servoscope/base/stage.hpp"
+#include <cstdio>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "servoscope/check/analysis.hpp"
+
+namespace servoscope {
+
+// The outcome of one file of a run: a result, or the error that stopped it.
+struct FileOutcome {
+  std::string file;
+  std::optional<FileResult> result;
+  std::string error;  // "file:line:col: error: …" when result is empty
+};
+
+// "file:123: violation: pulse-width 2.503 ms > 2.020 ms at 1.900030 s"
+std::string violation_line(const FileResult& r, const Violation& v);
+// A limit violated by no more than the capture's resolution (a scope's
+// sample interval): a finer capture could give the other verdict.
+bool within_resolution(const FileResult& r, const Violation& v);
+
+// A duration of this file as the reports print it: digits down to a tenth of
+// its resolution ("2.040 ms" on a 10 µs scope record, "1.50013 ms" at 10 ns).
+std::string format_file_duration(const FileResult& r, double seconds);
+
+void write_measure_text(std::ostream& out, const FileResult& r);
+void write_spec_text(std::ostream& out, const Spec& spec);
+// `max_lines` violation lines per rule and file are printed (0 = all).
+void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& spec,
+                      std::size_t max_lines);
+
+// JSON object of one file (keys in seconds); see README for the schema.
+std::string json_result(const FileResult& r, const Spec* spec);
+// An array when there are several results, the object itself for one.
+std::string json_results(const std::vector<FileOutcome>& outcomes, const Spec* spec);
+
+// Appends ticks as exact decimal seconds ("0.00046649"): integer arithmetic,
+// no rounding, and several times faster than printing a double.
+void append_seconds(std::string& out, Tick ticks, Timescale ts);
+
+// Streams `"pulses":[…]` inside a measure JSON object, pulse by pulse, in
+// constant memory.
+class JsonPulseWriter final : public PulseListener {
+ public:
+  JsonPulseWriter(std::FILE* out, std::string file) : out_(out), file_(std::move(file)) {}
+  ~JsonPulseWriter() override;
+  void on_start(const std::string& signal, Timescale ts) override;
+  void on_pulse(const Pulse& p) override;
+  // Writes the summary keys and closes the object.
+  void finish(const FileResult& r);
+
+ private:
+  void flush();
+  std::FILE* out_;
+  std::string file_;
+  Timescale ts_;
+  bool first_ = true;
+  std::string buf_;
+};
+
+// Text for XML and HTML: & < > " ' escaped, control characters blanked.
+std::string xml_escape(std::string_view s);
+
+void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& spec);
+
+}  // namespace servoscope

@@ -1,0 +1,28 @@
+// A one-file HTML report: the verdict, per-file and per-state tables, the
+// violations with their times and source lines, and the plots as inline SVG
+// (no scripts, no network). Each figure's ids are prefixed so that several
+// gnuplot SVGs live in one page.
+#pragma once
+#define SERVOSCOPE_HEADER_STAGE SERVOSCOPE_STAGE_REPORT
+#include "servoscope/base/stage.hpp"
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "servoscope/report/report.hpp"
+
+namespace servoscope {
+
+struct HtmlFigure {
+  std::string caption;
+  std::string svg;  // a gnuplot SVG file's text
+};
+
+// `figures[i]` belong to `outcomes[i]`; `shared` (e.g. the lattice) come after
+// the files. At most `max_violations` violations of each rule and file are
+// listed, in time order.
+void write_html_report(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& spec,
+                       const std::vector<std::vector<HtmlFigure>>& figures, const std::vector<HtmlFigure>& shared,
+                       std::size_t max_violations = 100);
+
+}  // namespace servoscope

@@ -1,0 +1,103 @@
+#include "servoscope/base/time.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace servoscope {
+
+double Timescale::seconds(Tick t) const {
+  Femtos fs;
+  if (!__builtin_mul_overflow(t, fs_per_tick, &fs)) return static_cast<double>(fs) / 1e15;
+  return static_cast<double>(static_cast<long double>(t) * static_cast<long double>(fs_per_tick) / 1e15L);
+}
+
+Tick Timescale::floor_ticks(Femtos d) const {
+  Tick q = d / fs_per_tick;
+  if (d % fs_per_tick != 0 && d < 0) --q;
+  return q;
+}
+
+Tick Timescale::ceil_ticks(Femtos d) const {
+  Tick q = d / fs_per_tick;
+  if (d % fs_per_tick != 0 && d > 0) ++q;
+  return q;
+}
+
+std::string Timescale::to_string() const {
+  static constexpr std::array<std::pair<Femtos, const char*>, 6> units{{
+      {1'000'000'000'000'000, "s"}, {1'000'000'000'000, "ms"}, {1'000'000'000, "us"},
+      {1'000'000, "ns"}, {1'000, "ps"}, {1, "fs"}}};
+  for (auto [fs, name] : units)
+    if (fs_per_tick % fs == 0) return fmt::format("{} {}", fs_per_tick / fs, name);
+  return fmt::format("{} fs", fs_per_tick);
+}
+
+std::optional<Timescale> parse_timescale(std::string_view magnitude, std::string_view unit) {
+  Femtos m = 0;
+  if (magnitude == "1") m = 1;
+  else if (magnitude == "10") m = 10;
+  else if (magnitude == "100") m = 100;
+  else return std::nullopt;
+  Femtos u = 0;
+  if (unit == "s") u = 1'000'000'000'000'000;
+  else if (unit == "ms") u = 1'000'000'000'000;
+  else if (unit == "us") u = 1'000'000'000;
+  else if (unit == "ns") u = 1'000'000;
+  else if (unit == "ps") u = 1'000;
+  else if (unit == "fs") u = 1;
+  else return std::nullopt;
+  return Timescale{m * u};
+}
+
+Femtos femtos_from_seconds(double s) { return static_cast<Femtos>(std::llround(s * 1e15)); }
+
+namespace {
+struct Unit { double scale; const char* name; };
+
+Unit pick_unit(double s) {
+  double a = std::fabs(s);
+  if (a >= 1.0 || a == 0.0) return {1.0, "s"};
+  if (a >= 1e-3) return {1e3, "ms"};
+  if (a >= 1e-6) return {1e6, "µs"};
+  return {1e9, "ns"};
+}
+
+std::string trimmed(double v, int min_decimals, int max_decimals) {
+  std::string s = fmt::format("{:.{}f}", v, max_decimals);
+  auto dot = s.find('.');
+  if (dot == std::string::npos) return s;
+  std::size_t keep = dot + 1 + static_cast<std::size_t>(min_decimals);
+  while (s.size() > keep && s.back() == '0') s.pop_back();
+  if (s.back() == '.') s.pop_back();
+  return s;
+}
+
+int decimals_for(double resolution_in_unit, int min_decimals) {
+  if (!(resolution_in_unit > 0)) return min_decimals;
+  int d = static_cast<int>(std::ceil(-std::log10(resolution_in_unit) - 1e-9));
+  return std::clamp(d, min_decimals, 12);
+}
+}  // namespace
+
+std::string format_duration(double seconds, double resolution_s, int min_decimals) {
+  Unit u = pick_unit(seconds);
+  int d = decimals_for(resolution_s * u.scale, min_decimals);
+  return trimmed(seconds * u.scale, min_decimals, d) + " " + u.name;
+}
+
+std::string format_instant(double seconds, double resolution_s) {
+  // fixed digits, so that columns of time stamps line up
+  return fmt::format("{:.{}f} s", seconds, decimals_for(resolution_s, 6));
+}
+
+std::string format_frequency(double hz) {
+  if (!std::isfinite(hz)) return "-";
+  if (hz >= 1e6) return fmt::format("{:.7g} MHz", hz / 1e6);
+  if (hz >= 1e3) return fmt::format("{:.7g} kHz", hz / 1e3);
+  return fmt::format("{:.7g} Hz", hz);
+}
+
+}  // namespace servoscope

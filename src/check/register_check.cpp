@@ -1,0 +1,65 @@
+#include "servoscope/check/register_check.hpp"
+
+#include <cmath>
+#include <cstdlib>
+
+namespace servoscope {
+
+RegisterCheck::RegisterCheck(Timescale ts, double clock_hz, ViolationLog& log)
+    : ts_(ts),
+      fs_per_cycle_(1e15 / clock_hz),
+      log_(log),
+      pin_([this](std::uint64_t cycle, int level) {
+        const Tick t = tick_of(cycle);
+        if (level == 1) {
+          rise_ = t;
+          high_ = true;
+        } else if (high_) {
+          expected_.push_back({rise_, t});
+          high_ = false;
+        }
+      }) {
+  pin_.reset(0);
+}
+
+std::uint64_t RegisterCheck::cycle_of(Tick t) const {
+  return static_cast<std::uint64_t>(std::llround(static_cast<double>(t) * static_cast<double>(ts_.fs_per_tick) / fs_per_cycle_));
+}
+
+Tick RegisterCheck::tick_of(std::uint64_t cycle) const {
+  return std::llround(static_cast<double>(cycle) * fs_per_cycle_ / static_cast<double>(ts_.fs_per_tick));
+}
+
+void RegisterCheck::write(Tick t, T1Reg r, std::uint8_t v) {
+  const bool running = regs_.prescaler() != 0;
+  regs_.write(r, v);
+  if (r == T1Reg::tccr1b && running && regs_.prescaler() == 0) restarts_.push_back(t);
+  pin_.write(cycle_of(t), r, v);
+}
+
+void RegisterCheck::on_pulse(const Pulse& p, int state) {
+  const int n = std::max(regs_.prescaler(), 1);
+  const Femtos tolerance = static_cast<Femtos>(n * fs_per_cycle_) + ts_.fs_per_tick;
+  const Tick tol = ts_.ceil_ticks(tolerance);
+  // the capture has been read up to the next rise: the registers are known that far
+  pin_.run_until(cycle_of(p.period >= 0 ? p.rise + p.period : p.fall + tol));
+  // the rebuilt pulse nearest to this one (the two drift apart by the
+  // simulator's artefacts, never by a frame)
+  while (expected_.size() >= 2 && std::llabs(expected_[1].rise - p.rise) <= std::llabs(expected_[0].rise - p.rise))
+    expected_.pop_front();
+  while (!restarts_.empty() && restarts_.front() < p.rise - tol) restarts_.pop_front();
+  const bool restarted = !restarts_.empty() && restarts_.front() <= p.fall;
+  const Tick near = ts_.ceil_ticks(femtos_from_seconds(1e-3));
+  Femtos expected_width = 0;
+  bool mismatch = true;
+  if (!expected_.empty() && std::llabs(expected_.front().rise - p.rise) <= near) {
+    const Tick w = expected_.front().fall - expected_.front().rise;
+    expected_width = w * ts_.fs_per_tick;
+    mismatch = std::llabs(p.width() - w) > tol;
+  }
+  if (!mismatch) return;
+  if (restarted) ++artefacts_;
+  else log_.add({Rule::register_mismatch, p.rise, p.width(), expected_width, '~', p.line, state});
+}
+
+}  // namespace servoscope

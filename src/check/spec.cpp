@@ -1,0 +1,261 @@
+#include "servoscope/check/spec.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
+#include <string_view>
+#include <toml++/toml.h>
+
+#include "servoscope/base/diagnostic.hpp"
+
+namespace servoscope {
+namespace {
+
+class SpecReader {
+ public:
+  explicit SpecReader(const std::string& path) : path_(path) {}
+
+  [[noreturn]] void fail(const toml::node* n, const std::string& msg) const {
+    std::uint32_t line = n ? static_cast<std::uint32_t>(n->source().begin.line) : 0;
+    std::uint32_t col = n ? static_cast<std::uint32_t>(n->source().begin.column) : 0;
+    throw InputError({path_, line, col}, msg);
+  }
+
+  // Rejects keys the schema does not know, so a typo is never ignored.
+  void only(const toml::table& t, std::string_view where, std::initializer_list<std::string_view> keys) const {
+    for (auto&& [k, v] : t) {
+      bool ok = false;
+      for (auto key : keys) ok = ok || k.str() == key;
+      if (!ok) {
+        std::string list;
+        for (auto key : keys) list += (list.empty() ? "" : ", ") + std::string(key);
+        fail(&v, fmt::format("unknown key '{}'{}; expected one of: {}", k.str(),
+                             where.empty() ? std::string() : fmt::format(" in [{}]", where), list));
+      }
+    }
+  }
+
+  const toml::table* section(const toml::table& root, std::string_view name, bool required) const {
+    const toml::node* n = root.get(name);
+    if (!n) {
+      if (required) fail(nullptr, fmt::format("missing section [{}]", name));
+      return nullptr;
+    }
+    if (!n->is_table()) fail(n, fmt::format("'{}' must be a table: [{}]", name, name));
+    return n->as_table();
+  }
+
+  std::optional<double> number(const toml::table& t, std::string_view section, std::string_view key,
+                               bool required) const {
+    const toml::node* n = t.get(key);
+    if (!n) {
+      if (required) fail(&t, fmt::format("[{}] needs '{}'", section, key));
+      return std::nullopt;
+    }
+    double v = 0;
+    if (auto i = n->as_integer()) v = static_cast<double>(i->get());
+    else if (auto f = n->as_floating_point()) v = f->get();
+    else fail(n, fmt::format("{}.{} must be a number", section, key));
+    if (!std::isfinite(v)) fail(n, fmt::format("{}.{} must be finite", section, key));
+    last_ = n;
+    return v;
+  }
+
+  // A duration key: value × unit seconds, positive and below 9000 s.
+  std::optional<Femtos> duration(const toml::table& t, std::string_view section, std::string_view key, double unit,
+                                 bool required, bool allow_zero = false) const {
+    auto v = number(t, section, key, required);
+    if (!v) return std::nullopt;
+    if (*v < 0 || (*v == 0 && !allow_zero) || *v * unit > 9000)
+      fail(last_, fmt::format("{}.{} = {} is out of range (must be {} and below 9000 s)", section, key, *v,
+                              allow_zero ? "≥ 0" : "> 0"));
+    return femtos_from_seconds(*v * unit);
+  }
+
+  const toml::node* last() const { return last_; }
+
+ private:
+  std::string path_;
+  mutable const toml::node* last_ = nullptr;
+};
+
+}  // namespace
+
+Spec load_spec(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    std::string d(e.description());
+    if (b.line == 0) throw InputError({path, 0, 0}, "cannot read spec: " + d);
+    throw InputError({path, static_cast<std::uint32_t>(b.line), static_cast<std::uint32_t>(b.column)}, d);
+  }
+  SpecReader r(path);
+  Spec s;
+  s.path = path;
+  r.only(root, "", {"name", "description", "manufacturer", "pulse", "period", "angle", "end_angle", "para", "evidence",
+                    "state"});
+  if (auto* n = root.get("name")) {
+    if (!n->is_string()) r.fail(n, "name must be a string");
+    s.name = n->as_string()->get();
+  }
+
+  const toml::table& pulse = *r.section(root, "pulse", true);
+  r.only(pulse, "pulse", {"min_ms", "max_ms", "tolerance_us"});
+  s.pulse_min = *r.duration(pulse, "pulse", "min_ms", 1e-3, true);
+  s.pulse_max = *r.duration(pulse, "pulse", "max_ms", 1e-3, true);
+  if (s.pulse_max <= s.pulse_min) r.fail(r.last(), "pulse.max_ms must be greater than pulse.min_ms");
+  s.tolerance = r.duration(pulse, "pulse", "tolerance_us", 1e-6, false, true).value_or(0);
+  if (s.tolerance >= s.pulse_min) r.fail(r.last(), "pulse.tolerance_us must be smaller than pulse.min_ms");
+
+  if (auto* period = r.section(root, "period", false)) {
+    r.only(*period, "period", {"nominal_ms", "min_ms", "max_ms", "max_gap_ms"});
+    auto mn = r.duration(*period, "period", "min_ms", 1e-3, false);
+    auto mx = r.duration(*period, "period", "max_ms", 1e-3, false);
+    auto nom = r.duration(*period, "period", "nominal_ms", 1e-3, false);
+    if (mn || mx) {
+      if (!mn || !mx) r.fail(period, "[period] needs both min_ms and max_ms");
+      if (*mx < *mn) r.fail(period, "period.max_ms must not be below period.min_ms");
+      if (nom && (*nom < *mn || *nom > *mx)) r.fail(period, "period.nominal_ms must lie within min_ms..max_ms");
+      if (*mn <= s.pulse_max) r.fail(period, "period.min_ms must be longer than pulse.max_ms");
+      s.has_period = true;
+      s.period_min = *mn;
+      s.period_max = *mx;
+      s.period_nominal = nom.value_or((*mn + *mx) / 2);
+    }
+    if (auto gap = r.duration(*period, "period", "max_gap_ms", 1e-3, false)) {
+      if (s.has_period && *gap < s.period_max) r.fail(r.last(), "period.max_gap_ms must not be below period.max_ms");
+      s.has_gap = true;
+      s.max_gap = *gap;
+    }
+  }
+
+  if (auto* angle = r.section(root, "angle", false)) {
+    r.only(*angle, "angle", {"min_deg", "max_deg"});
+    s.angle_min = r.number(*angle, "angle", "min_deg", false).value_or(0.0);
+    s.angle_max = r.number(*angle, "angle", "max_deg", false).value_or(180.0);
+    if (s.angle_max == s.angle_min) r.fail(angle, "angle.min_deg and angle.max_deg must differ");
+  }
+
+  if (auto* end = r.section(root, "end_angle", false)) {
+    r.only(*end, "end_angle", {"zone_deg", "max_dwell_s"});
+    s.zone_deg = *r.number(*end, "end_angle", "zone_deg", true);
+    if (s.zone_deg < 0 || s.zone_deg * 2 >= std::fabs(s.angle_max - s.angle_min))
+      r.fail(r.last(), "end_angle.zone_deg must be ≥ 0 and less than half the angle range");
+    s.max_dwell = *r.duration(*end, "end_angle", "max_dwell_s", 1.0, true);
+    s.has_end_dwell = true;
+  }
+
+  if (auto* pa = r.section(root, "para", false)) {
+    r.only(*pa, "para", {"upper_certainty", "lower_certainty", "upper_contradiction", "lower_contradiction", "chain",
+                         "latency_periods"});
+    auto control = [&](std::string_view key, int16_t& out) {
+      if (auto v = r.number(*pa, "para", key, false)) {
+        if (*v < -1 || *v > 1) r.fail(r.last(), fmt::format("para.{} = {} is outside [-1, 1]", key, *v));
+        out = static_cast<int16_t>(std::lround(*v * 1000));
+        if (std::fabs(*v * 1000 - out) > 1e-6) r.fail(r.last(), fmt::format("para.{} has more than 3 decimals", key));
+      }
+    };
+    control("upper_certainty", s.control.c1);
+    control("lower_certainty", s.control.c2);
+    control("upper_contradiction", s.control.c3);
+    control("lower_contradiction", s.control.c4);
+    if (s.control.c2 >= s.control.c1 || s.control.c4 >= s.control.c3)
+      r.fail(pa, "[para] needs lower_certainty < upper_certainty and lower_contradiction < upper_contradiction");
+    if (auto* n = pa->get("chain")) {
+      auto v = n->value<std::string>();
+      if (v == "canonical") s.chain = para::Chain::canonical;
+      else if (v == "seed") s.chain = para::Chain::seed;
+      else r.fail(n, "para.chain must be \"canonical\" or \"seed\"");
+    }
+    if (auto v = r.number(*pa, "para", "latency_periods", false)) {
+      if (*v < 0 || *v > 100 || *v != std::floor(*v)) r.fail(r.last(), "para.latency_periods must be a whole number 0..100");
+      s.latency_periods = static_cast<int>(*v);
+    }
+  }
+
+  if (auto* ev = r.section(root, "evidence", false)) {
+    r.only(*ev, "evidence", {"proposition", "right", "left", "min_range", "max_range", "unit", "combine"});
+    if (auto* n = ev->get("proposition")) s.evidence.proposition = n->value<std::string>().value_or("");
+    auto names = [&](std::string_view key, std::vector<std::string>& out) {
+      const toml::node* n = ev->get(key);
+      if (!n) return;
+      const toml::array* a = n->as_array();
+      if (!a || a->empty()) r.fail(n, fmt::format("evidence.{} must be a list of sensor column names", key));
+      for (auto& e : *a) {
+        if (!e.is_string()) r.fail(&e, fmt::format("evidence.{} must list names as strings", key));
+        out.push_back(e.as_string()->get());
+      }
+    };
+    names("right", s.evidence.right);
+    names("left", s.evidence.left);
+    if (s.evidence.right.empty() != s.evidence.left.empty()) r.fail(ev, "[evidence] needs both right and left, or neither");
+    if (auto v = r.number(*ev, "evidence", "min_range", false)) s.evidence.min_range = std::llround(*v * 1000);
+    if (auto v = r.number(*ev, "evidence", "max_range", false)) s.evidence.max_range = std::llround(*v * 1000);
+    if (s.evidence.min_range < 0 || s.evidence.max_range <= s.evidence.min_range)
+      r.fail(ev, "[evidence] needs 0 <= min_range < max_range");
+    if (auto* n = ev->get("unit")) s.evidence.unit = n->value<std::string>().value_or("cm");
+    if (auto* n = ev->get("combine")) {
+      auto v = n->value<std::string>();
+      if (v == "min") s.evidence.mean = false;
+      else if (v == "mean") s.evidence.mean = true;
+      else r.fail(n, "evidence.combine must be \"min\" or \"mean\"");
+    }
+  }
+
+  if (const toml::node* st = root.get("state")) {
+    const toml::array* arr = st->as_array();
+    if (!arr) r.fail(st, "state entries are written [[state]]");
+    for (auto& e : *arr) {
+      const toml::table* t = e.as_table();
+      if (!t) r.fail(&e, "state entries are written [[state]]");
+      r.only(*t, "[state]", {"id", "action", "angle_deg", "width_ms", "tolerance_us"});
+      StateSpec ss;
+      ss.line = static_cast<std::uint32_t>(t->source().begin.line);
+      auto id = r.number(*t, "[state]", "id", true);
+      if (*id < 1 || *id > 12 || *id != std::floor(*id)) r.fail(r.last(), fmt::format("state id {} is not 1..12", *id));
+      ss.id = static_cast<int>(*id);
+      if (s.state(ss.id)) r.fail(r.last(), fmt::format("state {} is defined twice", ss.id));
+      if (auto* n = t->get("action")) ss.action = n->value<std::string>().value_or("");
+      auto angle = r.number(*t, "[state]", "angle_deg", false);
+      auto width = r.duration(*t, "[state]", "width_ms", 1e-3, false);
+      if (angle.has_value() == width.has_value()) r.fail(t, fmt::format("state {} needs angle_deg or width_ms (one of them)", ss.id));
+      if (angle) {
+        ss.angle_deg = *angle;
+        const double frac = (*angle - s.angle_min) / (s.angle_max - s.angle_min);
+        ss.width = s.pulse_min + static_cast<Femtos>(std::llround(frac * static_cast<double>(s.pulse_max - s.pulse_min)));
+      } else {
+        ss.width = *width;
+      }
+      ss.tolerance = r.duration(*t, "[state]", "tolerance_us", 1e-6, false, true).value_or(s.tolerance);
+      if (ss.width < s.pulse_min || ss.width > s.pulse_max)
+        r.fail(t, fmt::format("state {} asks for {:g} ms, outside the manufacturer's {:g}..{:g} ms", ss.id,
+                              seconds_from_femtos(ss.width) * 1e3, seconds_from_femtos(s.pulse_min) * 1e3,
+                              seconds_from_femtos(s.pulse_max) * 1e3));
+      s.states.push_back(ss);
+    }
+    std::sort(s.states.begin(), s.states.end(), [](auto& a, auto& b) { return a.id < b.id; });
+  }
+  return s;
+}
+
+const StateSpec* Spec::state(int id) const {
+  for (auto& st : states)
+    if (st.id == id) return &st;
+  return nullptr;
+}
+
+double Spec::angle_of(double width_s) const {
+  const double lo = seconds_from_femtos(pulse_min), hi = seconds_from_femtos(pulse_max);
+  return angle_min + (width_s - lo) / (hi - lo) * (angle_max - angle_min);
+}
+
+Femtos Spec::end_zone_width() const {
+  const double frac = zone_deg / std::fabs(angle_max - angle_min);
+  return static_cast<Femtos>(std::llround(frac * static_cast<double>(pulse_max - pulse_min)));
+}
+
+}  // namespace servoscope

@@ -1,0 +1,66 @@
+// Internal to the CSV reader: what a dialect's header says about the body.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "servoscope/base/diagnostic.hpp"
+#include "servoscope/base/time.hpp"
+
+namespace servoscope::csv {
+
+struct Channel {
+  std::string name;
+  std::size_t col = 0;
+  double scale = 1.0;  // value × scale = volts (or logic level)
+};
+
+struct Layout {
+  std::string dialect;
+  char sep = ',';
+  bool decimal_comma = false;
+  bool digital = false;          // logic levels, one row per change (no interpolation)
+  std::size_t first_data = 0;    // index into the head lines of the first data row
+  // time: a column in units of `time_scale` seconds, or rebuilt as t0 + i·dt
+  std::size_t time_col = 0;
+  bool has_time_col = false;
+  double time_scale = 1.0;
+  bool uniform = false;
+  Femtos t0 = 0, dt = 0;
+  bool t0_from_first_row = false;  // uniform, with t0 from the first row's time column
+  std::vector<Channel> channels;
+};
+
+// A line of the file split into fields (trimmed of spaces and quotes).
+std::vector<std::string_view> split(std::string_view line, char sep);
+std::string_view trim(std::string_view s);
+// A number as instruments write it: leading '+', engineering exponents,
+// decimal comma when asked. False when the field is not a number.
+bool parse_number(std::string_view s, bool decimal_comma, double& out);
+
+// A decimal as written: ±mantissa × 10^exp10 (19 significant digits kept).
+struct Decimal {
+  std::uint64_t mantissa = 0;
+  int exp10 = 0;
+  bool negative = false;
+};
+bool parse_decimal(std::string_view s, char point, Decimal& d);
+bool parse_exponent(const char* p, const char* e, Decimal& d);
+// The decimal × 10^scale_exp10 seconds in femtoseconds, exactly (rounded half
+// up below a femtosecond); false when it does not fit.
+bool femtos_of(const Decimal& d, double scale_exp10, Femtos& out);
+
+bool is_number(std::string_view s);
+double time_name_scale(std::string_view name);  // seconds per unit of a time column's name; 0: not one
+
+struct HeadLine {
+  std::string_view text;  // without the line end
+  std::uint32_t line;
+};
+
+// Builds the layout of `dialect` from the first lines of the file; throws
+// InputError (file:line) when the header is not what the dialect writes.
+Layout parse_header(const std::string& dialect, const std::string& file, const std::vector<HeadLine>& head);
+
+}  // namespace servoscope::csv

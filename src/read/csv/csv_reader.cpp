@@ -1,0 +1,335 @@
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "csv_fast_row.hpp"
+#include "csv_layout.hpp"
+#include "servoscope/read/csv_reader.hpp"
+
+namespace servoscope {
+namespace {
+
+constexpr std::size_t kHeadLines = 64;     // a header is read from at most this many lines
+constexpr std::size_t kMaxLine = 1u << 20;
+constexpr Femtos kFsPerTick = 1000;        // CSV times are picoseconds
+
+class CsvReader final : public Reader {
+ public:
+  CsvReader(std::string dialect, std::string file, CaptureSink& sink, Warnings& w, const AnalogOptions& a)
+      : dialect_(std::move(dialect)), file_(std::move(file)), sink_(sink), warnings_(w), analog_(a) {}
+
+  void feed(std::string_view chunk) override {
+    if (done_) return;
+    const char* b = chunk.data();
+    const char* e = b + chunk.size();
+    while (b < e && !done_) {
+      if (fast_ && tail_.empty() && rows_ >= 2) {
+        b = fast_rows(b, e);
+        if (b == e) return;
+      }
+      const char* nl = static_cast<const char*>(std::memchr(b, '\n', static_cast<std::size_t>(e - b)));
+      if (!nl) {
+        tail_.append(b, e);
+        if (tail_.size() > kMaxLine) throw InputError({file_, line_ + 1, 0}, "line longer than 1 MiB: not a CSV export");
+        return;
+      }
+      if (tail_.empty()) {
+        line(std::string_view(b, static_cast<std::size_t>(nl - b)));
+      } else {
+        tail_.append(b, nl);
+        line(tail_);
+        tail_.clear();
+      }
+      b = nl + 1;
+    }
+  }
+
+  void finish() override {
+    if (done_) return;
+    if (!tail_.empty()) {
+      line(tail_);
+      tail_.clear();
+    }
+    if (in_head_) start_body();
+    if (done_) return;
+    if (rows_ == 0) throw InputError({file_, line_, 0}, "no data rows after the header");
+    for (std::size_t k = 0; k < chans_.size(); ++k) {
+      Chan& c = chans_[k];
+      if (!c.edges) continue;
+      c.edges->finish();
+      if (c.edges->flat())
+        warnings_.add({file_, 0, 0}, fmt::format("column {} stays at one level: no edges (is it the servo signal?)",
+                                                 c.col + 1));
+    }
+    check_time_column();
+    sink_.on_end(first_t_, last_t_);
+  }
+
+  bool done() const override { return done_; }
+
+ private:
+  struct Out final : AnalogEdges::Output {
+    CsvReader* r;
+    std::size_t probe;
+    void edge(Tick t, int level, std::uint32_t line) override {
+      r->sink_.on_value(probe, t, Value{static_cast<std::uint64_t>(level), true}, line);
+    }
+    void metrics(const EdgeMetrics& m) override { r->sink_.on_edge_metrics(probe, m); }
+    void levels(const AnalogLevels& l) override { r->sink_.on_levels(probe, l); }
+  };
+  struct Chan {
+    std::size_t col = 0;
+    double scale = 1;
+    std::unique_ptr<Out> out;
+    std::unique_ptr<AnalogEdges> edges;  // analog channels
+    int last_level = -2;                 // digital channels
+  };
+
+  // Whole `time,value[,…]` rows from p, as many as it can; returns where it
+  // stopped: the end, a row cut by the chunk's end, or a row it declines for
+  // the general path (which reads it, or reports what is wrong with it).
+  const char* fast_rows(const char* p, const char* const e) {
+    AnalogEdges& edges = *chans_[0].edges;
+    const double scale = chans_[0].scale;
+    const char sep = L_.sep;
+    const int exp10 = static_cast<int>(time_exp10_);
+    while (p < e) {
+      csv::Decimal dt, dv;
+      const char* q = csv::scan_decimal(p, e, sep, dt);
+      if (!q || q == e || *q != sep) return p;
+      q = csv::scan_decimal(q + 1, e, sep, dv);
+      if (!q) return p;
+      if (q < e && *q == '\r') ++q;
+      if (q == e) return p;
+      if (*q != '\n') {
+        if (*q != sep) return p;
+        q = static_cast<const char*>(std::memchr(q, '\n', static_cast<std::size_t>(e - q)));
+        if (!q) return p;
+      }
+      Femtos fs;
+      double v;
+      if (!csv::femtos_of(dt, exp10, fs) || !csv::decimal_to_double(dv, v)) return p;
+      const Tick t = fs >= 0 ? fs / kFsPerTick : -((-fs + kFsPerTick - 1) / kFsPerTick);
+      if (t < last_t_) return p;
+      ++line_;
+      last_t_ = t;
+      ++rows_;
+      edges.sample(t, v * scale, line_);
+      p = q + 1;
+    }
+    return p;
+  }
+
+  void line(std::string_view text) {
+    ++line_;
+    if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+    if (line_ == 1 && text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
+    if (in_head_) {
+      head_text_.emplace_back(text);
+      if (head_text_.size() >= kHeadLines) start_body();
+      return;
+    }
+    data(text, line_);
+  }
+
+  void start_body() {
+    in_head_ = false;
+    std::vector<csv::HeadLine> head;
+    for (std::size_t i = 0; i < head_text_.size(); ++i)
+      head.push_back({head_text_[i], static_cast<std::uint32_t>(i + 1)});
+    L_ = csv::parse_header(dialect_, file_, head);
+
+    CaptureHeader h;
+    h.format = L_.dialect;
+    h.timescale = Timescale{kFsPerTick};
+    h.first_is_default = true;
+    for (std::size_t i = 0; i < L_.channels.size(); ++i) {
+      VarInfo v;
+      v.id = std::to_string(L_.channels[i].col + 1);
+      v.type = L_.digital ? "logic" : "analog";
+      v.name = v.path = L_.channels[i].name;
+      v.signal = static_cast<std::uint32_t>(i);
+      v.line = 1;
+      h.vars.push_back(v);
+    }
+    h.signal_count = static_cast<std::uint32_t>(h.vars.size());
+    const std::vector<Probe> probes = sink_.on_header(h);
+    if (probes.empty()) {
+      done_ = true;
+      return;
+    }
+    for (std::size_t k = 0; k < probes.size(); ++k) {
+      const csv::Channel& c = L_.channels.at(probes[k].signal);
+      Chan ch;
+      ch.col = c.col;
+      ch.scale = c.scale;
+      ch.out = std::make_unique<Out>();
+      ch.out->r = this;
+      ch.out->probe = k;
+      if (!L_.digital) ch.edges = std::make_unique<AnalogEdges>(analog_, Timescale{kFsPerTick}, *ch.out);
+      need_cols_ = std::max(need_cols_, c.col + 1);
+      chans_.push_back(std::move(ch));
+    }
+    if (L_.has_time_col) need_cols_ = std::max(need_cols_, L_.time_col + 1);
+    fields_.resize(need_cols_);
+    starts_.resize(need_cols_);
+    values_.resize(chans_.size());
+    time_exp10_ = std::round(std::log10(L_.time_scale));
+    time_exp10_ok_ = std::fabs(std::pow(10.0, time_exp10_) / L_.time_scale - 1) < 1e-12;
+    if (L_.uniform) sink_.on_resolution(L_.dt);
+    // the hot path: one analog channel right after a time column in units of 10^k s
+    fast_ = !L_.digital && !L_.uniform && L_.has_time_col && L_.time_col == 0 && !L_.decimal_comma && chans_.size() == 1 &&
+            chans_[0].col == 1 && chans_[0].edges && time_exp10_ok_;
+    for (std::size_t i = L_.first_data; i < head_text_.size(); ++i) data(head_text_[i], static_cast<std::uint32_t>(i + 1));
+    head_text_.clear();
+    head_text_.shrink_to_fit();
+  }
+
+  [[noreturn]] void fail(std::uint32_t line, std::size_t col, const std::string& msg) const {
+    throw InputError({file_, line, static_cast<std::uint32_t>(col)}, msg);
+  }
+
+  void data(std::string_view text, std::uint32_t line) {
+    if (text.empty() || ((text.front() == ' ' || text.front() == '\t') && csv::trim(text).empty())) return;
+    if (text.front() == ';' || text.front() == '#') return;  // comments
+    // split only as far as the columns needed (a few fields: no allocation)
+    std::size_t n = 0;
+    const char* p = text.data();
+    const char* const end = p + text.size();
+    const char sep = L_.sep;  // a local: the compiler cannot keep a member in a register across char stores
+    const std::size_t need = need_cols_;
+    while (n < need) {
+      const char* q = static_cast<const char*>(std::memchr(p, sep, static_cast<std::size_t>(end - p)));
+      if (!q) q = end;
+      starts_[n] = static_cast<std::size_t>(p - text.data());
+      std::string_view f(p, static_cast<std::size_t>(q - p));
+      // most fields need no trimming: test the ends before calling trim
+      if (!f.empty() && (f.front() <= ' ' || f.front() == '"' || f.back() <= ' ' || f.back() == '"')) f = csv::trim(f);
+      fields_[n++] = f;
+      if (q == end) break;
+      p = q + 1;
+    }
+    if (n < need_cols_) fail(line, 0, fmt::format("{} fields where {} are needed (a truncated row?)", n, need_cols_));
+    // values first: a row with an empty value is skipped as a whole
+    for (std::size_t k = 0; k < chans_.size(); ++k) {
+      const Chan& c = chans_[k];
+      std::string_view f = fields_[c.col];
+      double v = 0;
+      if (f.empty()) {
+        warnings_.add({file_, line, static_cast<std::uint32_t>(starts_[c.col] + 1)}, "empty value: row skipped");
+        return;
+      }
+      if (L_.digital && (f == "X" || f == "x")) {
+        values_[k] = NAN;
+        continue;
+      }
+      if (!csv::parse_number(f, L_.decimal_comma, v))
+        fail(line, starts_[c.col] + 1, fmt::format("'{}' is not a number", f.substr(0, 40)));
+      values_[k] = v * c.scale;
+    }
+    Tick t = 0;
+    if (L_.uniform) {
+      if (L_.t0_from_first_row && rows_ == 0) L_.t0 = time_field(line);
+      const Femtos fs = L_.t0 + static_cast<Femtos>(rows_) * L_.dt;
+      t = fs >= 0 ? fs / kFsPerTick : -((-fs + kFsPerTick - 1) / kFsPerTick);
+      if (L_.has_time_col) {
+        last_time_text_.assign(fields_[L_.time_col]);
+        last_time_line_ = line;
+        last_rebuilt_ = fs;
+      }
+    } else {
+      const Femtos fs = time_field(line);
+      t = fs >= 0 ? fs / kFsPerTick : -((-fs + kFsPerTick - 1) / kFsPerTick);
+      if (rows_ > 0 && t < last_t_) fail(line, starts_[L_.time_col] + 1, "time goes backwards");
+      if (rows_ == 1 && !L_.digital) sink_.on_resolution((t - last_t_) * kFsPerTick);
+      if (rows_ == 0 && L_.digital) sink_.on_resolution(decimals_resolution(fields_[L_.time_col]));
+    }
+    if (rows_ == 0) {
+      first_t_ = t;
+      sink_.on_start(t);
+    }
+    last_t_ = t;
+    ++rows_;
+    for (std::size_t k = 0; k < chans_.size(); ++k) {
+      Chan& c = chans_[k];
+      const double v = values_[k];
+      if (c.edges) {
+        c.edges->sample(t, v, line);
+      } else {
+        const int level = std::isnan(v) ? -1 : (v >= 0.5 ? 1 : 0);
+        if (level != c.last_level) {
+          sink_.on_value(k, t, level < 0 ? Value{0, false} : Value{static_cast<std::uint64_t>(level), true}, line);
+          c.last_level = level;
+        }
+      }
+    }
+  }
+
+  Femtos time_field(std::uint32_t line) const {
+    std::string_view f = fields_[L_.time_col];
+    // exact decimal → femtoseconds when the unit is a power of ten (it always is)
+    csv::Decimal d;
+    Femtos fs;
+    if (time_exp10_ok_ && csv::parse_decimal(f, L_.decimal_comma ? ',' : '.', d) && csv::femtos_of(d, time_exp10_, fs))
+      return fs;
+    double v = 0;
+    if (!csv::parse_number(f, L_.decimal_comma, v))
+      fail(line, starts_[L_.time_col] + 1, fmt::format("time '{}' is not a number", f.substr(0, 40)));
+    return femtos_from_seconds(v * L_.time_scale);
+  }
+
+  // The precision a time column is printed with: 10^-decimals seconds.
+  Femtos decimals_resolution(std::string_view f) const {
+    auto dot = f.find(L_.decimal_comma ? ',' : '.');
+    if (dot == std::string_view::npos || f.find_first_of("eE") != std::string_view::npos) return 0;
+    std::size_t d = f.size() - dot - 1;
+    return femtos_from_seconds(std::pow(10.0, -static_cast<double>(d)) * L_.time_scale);
+  }
+
+  // Where a header's sample interval rebuilt the time, the data's own time
+  // column should agree with it at the end of the record.
+  void check_time_column() {
+    if (!L_.uniform || !L_.has_time_col || last_time_text_.empty()) return;
+    double v = 0;
+    if (!csv::parse_number(last_time_text_, L_.decimal_comma, v)) return;
+    const Femtos data = femtos_from_seconds(v * L_.time_scale);
+    if (std::llabs(data - last_rebuilt_) > L_.dt)
+      warnings_.add({file_, last_time_line_, 0},
+                    fmt::format("the time column says {:.9g} s where the header's sample interval gives {:.9g} s; "
+                                "the header's timing is used",
+                                v * L_.time_scale, seconds_from_femtos(last_rebuilt_)));
+  }
+
+  std::string dialect_, file_;
+  CaptureSink& sink_;
+  Warnings& warnings_;
+  AnalogOptions analog_;
+  std::string tail_;
+  std::uint32_t line_ = 0;
+  bool in_head_ = true, done_ = false;
+  std::vector<std::string> head_text_;
+  csv::Layout L_;
+  std::vector<Chan> chans_;
+  std::size_t need_cols_ = 0;
+  std::vector<std::string_view> fields_;
+  std::vector<std::size_t> starts_;
+  std::vector<double> values_;
+  std::uint64_t rows_ = 0;
+  Tick first_t_ = 0, last_t_ = 0;
+  std::string last_time_text_;
+  std::uint32_t last_time_line_ = 0;
+  Femtos last_rebuilt_ = 0;
+  double time_exp10_ = 0;
+  bool time_exp10_ok_ = false;
+  bool fast_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Reader> make_csv_reader(std::string dialect, std::string file, CaptureSink& sink, Warnings& warnings,
+                                        const AnalogOptions& analog) {
+  return std::make_unique<CsvReader>(std::move(dialect), std::move(file), sink, warnings, analog);
+}
+
+}  // namespace servoscope

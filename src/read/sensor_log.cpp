@@ -1,0 +1,140 @@
+#include "servoscope/read/sensor_log.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+
+#include "csv/csv_layout.hpp"
+#include "servoscope/base/diagnostic.hpp"
+#include "servoscope/para/para.hpp"
+
+namespace servoscope {
+using csv::trim;
+
+CsvLog::CsvLog(const std::string& path) : path_(path), in_(path, std::ios::binary) {
+  if (!in_) throw InputError({path, 0, 0}, "cannot open");
+  if (!read_line()) throw InputError({path, 0, 0}, "empty file: expected a header row such as time_s,s1,…");
+  if (text_.starts_with("\xEF\xBB\xBF")) text_.erase(0, 3);
+  // the separator is whichever of , ; tab the header uses
+  for (char c : {',', ';', '\t'})
+    if (text_.find(c) != std::string::npos) {
+      sep_ = c;
+      break;
+    }
+  std::vector<std::string_view> f;
+  std::size_t b = 0;
+  while (true) {
+    auto e = text_.find(sep_, b);
+    columns_.emplace_back(trim(std::string_view(text_).substr(b, e == std::string::npos ? e : e - b)));
+    if (e == std::string::npos) break;
+    b = e + 1;
+  }
+  for (std::size_t i = 0; i < columns_.size(); ++i) {
+    const std::string& c = columns_[i];
+    double d;
+    auto r = std::from_chars(c.data(), c.data() + c.size(), d);
+    if (!c.empty() && r.ec == std::errc() && r.ptr == c.data() + c.size())
+      throw InputError({path, line_, 1}, "the first row must name the columns (e.g. time_s,s1,s2), not hold numbers");
+  }
+}
+
+bool CsvLog::read_line() {
+  while (std::getline(in_, text_)) {
+    ++line_;
+    std::string_view t = trim(text_);
+    if (t.empty() || t[0] == '#') continue;
+    return true;
+  }
+  return false;
+}
+
+bool CsvLog::next(std::vector<std::string_view>& fields) {
+  if (!read_line()) return false;
+  fields.clear();
+  starts_.clear();
+  std::size_t b = 0;
+  while (true) {
+    auto e = text_.find(sep_, b);
+    starts_.push_back(b);
+    fields.push_back(trim(std::string_view(text_).substr(b, e == std::string::npos ? e : e - b)));
+    if (e == std::string::npos) break;
+    b = e + 1;
+  }
+  if (fields.size() == columns_.size() + 1 && fields.back().empty()) fields.pop_back();  // trailing separator
+  if (fields.size() != columns_.size())
+    fail(fields.size(), fmt::format("{} fields where the header names {} columns", fields.size(), columns_.size()));
+  return true;
+}
+
+void CsvLog::fail(std::size_t column, const std::string& message) const {
+  std::uint32_t col = column < starts_.size() ? static_cast<std::uint32_t>(starts_[column] + 1) : 0;
+  throw InputError({path_, line_, col}, message);
+}
+
+double CsvLog::number_of(std::string_view f, std::size_t column) const {
+  double d = 0;
+  if (!f.empty() && f[0] == '+') f.remove_prefix(1);
+  auto r = std::from_chars(f.data(), f.data() + f.size(), d);
+  if (f.empty() || r.ec != std::errc() || r.ptr != f.data() + f.size() || !std::isfinite(d))
+    fail(column, fmt::format("'{}' in column {} is not a number", f, columns_[column]));
+  return d;
+}
+
+Femtos CsvLog::time_of(std::string_view f, std::size_t column) const {
+  const double t = number_of(f, column);
+  if (t < 0 || t > 9000) fail(column, fmt::format("time {} s is out of range (0..9000 s)", t));
+  return femtos_from_seconds(t);
+}
+
+SensorLog::SensorLog(const std::string& path, const EvidenceSpec& evidence) : log_(path), ev_(evidence) {
+  const auto& cols = log_.columns();
+  auto find = [&](const std::string& name) {
+    auto it = std::find(cols.begin(), cols.end(), name);
+    if (it == cols.end()) {
+      std::string list;
+      for (auto& c : cols) list += (list.empty() ? "" : ", ") + c;
+      throw InputError({path, 1, 0}, fmt::format("no column '{}' (the spec's [evidence] names it); columns: {}", name, list));
+    }
+    return static_cast<std::size_t>(it - cols.begin());
+  };
+  if (ev_.left.empty()) {
+    // default: time then six sensors, the first three on the left
+    if (cols.size() != 7)
+      throw InputError({path, 1, 0}, fmt::format("expected time and six sensor columns (left three, then right three), "
+                                                 "found {} columns; or name them in the spec's [evidence]",
+                                                 cols.size()));
+    left_ = {1, 2, 3};
+    right_ = {4, 5, 6};
+  } else {
+    for (auto& n : ev_.left) left_.push_back(find(n));
+    for (auto& n : ev_.right) right_.push_back(find(n));
+  }
+}
+
+bool SensorLog::next(EvidenceRow& row) {
+  if (!log_.next(fields_)) return false;
+  row.line = log_.line();
+  row.time = log_.time_of(fields_[time_col_], time_col_);
+  if (row.time < last_time_) log_.fail(time_col_, "time goes backwards");
+  last_time_ = row.time;
+  auto side = [&](const std::vector<std::size_t>& cols) {
+    std::int64_t acc = ev_.mean ? 0 : INT64_MAX;
+    for (auto c : cols) {
+      const double d = log_.number_of(fields_[c], c);
+      if (d < 0) log_.fail(c, fmt::format("negative distance {} in column {}", d, log_.columns()[c]));
+      const std::int64_t milli = std::llround(d * 1000);
+      acc = ev_.mean ? acc + milli : std::min(acc, milli);
+    }
+    if (ev_.mean) acc /= static_cast<std::int64_t>(cols.size());
+    return pa_normalise(static_cast<int32_t>(std::min<std::int64_t>(acc, INT32_MAX)),
+                        static_cast<int32_t>(ev_.min_range), static_cast<int32_t>(ev_.max_range));
+  };
+  const int free_left = side(left_), free_right = side(right_);
+  row.mu = free_right;
+  row.lambda = PA_PER_UNIT - free_left;
+  return true;
+}
+
+}  // namespace servoscope

@@ -1,0 +1,130 @@
+#include "servoscope/read/signal_select.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <vector>
+
+#include "servoscope/base/diagnostic.hpp"
+
+namespace servoscope {
+namespace {
+
+std::string describe(const VarInfo& v) {
+  std::string s = v.path;
+  if (v.width > 1) {
+    if (v.msb >= 0) s += fmt::format("[{}:{}]", v.msb, v.lsb);
+    else s += fmt::format(" ({} bits)", v.width);
+  }
+  if (v.is_real) s += " (real)";
+  return s + fmt::format(" id:{}", v.id);
+}
+
+std::string candidates(const CaptureHeader& h, const std::vector<const VarInfo*>& only = {}) {
+  std::vector<const VarInfo*> list = only;
+  if (list.empty())
+    for (auto& v : h.vars) list.push_back(&v);
+  std::string out;
+  std::size_t shown = 0;
+  for (auto* v : list) {
+    if (shown == 30) {
+      out += fmt::format("\n  … and {} more (servoscope signals FILE lists them all)", list.size() - shown);
+      break;
+    }
+    out += "\n  " + describe(*v);
+    ++shown;
+  }
+  return out;
+}
+
+bool matches(const VarInfo& v, std::string_view q) {
+  if (q.starts_with("id:")) return v.id == q.substr(3);
+  if (v.name == q || v.path == q) return true;
+  return v.path.size() > q.size() && v.path.ends_with(q) && v.path[v.path.size() - q.size() - 1] == '.';
+}
+
+// Distinct signals among the declarations matching q (first declaration each).
+std::vector<const VarInfo*> find(const CaptureHeader& h, std::string_view q) {
+  std::vector<const VarInfo*> out;
+  for (auto& v : h.vars)
+    if (matches(v, q) && std::none_of(out.begin(), out.end(), [&](auto* o) { return o->signal == v.signal; }))
+      out.push_back(&v);
+  return out;
+}
+
+// "NAME[N]" → NAME and N
+bool split_bit(std::string_view q, std::string_view& base, int& bit) {
+  if (q.size() < 4 || q.back() != ']') return false;
+  auto lb = q.rfind('[');
+  if (lb == std::string_view::npos || lb == 0) return false;
+  auto num = q.substr(lb + 1, q.size() - lb - 2);
+  auto r = std::from_chars(num.data(), num.data() + num.size(), bit);
+  if (r.ec != std::errc() || r.ptr != num.data() + num.size()) return false;
+  base = q.substr(0, lb);
+  return true;
+}
+
+SignalChoice choose(const CaptureHeader& h, const std::string& file, std::string_view query, bool one_bit) {
+  if (query.empty() && h.first_is_default && !h.vars.empty()) return {{h.vars[0].signal, -1}, h.vars[0].path};
+  if (query.empty()) {
+    std::vector<const VarInfo*> bits;
+    for (auto& v : h.vars)
+      if (v.width == 1 && !v.is_real &&
+          std::none_of(bits.begin(), bits.end(), [&](auto* o) { return o->signal == v.signal; }))
+        bits.push_back(&v);
+    if (bits.size() == 1) return {{bits[0]->signal, -1}, bits[0]->path};
+    if (bits.empty())
+      throw InputError({file, 0, 0}, "no 1-bit signal in this capture; choose a bit with --signal NAME[N]:" +
+                                         candidates(h));
+    throw InputError({file, 0, 0},
+                     fmt::format("{} 1-bit signals in this capture; choose one with --signal:", bits.size()) +
+                         candidates(h, bits));
+  }
+  auto found = find(h, query);
+  int bit = -1;
+  std::string_view base;
+  if (found.empty() && split_bit(query, base, bit)) {
+    found = find(h, base);
+    if (found.size() == 1) {
+      const VarInfo& v = *found[0];
+      int pos = bit;
+      if (v.msb >= 0) pos = v.msb >= v.lsb ? bit - v.lsb : v.lsb - bit;
+      if (v.is_real || pos < 0 || static_cast<unsigned>(pos) >= v.width)
+        throw InputError({file, 0, 0}, fmt::format("'{}' has no bit {}: {}", base, bit, describe(v)));
+      return {{v.signal, pos}, fmt::format("{}[{}]", v.path, bit)};
+    }
+  }
+  if (found.empty() && h.first_is_default && !query.empty() &&
+      query.find_first_not_of("0123456789") == std::string_view::npos) {
+    // a channel number, 1 for the first channel
+    const unsigned n = static_cast<unsigned>(std::stoul(std::string(query)));
+    if (n >= 1 && n <= h.vars.size()) return {{h.vars[n - 1].signal, -1}, h.vars[n - 1].path};
+  }
+  if (found.empty())
+    throw InputError({file, 0, 0}, fmt::format("no signal '{}' in this capture; it has:", query) + candidates(h));
+  if (found.size() > 1)
+    throw InputError({file, 0, 0},
+                     fmt::format("'{}' names {} different signals; give a longer path or an id:", query, found.size()) +
+                         candidates(h, found));
+  const VarInfo& v = *found[0];
+  if (v.is_real)
+    throw InputError({file, 0, 0}, fmt::format("'{}' is a real (analog) variable; servoscope measures logic signals", query));
+  if (one_bit && v.width > 1)
+    throw InputError({file, 0, 0},
+                     fmt::format("'{}' is {} bits wide; choose one bit, e.g. --signal '{}[{}]'", query, v.width, v.name,
+                                 v.msb >= 0 ? v.lsb : 0));
+  return {{v.signal, -1}, v.path};
+}
+
+}  // namespace
+
+SignalChoice select_signal(const CaptureHeader& header, const std::string& file, std::string_view query) {
+  return choose(header, file, query, true);
+}
+
+SignalChoice select_value(const CaptureHeader& header, const std::string& file, std::string_view query) {
+  return choose(header, file, query, false);
+}
+
+}  // namespace servoscope

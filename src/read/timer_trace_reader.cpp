@@ -1,0 +1,181 @@
+#include "servoscope/read/timer_trace_reader.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cstring>
+#include <vector>
+
+#include "csv/csv_layout.hpp"
+#include "servoscope/avr/timer1_pin.hpp"
+
+namespace servoscope {
+namespace {
+
+using csv::trim;
+
+bool integer(std::string_view s, std::uint64_t& v) {
+  int base = 10;
+  if (s.starts_with("0x") || s.starts_with("0X")) {
+    s.remove_prefix(2);
+    base = 16;
+  }
+  auto r = std::from_chars(s.data(), s.data() + s.size(), v, base);
+  return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+class TimerTraceReader final : public Reader {
+ public:
+  TimerTraceReader(std::string file, CaptureSink& sink, Warnings& w)
+      : file_(std::move(file)), sink_(sink), warnings_(w),
+        pin_([this](std::uint64_t cycle, int level) { edge(cycle, level); }) {}
+
+  void feed(std::string_view chunk) override {
+    while (!chunk.empty() && !done_) {
+      auto nl = chunk.find('\n');
+      if (nl == std::string_view::npos) {
+        tail_.append(chunk);
+        return;
+      }
+      if (tail_.empty()) {
+        line(chunk.substr(0, nl));
+      } else {
+        tail_.append(chunk.substr(0, nl));
+        line(tail_);
+        tail_.clear();
+      }
+      chunk.remove_prefix(nl + 1);
+    }
+  }
+
+  void finish() override {
+    if (done_) return;
+    if (!tail_.empty()) line(tail_);
+    if (!body_) throw InputError({file_, line_, 0}, "timer trace without its `cycle,register,value` header row");
+    pin_.run_until(last_);
+    sink_.on_end(0, static_cast<Tick>(last_));
+  }
+
+  bool done() const override { return done_; }
+
+ private:
+  [[noreturn]] void fail(std::size_t col, const std::string& msg) const {
+    throw InputError({file_, line_, static_cast<std::uint32_t>(col)}, msg);
+  }
+
+  void edge(std::uint64_t cycle, int level) {
+    if (pin_probe_ >= 0)
+      sink_.on_value(static_cast<std::size_t>(pin_probe_), static_cast<Tick>(cycle),
+                     Value{static_cast<std::uint64_t>(level), true}, write_line_);
+  }
+
+  void line(std::string_view raw) {
+    ++line_;
+    std::string_view t = trim(raw);
+    if (t.empty()) return;
+    if (!body_) return header(t);
+    if (t[0] == '#') return;
+    const auto c1 = t.find(','), c2 = c1 == std::string_view::npos ? c1 : t.find(',', c1 + 1);
+    if (c2 == std::string_view::npos) fail(1, "expected cycle,register,value");
+    const std::string_view cyc = trim(t.substr(0, c1)), reg = trim(t.substr(c1 + 1, c2 - c1 - 1)),
+                           val = trim(t.substr(c2 + 1));
+    std::uint64_t cycle = 0, value = 0;
+    if (!integer(cyc, cycle)) fail(1, fmt::format("cycle '{}' is not a whole number", cyc));
+    if (cycle < last_) fail(1, fmt::format("cycle {} goes back from {}", cycle, last_));
+    if (!integer(val, value)) fail(c2 + 2, fmt::format("value '{}' is not a number", val));
+    last_ = cycle;
+    write_line_ = line_;
+    if (reg == "OCR1A" || reg == "ICR1") {
+      if (value > 0xffff) fail(c2 + 2, fmt::format("{} is a 16-bit register: {} is too large", reg, value));
+      return pin_.write16(cycle, reg == "ICR1", static_cast<std::uint16_t>(value));
+    }
+    if (value > 0xff) fail(c2 + 2, fmt::format("{} is an 8-bit register: {} is too large", reg, value));
+    if (auto r = timer1_register(reg)) return pin_.write(cycle, *r, static_cast<std::uint8_t>(value));
+    for (std::size_t i = 0; i < signals_.size(); ++i)
+      if (signals_[i] == reg) {
+        pin_.run_until(cycle);  // edges before this write come first
+        if (signal_probe_[i] >= 0)
+          sink_.on_value(static_cast<std::size_t>(signal_probe_[i]), static_cast<Tick>(cycle), Value{value, true}, line_);
+        return;
+      }
+    fail(c1 + 2, fmt::format("unknown register '{}' (Timer1's, or one named in `# signals`)", reg));
+  }
+
+  void header(std::string_view t) {
+    if (t[0] == '#') {
+      t = trim(t.substr(1));
+      if (t.starts_with("clock_hz")) {
+        std::uint64_t hz = 0;
+        if (!integer(trim(t.substr(8)), hz) || hz == 0 || 1'000'000'000'000'000ull % hz != 0)
+          fail(1, "clock_hz must be a whole number of Hz dividing 10^15 (16000000, 8000000, 20000000…)");
+        clock_ = hz;
+      } else if (t.starts_with("signals")) {
+        std::string_view rest = trim(t.substr(7));
+        while (!rest.empty()) {
+          auto sp = rest.find_first_of(" ,");
+          signals_.emplace_back(rest.substr(0, sp));
+          rest = sp == std::string_view::npos ? std::string_view() : trim(rest.substr(sp + 1));
+        }
+      } else if (t.starts_with("timer") && t.find("timer1") == std::string_view::npos) {
+        fail(1, "only the ATmega Timer1 is modelled");
+      }
+      return;
+    }
+    if (t != "cycle,register,value") fail(1, "expected the `cycle,register,value` header row");
+    if (clock_ == 0) fail(1, "the header has no `# clock_hz` line");
+    body_ = true;
+    CaptureHeader h;
+    h.format = "timer-trace";
+    h.timescale = Timescale{static_cast<Femtos>(1'000'000'000'000'000ull / clock_)};
+    VarInfo pin;
+    pin.id = "OC1A";
+    pin.type = "wire";
+    pin.name = pin.path = "OC1A";
+    pin.signal = 0;
+    h.vars.push_back(pin);
+    for (std::size_t i = 0; i < signals_.size(); ++i) {
+      VarInfo v;
+      v.id = v.name = v.path = signals_[i];
+      v.type = "reg";
+      v.width = 8;
+      v.signal = static_cast<std::uint32_t>(i + 1);
+      h.vars.push_back(v);
+    }
+    h.signal_count = static_cast<std::uint32_t>(h.vars.size());
+    auto probes = sink_.on_header(h);
+    if (probes.empty()) {
+      done_ = true;
+      return;
+    }
+    signal_probe_.assign(signals_.size(), -1);
+    for (std::size_t k = 0; k < probes.size(); ++k) {
+      if (probes[k].bit >= 0) fail(0, "select whole registers from a timer trace");
+      if (probes[k].signal == 0) pin_probe_ = static_cast<int>(k);
+      else signal_probe_[probes[k].signal - 1] = static_cast<int>(k);
+    }
+    sink_.on_start(0);
+    pin_.reset(0);
+  }
+
+  std::string file_;
+  CaptureSink& sink_;
+  Warnings& warnings_;
+  Timer1Pin pin_;
+  std::string tail_;
+  std::uint32_t line_ = 0, write_line_ = 0;
+  bool body_ = false, done_ = false;
+  std::uint64_t clock_ = 0, last_ = 0;
+  std::vector<std::string> signals_;
+  std::vector<int> signal_probe_;
+  int pin_probe_ = -1;
+};
+
+}  // namespace
+
+bool looks_like_timer_trace(std::string_view head) { return head.starts_with("# servoscope timer-trace"); }
+
+std::unique_ptr<Reader> make_timer_trace_reader(std::string file, CaptureSink& sink, Warnings& warnings) {
+  return std::make_unique<TimerTraceReader>(std::move(file), sink, warnings);
+}
+
+}  // namespace servoscope

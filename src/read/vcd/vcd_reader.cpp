@@ -1,0 +1,535 @@
+#include "servoscope/read/vcd_reader.hpp"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <charconv>
+#include <cstring>
+#include <string_view>
+#include <unordered_map>
+
+namespace servoscope {
+namespace {
+
+// Bit characters: 0 invalid, else 1 + (0 | 1 | 2 = unknown). l/h are weak 0/1.
+constexpr std::array<std::uint8_t, 256> make_bit_table() {
+  std::array<std::uint8_t, 256> t{};
+  t['0'] = 1; t['l'] = 1; t['L'] = 1;
+  t['1'] = 2; t['h'] = 2; t['H'] = 2;
+  for (unsigned char c : std::string_view("xXzZuUwW-")) t[c] = 3;
+  return t;
+}
+constexpr auto kBit = make_bit_table();
+
+constexpr std::size_t kMaxLine = 64u << 20;  // longer lines are not a VCD
+
+struct StringHash {
+  using is_transparent = void;
+  std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
+};
+
+// The value of bit `bit` (or of the whole vector when bit < 0) in a VCD bit
+// string, left-extended with 0, or with x/z when the string starts with one.
+Value decode_bits(const char* b, const char* e, int bit) {
+  const std::size_t n = static_cast<std::size_t>(e - b);
+  if (bit >= 0) {
+    char c = static_cast<std::size_t>(bit) < n ? b[n - 1 - static_cast<std::size_t>(bit)]
+                                               : (kBit[static_cast<unsigned char>(*b)] == 3 ? *b : '0');
+    std::uint8_t k = kBit[static_cast<unsigned char>(c)];
+    return {k == 2 ? 1u : 0u, k != 3};
+  }
+  Value v{0, true};
+  const char* from = n > 64 ? e - 64 : b;
+  for (const char* p = from; p < e; ++p) {
+    std::uint8_t k = kBit[static_cast<unsigned char>(*p)];
+    v.bits = (v.bits << 1) | (k == 2 ? 1u : 0u);
+    if (k == 3) v.known = false;
+  }
+  return v;
+}
+
+class VcdReader final : public Reader {
+ public:
+  VcdReader(std::string file, CaptureSink& sink, Warnings& warnings)
+      : file_(std::move(file)), sink_(sink), warnings_(warnings) {
+    header_.format = "vcd";
+    id1_.fill(-1);
+  }
+
+  void feed(std::string_view chunk) override {
+    if (done_ || chunk.empty()) return;
+    const char* b = chunk.data();
+    const char* e = b + chunk.size();
+    if (!tail_.empty()) {
+      const char* nl = static_cast<const char*>(std::memchr(b, '\n', static_cast<std::size_t>(e - b)));
+      if (!nl) {
+        tail_.append(b, e);
+        if (tail_.size() > kMaxLine) fail_line(line_, "line longer than 64 MiB: not a VCD file");
+        return;
+      }
+      tail_.append(b, nl + 1);
+      process(tail_.data(), tail_.data() + tail_.size());
+      tail_.clear();
+      b = nl + 1;
+      if (done_) return;
+    }
+    const char* last = static_cast<const char*>(memrchr(b, '\n', static_cast<std::size_t>(e - b)));
+    if (!last) {
+      tail_.assign(b, e);
+      return;
+    }
+    process(b, last + 1);
+    tail_.assign(last + 1, e);
+  }
+
+  void finish() override {
+    if (done_) return;
+    if (!tail_.empty()) {
+      tail_.push_back('\n');
+      process(tail_.data(), tail_.data() + tail_.size());
+      tail_.clear();
+      if (done_) return;
+    }
+    const std::uint32_t last = line_ > 1 ? line_ - 1 : 1;
+    if (mode_ == Mode::header) {
+      if (!seen_anything_) fail_line(0, "empty file: no VCD header");
+      if (cmd_ != Cmd::none)
+        fail_line(cmd_line_, fmt::format("file ends inside {} (no $end: truncated file?)", cmd_name_));
+      fail_line(last, "file ends in the header: no $enddefinitions (truncated file?)");
+    }
+    if (body_ == Body::comment) fail_line(last, "file ends inside $comment (no $end: truncated file?)");
+    if (body_ != Body::normal) fail_line(last, "file ends in the middle of a value change (truncated file?)");
+    if (!section_.empty())
+      fail_line(last, fmt::format("file ends inside {} (no $end: truncated file?)", section_));
+    if (!have_time_ && !values_before_time_) sink_.on_start(0);
+    sink_.on_end(have_time_ ? start_ : 0, time_);
+  }
+
+  bool done() const override { return done_; }
+
+ private:
+  enum class Mode : std::uint8_t { header, body };
+  enum class Cmd : std::uint8_t { none, timescale, scope, upscope, var, enddefinitions, skip };
+  enum class Body : std::uint8_t { normal, comment, vector_id, real_id };
+
+  [[noreturn]] void fail(const char* at, const std::string& msg) const {
+    throw InputError({file_, line_, static_cast<std::uint32_t>(at - line_start_ + 1)}, msg);
+  }
+  [[noreturn]] void fail_line(std::uint32_t line, const std::string& msg) const {
+    throw InputError({file_, line, 0}, msg);
+  }
+
+  // [p, end) holds whole lines: end[-1] is '\n', which stops every token scan.
+  void process(const char* p, const char* end) {
+    line_start_ = p;
+    while (true) {
+      if (mode_ == Mode::body && body_ == Body::normal) p = fast_body(p, end);
+      while (p < end) {
+        const char c = *p;
+        if (c == '\n') {
+          ++line_;
+          line_start_ = ++p;
+        } else if (c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f') {
+          ++p;
+        } else {
+          break;
+        }
+      }
+      if (p >= end) return;
+      const char* t = p;
+      while (static_cast<unsigned char>(*p) > ' ') ++p;
+      if (p == t) fail(t, fmt::format("unexpected control byte 0x{:02x}: not a VCD file", static_cast<unsigned char>(*t)));
+      if (mode_ == Mode::body) {
+        p = body_token(t, p);
+      } else {
+        header_token(t, p);
+        if (done_) return;
+      }
+    }
+  }
+
+  // ---- body: the hot path --------------------------------------------------
+  // The lines that make up nearly every VCD body — "#123", "1!", "b0101 !"
+  // with one-character ids — handled without tokenising. Anything else, and
+  // anything wrong, is left at `p` for the general path to handle or explain.
+  const char* fast_body(const char* p, const char* end) {
+    while (p < end) {
+      const char c = *p;
+      if (c == '\n') {
+        ++line_;
+        line_start_ = ++p;
+      } else if (c == '#') {
+        const char* q = p + 1;
+        std::uint64_t v = 0;
+        for (unsigned d; (d = static_cast<unsigned>(*q) - '0') < 10; ++q) v = v * 10 + d;
+        if (q == p + 1 || q - p > 18 || static_cast<unsigned char>(*q) > ' ') return p;
+        const Tick now = static_cast<Tick>(v);
+        if (!have_time_ || now < time_) return p;
+        time_ = now;
+        p = q;
+      } else if (c == '0' || c == '1') {
+        if (static_cast<unsigned char>(p[1]) <= ' ' || static_cast<unsigned char>(p[2]) > ' ') return p;
+        const std::int32_t head = fast1_[static_cast<unsigned char>(p[1])];
+        if (head < -1 || !have_time_) return p;
+        if (head >= 0) deliver(head, p, p + 1);
+        p += 2;
+      } else if (c == 'b') {
+        const char* q = p + 1;
+        while (kBit[static_cast<unsigned char>(*q)]) ++q;
+        if (q == p + 1 || *q != ' ' || static_cast<unsigned char>(q[1]) <= ' ' ||
+            static_cast<unsigned char>(q[2]) > ' ')
+          return p;
+        const std::int32_t head = fast1_[static_cast<unsigned char>(q[1])];
+        if (head < -1 || !have_time_) return p;
+        if (head >= 0) deliver(head, p + 1, q);
+        p = q + 2;
+      } else if (c == ' ' || c == '\t' || c == '\r') {
+        ++p;
+      } else {
+        return p;
+      }
+    }
+    return p;
+  }
+
+  void deliver(std::int32_t head, const char* vb, const char* ve) {
+    for (std::int32_t k = head; k >= 0; k = probe_next_[static_cast<std::size_t>(k)])
+      sink_.on_value(static_cast<std::size_t>(k), time_, decode_bits(vb, ve, probes_[static_cast<std::size_t>(k)].bit), line_);
+  }
+
+  // Handles the token [t, e) and returns where scanning resumes.
+  const char* body_token(const char* t, const char* e) {
+    if (body_ != Body::normal) {
+      body_slow(t, e);
+      return e;
+    }
+    switch (*t) {
+      case '#': timestamp(t, e); return e;
+      case '0': case '1': case 'x': case 'X': case 'z': case 'Z':
+      case 'u': case 'U': case 'w': case 'W': case 'l': case 'L': case 'h': case 'H': case '-':
+        if (e - t < 2) fail(t, fmt::format("value '{}' has no identifier code", *t));
+        change(t + 1, e, t, t + 1);
+        return e;
+      case 'b': case 'B': {
+        for (const char* q = t + 1; q < e; ++q)
+          if (!kBit[static_cast<unsigned char>(*q)]) fail(q, fmt::format("bad bit '{}' in vector value", *q));
+        if (e - t < 2) fail(t, "vector value without bits");
+        // The id normally follows on the same line.
+        const char* q = e;
+        while (*q == ' ' || *q == '\t') ++q;
+        if (*q == '\r' || *q == '\n') {
+          pending_value_.assign(t + 1, e);
+          body_ = Body::vector_id;
+          return e;
+        }
+        const char* ie = q;
+        while (static_cast<unsigned char>(*ie) > ' ') ++ie;
+        if (ie == q) fail(q, fmt::format("unexpected control byte 0x{:02x}", static_cast<unsigned char>(*q)));
+        change(q, ie, t + 1, e);
+        return ie;
+      }
+      case 'r': case 'R': {
+        double d;
+        auto r = std::from_chars(t + 1, e, d);
+        if (r.ec != std::errc() || r.ptr != e) fail(t, fmt::format("bad real value '{}'", std::string_view(t, static_cast<std::size_t>(e - t))));
+        body_ = Body::real_id;
+        return e;
+      }
+      case '$': body_keyword(t, e); return e;
+      default:
+        fail(t, fmt::format("unexpected '{}' in the value change section",
+                            printable(std::string_view(t, static_cast<std::size_t>(e - t)))));
+    }
+  }
+
+  static std::string printable(std::string_view s) {
+    std::string out;
+    for (unsigned char c : s.substr(0, 40)) {
+      if (c >= 0x20 && c < 0x7f) out.push_back(static_cast<char>(c));
+      else out += fmt::format("\\x{:02x}", c);
+    }
+    return out;
+  }
+
+  void timestamp(const char* t, const char* e) {
+    const char* d = t + 1;
+    if (d == e) fail(t, "time stamp '#' without a number");
+    std::uint64_t v = 0;
+    auto r = std::from_chars(d, e, v);
+    if (r.ec != std::errc() || r.ptr != e || v > static_cast<std::uint64_t>(INT64_MAX))
+      fail(t, fmt::format("bad time stamp '{}'", printable(std::string_view(t, static_cast<std::size_t>(e - t)))));
+    const Tick now = static_cast<Tick>(v);
+    if (!have_time_) {
+      have_time_ = true;
+      start_ = values_before_time_ ? 0 : now;
+      if (!values_before_time_) sink_.on_start(start_);
+    } else if (now < time_) {
+      fail(t, fmt::format("time goes backwards: #{} after #{}", now, time_));
+    }
+    time_ = now;
+  }
+
+  std::int32_t lookup(const char* b, const char* e) const {
+    if (e - b == 1) return id1_[static_cast<unsigned char>(*b)];
+    auto it = ids_.find(std::string_view(b, static_cast<std::size_t>(e - b)));
+    return it == ids_.end() ? -1 : it->second;
+  }
+
+  // A change of id [ib, ie) to value bits [vb, ve).
+  void change(const char* ib, const char* ie, const char* vb, const char* ve) {
+    const std::int32_t sig = lookup(ib, ie);
+    if (sig < 0)
+      fail(ib, fmt::format("unknown identifier code '{}' (no $var declares it)",
+                           printable(std::string_view(ib, static_cast<std::size_t>(ie - ib)))));
+    if (!have_time_) first_value_before_time();
+    deliver(probe_head_[static_cast<std::size_t>(sig)], vb, ve);
+  }
+
+  // Values before the first time stamp (simavr writes no #0) are at time 0.
+  void first_value_before_time() {
+    if (!values_before_time_) sink_.on_start(0);
+    values_before_time_ = true;
+  }
+
+  void body_slow(const char* t, const char* e) {
+    std::string_view tok(t, static_cast<std::size_t>(e - t));
+    switch (body_) {
+      case Body::comment:
+        if (tok == "$end") body_ = Body::normal;
+        return;
+      case Body::vector_id:
+        body_ = Body::normal;
+        change(t, e, pending_value_.data(), pending_value_.data() + pending_value_.size());
+        return;
+      case Body::real_id: {
+        body_ = Body::normal;
+        if (lookup(t, e) < 0) fail(t, fmt::format("unknown identifier code '{}' (no $var declares it)", printable(tok)));
+        if (!have_time_) first_value_before_time();
+        return;
+      }
+      case Body::normal: return;
+    }
+  }
+
+  static std::string_view section_name(std::string_view kw) {
+    for (std::string_view s : {"$dumpvars", "$dumpall", "$dumpon", "$dumpoff"})
+      if (kw == s) return s;  // a literal, which outlives the token
+    return {};
+  }
+
+  void body_keyword(const char* t, const char* e) {
+    std::string_view kw(t, static_cast<std::size_t>(e - t));
+    if (kw == "$comment") {
+      body_ = Body::comment;
+    } else if (auto s = section_name(kw); !s.empty()) {
+      if (!section_.empty()) fail(t, fmt::format("{} inside {} (missing $end)", kw, section_));
+      section_ = s;
+    } else if (kw == "$end") {
+      if (section_.empty()) fail(t, "$end without an open $dumpvars/$dumpall/$dumpon/$dumpoff");
+      section_ = {};
+    } else {
+      fail(t, fmt::format("unexpected {} after $enddefinitions", printable(kw)));
+    }
+  }
+
+  // ---- header ----------------------------------------------------------------
+  void header_token(const char* t, const char* e) {
+    std::string_view tok(t, static_cast<std::size_t>(e - t));
+    seen_anything_ = true;
+    if (cmd_ == Cmd::none) {
+      if (tok[0] != '$')
+        fail(t, fmt::format("expected a $keyword such as $var or $scope, found '{}': not a VCD header", printable(tok)));
+      cmd_line_ = line_;
+      cmd_col_ = static_cast<std::uint32_t>(t - line_start_ + 1);
+      cmd_name_ = tok;
+      args_.clear();
+      if (tok == "$timescale") cmd_ = Cmd::timescale;
+      else if (tok == "$scope") cmd_ = Cmd::scope;
+      else if (tok == "$upscope") cmd_ = Cmd::upscope;
+      else if (tok == "$var") cmd_ = Cmd::var;
+      else if (tok == "$enddefinitions") cmd_ = Cmd::enddefinitions;
+      else if (tok == "$date" || tok == "$version" || tok == "$comment") cmd_ = Cmd::skip;
+      else if (tok == "$end") fail(t, "$end without a command to close");
+      else if (tok == "$dumpvars" || tok == "$dumpall" || tok == "$dumpon" || tok == "$dumpoff")
+        fail(t, fmt::format("{} before $enddefinitions", tok));
+      else {
+        warnings_.add({file_, line_, cmd_col_}, fmt::format("unknown header command {} skipped", printable(tok)));
+        cmd_ = Cmd::skip;
+      }
+      return;
+    }
+    if (tok == "$end") {
+      end_command();
+      cmd_ = Cmd::none;
+      return;
+    }
+    if (cmd_ == Cmd::skip) return;
+    // '$' alone or '$x' can be an identifier code; only a keyword means a missing $end.
+    if (args_.size() != 2 && is_header_keyword(tok))
+      fail(t, fmt::format("{} inside {} (missing $end?)", tok, cmd_name_));
+    args_.emplace_back(tok);
+  }
+
+  static bool is_header_keyword(std::string_view t) {
+    for (std::string_view k : {"$var", "$scope", "$upscope", "$timescale", "$enddefinitions", "$date", "$version",
+                               "$comment", "$dumpvars"})
+      if (t == k) return true;
+    return false;
+  }
+
+  [[noreturn]] void fail_cmd(const std::string& msg) const {
+    throw InputError({file_, cmd_line_, cmd_col_}, msg);
+  }
+
+  void end_command() {
+    switch (cmd_) {
+      case Cmd::timescale: {
+        std::string s;
+        for (auto& a : args_) s += a;
+        std::size_t digits = 0;
+        while (digits < s.size() && s[digits] >= '0' && s[digits] <= '9') ++digits;
+        auto ts = parse_timescale(std::string_view(s).substr(0, digits), std::string_view(s).substr(digits));
+        if (!ts) fail_cmd(fmt::format("bad $timescale '{}': expected 1, 10 or 100 and s, ms, us, ns, ps or fs", printable(s)));
+        header_.timescale = *ts;
+        break;
+      }
+      case Cmd::scope:
+        if (args_.size() < 2) fail_cmd("$scope needs a type and a name");
+        scopes_.push_back(args_[1]);
+        break;
+      case Cmd::upscope:
+        if (scopes_.empty()) fail_cmd("$upscope without an open $scope");
+        scopes_.pop_back();
+        break;
+      case Cmd::var: declare_var(); break;
+      case Cmd::enddefinitions: start_body(); break;
+      case Cmd::skip: case Cmd::none: break;
+    }
+  }
+
+  void declare_var() {
+    if (args_.size() < 4) fail_cmd("$var needs a type, a size, an identifier code and a name");
+    VarInfo v;
+    v.type = args_[0];
+    unsigned width = 0;
+    auto r = std::from_chars(args_[1].data(), args_[1].data() + args_[1].size(), width);
+    if (r.ec != std::errc() || r.ptr != args_[1].data() + args_[1].size() || width == 0)
+      fail_cmd(fmt::format("bad $var size '{}'", printable(args_[1])));
+    v.width = width;
+    v.id = args_[2];
+    std::string name = args_[3];
+    if (!name.empty() && name[0] == '\\') name.erase(0, 1);  // escaped identifier
+    std::string range;
+    for (std::size_t i = 4; i < args_.size(); ++i) range += args_[i];
+    if (range.empty()) {
+      // a range glued to the name: "data[7:0]" (a bit like "a[3]" stays a name)
+      auto lb = name.find('[');
+      if (lb != std::string::npos && name.back() == ']' && name.find(':', lb) != std::string::npos) {
+        range = name.substr(lb);
+        name.erase(lb);
+      }
+    }
+    if (!range.empty()) parse_range(range, v);
+    v.name = name;
+    for (auto& s : scopes_) v.path += s + ".";
+    v.path += name;
+    v.is_real = v.type == "real" || v.type == "realtime" || v.type == "shortreal";
+    v.line = cmd_line_;
+    auto it = id_index(v.id);
+    if (it < 0) {
+      it = static_cast<std::int32_t>(header_.signal_count++);
+      if (v.id.size() == 1) id1_[static_cast<unsigned char>(v.id[0])] = it;
+      else ids_.emplace(v.id, it);
+      signal_width_.push_back(v.width);
+    } else if (signal_width_[static_cast<std::size_t>(it)] != v.width) {
+      warnings_.add({file_, cmd_line_, cmd_col_},
+                    fmt::format("identifier '{}' declared again with size {} (was {})", v.id, v.width,
+                                signal_width_[static_cast<std::size_t>(it)]));
+    }
+    v.signal = static_cast<std::uint32_t>(it);
+    header_.vars.push_back(std::move(v));
+  }
+
+  std::int32_t id_index(const std::string& id) const { return lookup(id.data(), id.data() + id.size()); }
+
+  void parse_range(const std::string& range, VarInfo& v) {
+    // [msb:lsb] or [bit]
+    if (range.size() < 3 || range.front() != '[' || range.back() != ']') {
+      warnings_.add({file_, cmd_line_, cmd_col_}, fmt::format("range '{}' not understood, ignored", printable(range)));
+      return;
+    }
+    std::string_view in(range.data() + 1, range.size() - 2);
+    auto colon = in.find(':');
+    int msb = 0, lsb = 0;
+    auto num = [&](std::string_view s, int& out) {
+      auto rr = std::from_chars(s.data(), s.data() + s.size(), out);
+      return rr.ec == std::errc() && rr.ptr == s.data() + s.size();
+    };
+    bool ok = colon == std::string_view::npos ? num(in, msb) && num(in, lsb)
+                                              : num(in.substr(0, colon), msb) && num(in.substr(colon + 1), lsb);
+    if (!ok) {
+      warnings_.add({file_, cmd_line_, cmd_col_}, fmt::format("range '{}' not understood, ignored", printable(range)));
+      return;
+    }
+    v.msb = msb;
+    v.lsb = lsb;
+  }
+
+  void start_body() {
+    mode_ = Mode::body;
+    probes_ = sink_.on_header(header_);
+    probe_head_.assign(header_.signal_count, -1);
+    probe_next_.assign(probes_.size(), -1);
+    // build each signal's list of probes, in probe order
+    for (std::size_t k = probes_.size(); k-- > 0;) {
+      auto s = probes_[k].signal;
+      if (s >= header_.signal_count) throw std::logic_error("probe of an undeclared signal");
+      probe_next_[k] = probe_head_[s];
+      probe_head_[s] = static_cast<std::int32_t>(k);
+    }
+    // one-character ids: probe list head, -1 when not followed, -2 undeclared
+    fast1_.fill(-2);
+    for (std::size_t c = 0; c < 256; ++c)
+      if (id1_[c] >= 0) fast1_[c] = probe_head_[static_cast<std::size_t>(id1_[c])];
+    if (probes_.empty()) done_ = true;
+  }
+
+  std::string file_;
+  CaptureSink& sink_;
+  Warnings& warnings_;
+  std::string tail_;
+  std::uint32_t line_ = 1;
+  const char* line_start_ = nullptr;
+  Mode mode_ = Mode::header;
+  bool done_ = false;
+  bool seen_anything_ = false;
+
+  // header state
+  Cmd cmd_ = Cmd::none;
+  std::string cmd_name_;
+  std::uint32_t cmd_line_ = 0, cmd_col_ = 0;
+  std::vector<std::string> args_;
+  std::vector<std::string> scopes_;
+  CaptureHeader header_;
+  std::array<std::int32_t, 256> id1_;
+  std::array<std::int32_t, 256> fast1_;
+  std::unordered_map<std::string, std::int32_t, StringHash, std::equal_to<>> ids_;
+  std::vector<std::uint32_t> signal_width_;
+
+  // body state
+  Body body_ = Body::normal;
+  std::string_view section_;  // open $dumpvars etc., points at a literal below
+  std::string pending_value_;
+  Tick time_ = 0, start_ = 0;
+  bool have_time_ = false, values_before_time_ = false;
+  std::vector<Probe> probes_;
+  std::vector<std::int32_t> probe_head_, probe_next_;
+};
+
+}  // namespace
+
+std::unique_ptr<Reader> make_vcd_reader(std::string file, CaptureSink& sink, Warnings& warnings) {
+  return std::make_unique<VcdReader>(std::move(file), sink, warnings);
+}
+
+}  // namespace servoscope

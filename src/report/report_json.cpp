@@ -1,0 +1,203 @@
+#include <fmt/format.h>
+
+#include <charconv>
+
+#include <nlohmann/json.hpp>
+
+#include "servoscope/para/para.hpp"
+#include "servoscope/report/report.hpp"
+
+namespace servoscope {
+namespace {
+
+using nlohmann::json;
+
+json stats_json(const FileResult& r, const DurationStats& d) {
+  if (d.count() == 0) return json{{"count", 0}, {"min", nullptr}, {"mean", nullptr}, {"max", nullptr}, {"stddev", nullptr}};
+  return json{{"count", d.count()},
+              {"min", r.timescale.seconds(d.min())},
+              {"mean", r.timescale.seconds_f(d.mean())},
+              {"max", r.timescale.seconds(d.max())},
+              {"stddev", r.timescale.seconds_f(d.stddev())}};
+}
+
+bool v_expected_needed(const FileResult& r) { return r.violations.count(Rule::para_state) > 0; }
+
+json result_json(const FileResult& r, const Spec* spec) {
+  const double tick = r.timescale.tick_seconds();
+  json j{{"file", r.file},
+         {"format", r.format},
+         {"signal", r.signal},
+         {"timescale_s", tick},
+         {"resolution_s", seconds_from_femtos(r.resolution)},
+         {"start_s", r.timescale.seconds(r.start)},
+         {"end_s", r.timescale.seconds(r.end)},
+         {"count", r.pulses()},
+         {"width_s", stats_json(r, r.width)},
+         {"period_s", stats_json(r, r.period)}};
+  if (r.period.count() > 0 && r.period.mean() > 0) {
+    j["duty"] = r.width.mean() / r.period.mean();
+    j["frequency_hz"] = 1.0 / r.timescale.seconds_f(r.period.mean());
+  } else {
+    j["duty"] = nullptr;
+    j["frequency_hz"] = nullptr;
+  }
+  if (r.levels)
+    j["levels_v"] = {{"low", r.levels->low},
+                     {"high", r.levels->high},
+                     {"reference", r.levels->mid},
+                     {"hysteresis", {r.levels->lower, r.levels->upper}},
+                     {"from", r.levels->given ? "given" : "histogram"}};
+  if (r.rise_time.count()) j["rise_time_s"] = stats_json(r, r.rise_time);
+  if (r.fall_time.count()) j["fall_time_s"] = stats_json(r, r.fall_time);
+  if (r.overshoot_n) j["overshoot"] = {{"max", r.overshoot_max}, {"mean", r.overshoot_sum / static_cast<double>(r.overshoot_n)}};
+  json warnings = json::array();
+  for (auto& w : r.warnings.list()) warnings.push_back({{"line", w.at.line}, {"message", w.message}});
+  j["warnings"] = warnings;
+  if (!spec) return j;
+  j["verdict"] = r.passed() ? "pass" : "fail";
+  json rules = json::array(), counts = json::object(), list = json::array();
+  for (std::size_t i = 0; i < kRuleCount; ++i) {
+    const Rule rule = static_cast<Rule>(i);
+    if (r.checked[i]) rules.push_back(rule_name(rule));
+    if (r.checked[i] || !is_optional_rule(rule)) counts[std::string(rule_name(rule))] = r.violations.count(rule);
+  }
+  for (auto& v : r.violations.kept())
+    list.push_back({{"rule", rule_name(v.rule)},
+                    {"at_s", r.timescale.seconds(v.at)},
+                    {"measured", r.timescale.seconds(v.measured)},
+                    {"limit", seconds_from_femtos(v.limit)},
+                    {"relation", std::string(1, v.relation)},
+                    {"line", v.line ? json(v.line) : json(nullptr)},
+                    {"state", v.state >= 0 ? json(v.state) : json(nullptr)},
+                    {"within_resolution", within_resolution(r, v)}});
+  if (v_expected_needed(r)) {
+    std::size_t k = 0;
+    for (auto& v : r.violations.kept()) {
+      if (v.rule == Rule::para_state) list[k]["expected_state"] = v.expected;
+      ++k;
+    }
+  }
+  j["rules"] = rules;
+  j["violations"] = list;
+  j["violation_counts"] = counts;
+  j["violations_truncated"] = list.size() < r.violations.total();
+  if (r.checked[static_cast<std::size_t>(Rule::register_mismatch)]) j["register_artefacts"] = r.register_artefacts;
+  if (r.state_source.empty()) return j;
+  j["state_source"] = r.state_source;
+  json states = json::array();
+  for (int s = 0; s <= 12; ++s) {
+    const DurationStats& d = r.state_widths[static_cast<std::size_t>(s)];
+    const StateSpec* st = spec->state(s);
+    if (d.count() == 0 && !st) continue;
+    json e{{"id", s},
+           {"name", para::state_name(s)},
+           {"symbol", para::state_symbol(s)},
+           {"action", st ? json(st->action) : json(nullptr)},
+           {"pulses", d.count()},
+           {"width_s", stats_json(r, d)},
+           {"window_s", st ? json::array({seconds_from_femtos(st->lo()), seconds_from_femtos(st->hi())}) : json(nullptr)},
+           {"violations", r.violations.count_in_state(s)},
+           {"verdict", r.violations.count_in_state(s) ? "fail" : d.count() ? "pass" : "not seen"}};
+    states.push_back(e);
+  }
+  j["states"] = states;
+  return j;
+}
+
+}  // namespace
+
+std::string json_result(const FileResult& r, const Spec* spec) { return result_json(r, spec).dump(2); }
+
+std::string json_results(const std::vector<FileOutcome>& outcomes, const Spec* spec) {
+  json all = json::array();
+  for (auto& o : outcomes) {
+    if (o.result) all.push_back(result_json(*o.result, spec));
+    else all.push_back({{"file", o.file}, {"error", o.error}, {"verdict", "error"}});
+  }
+  return (all.size() == 1 ? all[0] : all).dump(2);
+}
+
+void append_seconds(std::string& out, Tick ticks, Timescale ts) {
+  constexpr std::uint64_t kFsPerSecond = 1'000'000'000'000'000;
+  std::uint64_t whole, frac;
+  Femtos fs;
+  if (ticks >= 0 && !__builtin_mul_overflow(ticks, ts.fs_per_tick, &fs)) {  // the usual case: 64-bit arithmetic
+    whole = static_cast<std::uint64_t>(fs) / kFsPerSecond;
+    frac = static_cast<std::uint64_t>(fs) % kFsPerSecond;
+  } else {
+    __int128 wide = static_cast<__int128>(ticks) * ts.fs_per_tick;
+    if (wide < 0) {
+      out.push_back('-');
+      wide = -wide;
+    }
+    whole = static_cast<std::uint64_t>(wide / kFsPerSecond);
+    frac = static_cast<std::uint64_t>(wide % kFsPerSecond);
+  }
+  char digits[40];
+  out.append(digits, std::to_chars(digits, digits + sizeof digits, whole).ptr);
+  if (frac == 0) return;
+  for (int i = 14; i >= 0; --i) {
+    digits[i] = static_cast<char>('0' + frac % 10);
+    frac /= 10;
+  }
+  int n = 15;
+  while (digits[n - 1] == '0') --n;
+  out.push_back('.');
+  out.append(digits, static_cast<std::size_t>(n));
+}
+
+JsonPulseWriter::~JsonPulseWriter() { flush(); }
+
+void JsonPulseWriter::flush() {
+  if (!buf_.empty()) std::fwrite(buf_.data(), 1, buf_.size(), out_);
+  buf_.clear();
+}
+
+void JsonPulseWriter::on_start(const std::string& signal, Timescale ts) {
+  ts_ = ts;
+  fmt::print(out_, "{{\n  \"file\": {},\n  \"signal\": {},\n  \"pulses\": [", json(file_).dump(), json(signal).dump());
+}
+
+void JsonPulseWriter::on_pulse(const Pulse& p) {
+  buf_ += first_ ? "\n    {\"rise_s\":" : ",\n    {\"rise_s\":";
+  append_seconds(buf_, p.rise, ts_);
+  buf_ += ",\"fall_s\":";
+  append_seconds(buf_, p.fall, ts_);
+  buf_ += ",\"width_s\":";
+  append_seconds(buf_, p.width(), ts_);
+  buf_ += ",\"period_s\":";
+  if (p.period >= 0) {
+    append_seconds(buf_, p.period, ts_);
+    // duty as an exact ratio to 9 decimals
+    const auto ppb = p.width() < (Tick{1} << 33)
+                         ? static_cast<std::uint64_t>(p.width() * 1'000'000'000 / p.period)
+                         : static_cast<std::uint64_t>(static_cast<__int128>(p.width()) * 1'000'000'000 / p.period);
+    char d[12] = {'0', '.'};
+    std::uint64_t f = ppb % 1'000'000'000;  // ppb / 1e9 is 0, or 1 for a duty of 100 %
+    d[0] = static_cast<char>('0' + ppb / 1'000'000'000);
+    for (int i = 10; i >= 2; --i, f /= 10) d[i] = static_cast<char>('0' + f % 10);
+    buf_ += ",\"duty\":";
+    buf_.append(d, 11);
+  } else {
+    buf_ += "null,\"duty\":null";
+  }
+  char ln[16];
+  buf_ += ",\"line\":";
+  buf_.append(ln, std::to_chars(ln, ln + sizeof ln, p.line).ptr);
+  buf_ += '}';
+  first_ = false;
+  if (buf_.size() > (1u << 16)) flush();
+}
+
+void JsonPulseWriter::finish(const FileResult& r) {
+  flush();
+  json j = result_json(r, nullptr);
+  j.erase("file");
+  j.erase("signal");
+  std::string rest = j.dump(2);  // "{\n  \"count\": …\n}"
+  fmt::print(out_, "\n  ],\n{}", std::string_view(rest).substr(2));
+  std::fputc('\n', out_);
+}
+
+}  // namespace servoscope

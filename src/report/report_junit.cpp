@@ -1,0 +1,139 @@
+#include <fmt/format.h>
+
+#include <functional>
+
+#include "servoscope/para/para.hpp"
+#include "servoscope/report/report.hpp"
+
+namespace servoscope {
+
+std::string xml_escape(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') out += ' ';
+        else out += c;
+    }
+  }
+  return out;
+}
+
+namespace {
+
+
+constexpr std::size_t kFirst = 10;  // violations quoted in a failure
+
+
+// One testcase: passed, skipped, or failed with the first violations quoted.
+void testcase(std::ostream& out, const FileResult& r, const std::string& name, bool checked, std::uint64_t n,
+              const std::function<bool(const Violation&)>& mine, std::string_view type) {
+  out << fmt::format("    <testcase classname=\"{}\" name=\"{}\" file=\"{}\"", xml_escape(r.file), xml_escape(name), xml_escape(r.file));
+  if (!checked) {
+    out << ">\n      <skipped message=\"rule not in the spec\"/>\n    </testcase>\n";
+    return;
+  }
+  if (n == 0) {
+    out << "/>\n";
+    return;
+  }
+  std::string body, first;
+  std::size_t quoted = 0;
+  for (auto& v : r.violations.kept()) {
+    if (!mine(v)) continue;
+    std::string line = violation_line(r, v);
+    if (first.empty()) first = line;
+    if (quoted++ < kFirst) body += line + "\n";
+  }
+  if (n > std::min<std::size_t>(quoted, kFirst)) body += fmt::format("… {} violations in all\n", n);
+  out << fmt::format(">\n      <failure type=\"{}\" message=\"{} violation{}; first: {}\">{}</failure>\n    </testcase>\n",
+                     type, n, n == 1 ? "" : "s", xml_escape(first), xml_escape(body));
+}
+
+// The rules judged per state.
+constexpr Rule kStateRules[] = {Rule::pulse_width, Rule::state_width, Rule::state_latency, Rule::end_dwell};
+
+}  // namespace
+
+void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& spec) {
+  struct Counts {
+    std::size_t tests = 0, failures = 0, skipped = 0;
+  };
+  auto count = [&](const FileResult& r) {
+    Counts c;
+    for (std::size_t i = 0; i < kRuleCount; ++i) {
+      const Rule rule = static_cast<Rule>(i);
+      if (is_optional_rule(rule) && !r.checked[i]) continue;
+      ++c.tests;
+      if (!r.checked[i]) ++c.skipped;
+      else if (r.violations.count(rule)) ++c.failures;
+    }
+    if (!r.state_source.empty())
+      for (int s = 0; s <= 12; ++s) {
+        if (!spec.state(s) && r.state_widths[static_cast<std::size_t>(s)].count() == 0) continue;
+        for (Rule rule : kStateRules) {
+          if (!r.checked[static_cast<std::size_t>(rule)]) continue;
+          ++c.tests;
+          if (r.violations.count_in_state(s, rule)) ++c.failures;
+        }
+      }
+    return c;
+  };
+  Counts all;
+  std::size_t errors = 0;
+  for (auto& o : outcomes) {
+    if (!o.result) {
+      ++all.tests;
+      ++errors;
+      continue;
+    }
+    Counts c = count(*o.result);
+    all.tests += c.tests;
+    all.failures += c.failures;
+  }
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  out << fmt::format("<testsuites name=\"servoscope\" tests=\"{}\" failures=\"{}\" errors=\"{}\">\n", all.tests,
+                     all.failures, errors);
+  for (auto& o : outcomes) {
+    if (!o.result) {
+      out << fmt::format("  <testsuite name=\"{}\" tests=\"1\" failures=\"0\" errors=\"1\" skipped=\"0\">\n", xml_escape(o.file));
+      out << fmt::format("    <testcase classname=\"{}\" name=\"read\" file=\"{}\">\n", xml_escape(o.file), xml_escape(o.file));
+      out << fmt::format("      <error type=\"input\" message=\"{}\"/>\n", xml_escape(o.error));
+      out << "    </testcase>\n  </testsuite>\n";
+      continue;
+    }
+    const FileResult& r = *o.result;
+    const Counts c = count(r);
+    out << fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"0\" skipped=\"{}\">\n",
+                       xml_escape(r.file), c.tests, c.failures, c.skipped);
+    out << fmt::format("    <properties><property name=\"spec\" value=\"{}\"/><property name=\"signal\" value=\"{}\"/>"
+                       "<property name=\"pulses\" value=\"{}\"/></properties>\n",
+                       xml_escape(spec.path), xml_escape(r.signal), r.pulses());
+    for (std::size_t i = 0; i < kRuleCount; ++i) {
+      const Rule rule = static_cast<Rule>(i);
+      if (is_optional_rule(rule) && !r.checked[i]) continue;
+      testcase(out, r, std::string(rule_name(rule)), r.checked[i], r.violations.count(rule),
+               [rule](const Violation& v) { return v.rule == rule; }, rule_name(rule));
+    }
+    if (!r.state_source.empty())
+      for (int s = 0; s <= 12; ++s) {
+        if (!spec.state(s) && r.state_widths[static_cast<std::size_t>(s)].count() == 0) continue;
+        for (Rule rule : kStateRules) {
+          if (!r.checked[static_cast<std::size_t>(rule)]) continue;
+          testcase(out, r, fmt::format("state {} {}: {}", s, para::state_symbol(s), rule_name(rule)), true,
+                   r.violations.count_in_state(s, rule),
+                   [rule, s](const Violation& v) { return v.rule == rule && v.state == s; }, rule_name(rule));
+        }
+      }
+    out << "  </testsuite>\n";
+  }
+  out << "</testsuites>\n";
+}
+
+}  // namespace servoscope

@@ -1,0 +1,218 @@
+#include <fmt/format.h>
+
+#include "servoscope/para/para.hpp"
+#include "servoscope/report/report.hpp"
+
+namespace servoscope {
+
+namespace {
+
+// Digits down to a tenth of the resolution: interpolated scope edges resolve
+// better than a sample, and VCD ticks are exact.
+double shown_resolution(const FileResult& r) {
+  return r.resolution > r.timescale.fs_per_tick ? seconds_from_femtos(r.resolution) / 10 : r.timescale.tick_seconds();
+}
+std::string dur(const FileResult& r, double s) { return format_duration(s, shown_resolution(r)); }
+
+}  // namespace
+
+std::string format_file_duration(const FileResult& r, double seconds) { return dur(r, seconds); }
+
+namespace {
+
+std::string stats_row(const FileResult& r, const char* label, const DurationStats& d) {
+  if (d.count() == 0) return fmt::format("  {:<8} {:>8}\n", label, 0);
+  const auto& ts = r.timescale;
+  return fmt::format("  {:<8} {:>8}  {:>14} {:>14} {:>14} {:>14}\n", label, d.count(), dur(r, ts.seconds(d.min())),
+                     dur(r, ts.seconds_f(d.mean())), dur(r, ts.seconds(d.max())),
+                     dur(r, ts.seconds_f(d.stddev())));
+}
+
+std::string header_line(const FileResult& r) {
+  const std::string time = r.resolution > r.timescale.fs_per_tick
+                               ? "resolution " + format_duration(seconds_from_femtos(r.resolution), 1e-15, 0)
+                               : "timescale " + r.timescale.to_string();
+  return fmt::format("signal {}, {}, {}, {} captured", r.signal, r.format, time,
+                     format_duration(r.timescale.seconds(r.end - r.start), shown_resolution(r)));
+}
+
+std::string transition_lines(const FileResult& r) {
+  std::string out;
+  if (r.levels) {
+    const AnalogLevels& l = *r.levels;
+    out += fmt::format("  levels   low {:.4g} V, high {:.4g} V ({}); reference {:.4g} V, hysteresis {:.4g} … {:.4g} V\n", l.low,
+                       l.high, l.given ? "given" : "histogram modes", l.mid, l.lower, l.upper);
+  }
+  for (auto [label, d] : {std::pair{"rise", &r.rise_time}, std::pair{"fall", &r.fall_time}})
+    if (d->count()) out += stats_row(r, label, *d);
+  if (r.overshoot_n)
+    out += fmt::format("  overshoot max {:.1f} %, mean {:.1f} % of the amplitude; rise and fall are 10–90 %\n",
+                       100 * r.overshoot_max, 100 * r.overshoot_sum / static_cast<double>(r.overshoot_n));
+  return out;
+}
+
+// Limits a passing extreme lies within one resolution of: the verdict could
+// go either way on a finer capture.
+std::string resolution_notes(const FileResult& r, const Spec& s) {
+  if (r.width.count() == 0) return "";
+  std::string out;
+  const Femtos res = r.resolution;
+  auto fs = [&](Tick t) { return static_cast<Femtos>(t) * r.timescale.fs_per_tick; };
+  auto note = [&](const char* what, Femtos value, Femtos limit) {
+    if (std::llabs(value - limit) <= res)
+      out += fmt::format("  note: {} {} is within the {} resolution of the {} limit\n", what,
+                         dur(r, seconds_from_femtos(value)), format_duration(seconds_from_femtos(res), 1e-15, 0),
+                         dur(r, seconds_from_femtos(limit)));
+  };
+  note("shortest width", fs(r.width.min()), s.pulse_min - s.tolerance);
+  note("longest width", fs(r.width.max()), s.pulse_max + s.tolerance);
+  if (s.has_period && r.period.count()) {
+    note("shortest period", fs(r.period.min()), s.period_min);
+    note("longest period", fs(r.period.max()), s.period_max);
+  }
+  return out;
+}
+
+}  // namespace
+
+bool within_resolution(const FileResult& r, const Violation& v) {
+  if (v.relation != '<' && v.relation != '>') return false;  // not a measured limit
+  return std::llabs(static_cast<Femtos>(v.measured) * r.timescale.fs_per_tick - v.limit) <= r.resolution;
+}
+
+std::string state_label(int s) { return fmt::format("state {} {}", s, para::state_symbol(s)); }
+
+std::string violation_line(const FileResult& r, const Violation& v) {
+  const double res = shown_resolution(r);
+  const std::string where = v.line ? fmt::format("{}:{}", r.file, v.line) : r.file;
+  const std::string at = format_instant(r.timescale.seconds(v.at), res);
+  const std::string measured = format_duration(r.timescale.seconds(v.measured), res);
+  std::string what;
+  if (v.rule == Rule::register_mismatch)
+    what = fmt::format("{} on the pin where the Timer1 registers give {}", measured,
+                       format_duration(seconds_from_femtos(v.limit), res));
+  else if (v.rule == Rule::para_state)
+    what = fmt::format("logged {}, the Para-analyzer gives {}", state_label(v.state), state_label(v.expected));
+  else if (v.relation == '!')
+    what = fmt::format("{} fits no state's window", measured);
+  else
+    what = fmt::format("{} {} {}", measured, v.relation, format_duration(seconds_from_femtos(v.limit), res));
+  std::string tail = v.state >= 0 && v.rule != Rule::para_state ? " (" + state_label(v.state) + ")" : "";
+  if (r.resolution > r.timescale.fs_per_tick && within_resolution(r, v))
+    tail += fmt::format(" (within the {} resolution)", format_duration(seconds_from_femtos(r.resolution), 1e-15, 0));
+  return fmt::format("{}: violation: {} {} at {}{}", where, rule_name(v.rule), what, at, tail);
+}
+
+void write_state_table(std::ostream& out, const FileResult& r, const Spec& spec) {
+  out << fmt::format("  states ({}):\n", r.state_source);
+  out << fmt::format("  {:>5} {:<6} {:>7}  {:>12} {:>12} {:>12}  {:<25} {}\n", "state", "", "pulses", "min", "mean",
+                     "max", "window", "verdict");
+  for (int s = 0; s <= 12; ++s) {
+    const DurationStats& d = r.state_widths[static_cast<std::size_t>(s)];
+    const StateSpec* st = spec.state(s);
+    if (d.count() == 0 && !st) continue;
+    const auto& ts = r.timescale;
+    const double res = shown_resolution(r);
+    std::string window = st ? fmt::format("{} … {}", format_duration(seconds_from_femtos(st->lo()), res),
+                                          format_duration(seconds_from_femtos(st->hi()), res))
+                            : "manufacturer's";
+    std::string stats = d.count() ? fmt::format("{:>12} {:>12} {:>12}", dur(r, ts.seconds(d.min())),
+                                                dur(r, ts.seconds_f(d.mean())), dur(r, ts.seconds(d.max())))
+                                  : fmt::format("{:>12} {:>12} {:>12}", "-", "-", "-");
+    const auto bad = r.violations.count_in_state(s);
+    std::string verdict = bad ? fmt::format("FAIL ({})", bad) : d.count() ? "pass" : "not seen";
+    out << fmt::format("  {:>5} {:<6} {:>7}  {}  {:<25} {}\n", s, para::state_symbol(s), d.count(), stats, window,
+                       verdict);
+  }
+}
+
+void write_measure_text(std::ostream& out, const FileResult& r) {
+  out << r.file << ": " << header_line(r) << "\n";
+  out << fmt::format("  {:<8} {:>8}  {:>14} {:>14} {:>14} {:>14}\n", "", "count", "min", "mean", "max", "stddev");
+  out << stats_row(r, "width", r.width) << stats_row(r, "period", r.period) << transition_lines(r);
+  if (r.period.count() > 0 && r.period.mean() > 0) {
+    const double mean_period_s = r.timescale.seconds_f(r.period.mean());
+    out << fmt::format("  duty {:.3f} %   frequency {} (mean width / mean period, 1 / mean period)\n",
+                       100.0 * r.width.mean() / r.period.mean(), format_frequency(1.0 / mean_period_s));
+  }
+  for (auto& w : r.warnings.list()) out << w.to_string() << "\n";
+}
+
+void write_spec_text(std::ostream& out, const Spec& s) {
+  auto ms = [](Femtos f) { return fmt::format("{:g} ms", seconds_from_femtos(f) * 1e3); };
+  out << fmt::format("spec {} ({})\n", s.name.empty() ? "(unnamed)" : "\"" + s.name + "\"", s.path);
+  out << fmt::format("  pulse-width  {} … {} ± {:g} µs\n", ms(s.pulse_min), ms(s.pulse_max),
+                     seconds_from_femtos(s.tolerance) * 1e6);
+  if (s.has_period) out << fmt::format("  period       {} … {}\n", ms(s.period_min), ms(s.period_max));
+  if (s.has_gap) out << fmt::format("  frame-gap    ≤ {} without a rising edge\n", ms(s.max_gap));
+  if (s.has_end_dwell)
+    out << fmt::format("  end-dwell    ≤ {:g} s within {:g}° of {:g}° or {:g}°\n", seconds_from_femtos(s.max_dwell),
+                       s.zone_deg, s.angle_min, s.angle_max);
+}
+
+void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& spec,
+                      std::size_t max_lines) {
+  std::size_t passed = 0, failed = 0, errors = 0;
+  std::array<std::uint64_t, kRuleCount> totals{};
+  for (auto& o : outcomes) {
+    out << "\n";
+    if (!o.result) {
+      ++errors;
+      out << o.file << ": ERROR (see the error above)\n";
+      continue;
+    }
+    const FileResult& r = *o.result;
+    (r.passed() ? passed : failed) += 1;
+    out << fmt::format("{}: {}  {}\n", r.file, r.passed() ? "PASS" : "FAIL", header_line(r));
+    out << fmt::format("  {:<8} {:>8}  {:>14} {:>14} {:>14} {:>14}\n", "", "count", "min", "mean", "max", "stddev");
+    out << stats_row(r, "width", r.width) << stats_row(r, "period", r.period) << resolution_notes(r, spec);
+    for (std::size_t i = 0; i < kRuleCount; ++i) {
+      const Rule rule = static_cast<Rule>(i);
+      if (is_optional_rule(rule) && !r.checked[i]) continue;
+      std::string verdict = !r.checked[i] ? "not in spec"
+                            : r.violations.count(rule) == 0
+                                ? "pass"
+                                : fmt::format("FAIL ({} violation{})", r.violations.count(rule),
+                                              r.violations.count(rule) == 1 ? "" : "s");
+      if (rule == Rule::register_mismatch && r.register_artefacts)
+        verdict += fmt::format(" ({} pulses where the firmware restarted the Timer1 clock, simavr's work-around, not judged)",
+                               r.register_artefacts);
+      out << fmt::format("  {:<18}{}\n", rule_name(rule), verdict);
+      totals[i] += r.violations.count(rule);
+    }
+    if (!r.state_source.empty()) write_state_table(out, r, spec);
+    for (auto& w : r.warnings.list()) out << w.to_string() << "\n";
+    if (r.warnings.dropped()) out << fmt::format("{}: … {} more warnings\n", r.file, r.warnings.dropped());
+    std::array<std::size_t, kRuleCount> shown{};
+    for (auto& v : r.violations.kept()) {
+      auto& n = shown[static_cast<std::size_t>(v.rule)];
+      if (max_lines && n >= max_lines) continue;
+      ++n;
+      out << violation_line(r, v) << "\n";
+    }
+    for (std::size_t i = 0; i < kRuleCount; ++i) {
+      const auto all = r.violations.count(static_cast<Rule>(i));
+      if (all > shown[i])
+        out << fmt::format("{}: … {} more {} violation{} ({})\n", r.file, all - shown[i],
+                           rule_name(static_cast<Rule>(i)), all - shown[i] == 1 ? "" : "s",
+                           r.violations.cap() == 0 || all <= r.violations.cap()
+                               ? "all are in --json"
+                               : fmt::format("--json keeps the first {} of each rule; --max-violations 0 keeps all",
+                                             r.violations.cap()));
+    }
+  }
+  std::string counts;
+  std::uint64_t total = 0;
+  for (std::size_t i = 0; i < kRuleCount; ++i) {
+    if (!totals[i]) continue;
+    counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", rule_name(static_cast<Rule>(i)), totals[i]);
+    total += totals[i];
+  }
+  out << fmt::format("\n{} file{}: {} passed, {} failed", outcomes.size(), outcomes.size() == 1 ? "" : "s", passed,
+                     failed);
+  if (errors) out << fmt::format(", {} unreadable", errors);
+  if (total) out << fmt::format(" ({} violation{}: {})", total, total == 1 ? "" : "s", counts);
+  out << "\n";
+}
+
+}  // namespace servoscope
