@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "servoscope/base/time.hpp"
+#include "servoscope/base/units.hpp"
 
 using namespace servoscope;
 
@@ -44,4 +45,31 @@ TEST(Format, DurationPicksUnitAndKeepsTickDigits) {
 TEST(Format, InstantHasFixedDigitsForTheResolution) {
   EXPECT_EQ(format_instant(1.90003, 1e-6), "1.900030 s");
   EXPECT_EQ(format_instant(0.52002, 1e-8), "0.52002000 s");
+}
+
+// One parser for every duration: the command line, schedules, CSV units.
+TEST(Units, DurationsInEveryUnitSpellingAreExact) {
+  EXPECT_EQ(*parse_duration("50us"), 50'000'000'000);
+  EXPECT_EQ(*parse_duration("50 \xC2\xB5s"), 50'000'000'000);  // U+00B5 micro sign
+  EXPECT_EQ(*parse_duration("50\xCE\xBCs"), 50'000'000'000);   // U+03BC Greek mu
+  EXPECT_EQ(*parse_duration("0.05 ms"), 50'000'000'000);
+  EXPECT_EQ(*parse_duration("2e-5"), 20'000'000'000);            // seconds when no unit
+  EXPECT_EQ(*parse_duration("1.5ms"), 1'500'000'000'000);
+  EXPECT_EQ(*parse_duration("62.5 ns"), 62'500'000);
+  EXPECT_EQ(*parse_duration("0.1 ms"), 100'000'000'000);         // exact, not 0.1 × 1e-3 in doubles
+  EXPECT_EQ(*parse_duration("9000 s"), 9'000'000'000'000'000'000);
+  for (const char* bad : {"", "ms", "-1ms", "5 min", "nan", "inf", "1e400", "10000s", "1.5.3ms", "5 m s"})
+    EXPECT_FALSE(parse_duration(bad)) << bad;
+}
+
+TEST(Units, TimeUnitsAndFrequencies) {
+  EXPECT_EQ(*time_unit_femtos("ps"), 1000);
+  EXPECT_EQ(*time_unit_femtos("Seconds"), 1'000'000'000'000'000);
+  EXPECT_EQ(*time_unit_femtos("\xCE\xBCs"), *time_unit_femtos("us"));
+  EXPECT_FALSE(time_unit_femtos("min"));
+  EXPECT_DOUBLE_EQ(*parse_frequency("16MHz"), 16e6);
+  EXPECT_DOUBLE_EQ(*parse_frequency("8 MHz"), 8e6);
+  EXPECT_DOUBLE_EQ(*parse_frequency("16e6"), 16e6);
+  EXPECT_FALSE(parse_frequency("0"));
+  EXPECT_FALSE(parse_frequency("16 MHzz"));
 }

@@ -1,5 +1,7 @@
 #include "servoscope/base/time.hpp"
 
+#include "servoscope/base/units.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -41,14 +43,9 @@ std::optional<Timescale> parse_timescale(std::string_view magnitude, std::string
   else if (magnitude == "10") m = 10;
   else if (magnitude == "100") m = 100;
   else return std::nullopt;
-  Femtos u = 0;
-  if (unit == "s") u = 1'000'000'000'000'000;
-  else if (unit == "ms") u = 1'000'000'000'000;
-  else if (unit == "us") u = 1'000'000'000;
-  else if (unit == "ns") u = 1'000'000;
-  else if (unit == "ps") u = 1'000;
-  else if (unit == "fs") u = 1;
-  else return std::nullopt;
+  const auto per_unit = time_unit_femtos(unit);
+  if (!per_unit) return std::nullopt;
+  const Femtos u = *per_unit;
   return Timescale{m * u};
 }
 

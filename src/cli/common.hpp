@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "servoscope/base/units.hpp"
 #include "servoscope/check/analysis.hpp"
 
 namespace servoscope::cli {
@@ -15,31 +16,18 @@ struct CaptureOptions {
   double mid = 50, hysteresis = 10;
 };
 
-// "50us", "0.05 ms", "2e-5" (seconds) → femtoseconds; throws a usage error.
+// "50us", "0.05 ms", "50 µs", "2e-5" (seconds) → femtoseconds (base/units);
+// throws a usage error.
 inline Femtos parse_duration(const std::string& text, const char* option) {
-  double v = 0;
-  const char* b = text.data();
-  const char* e = b + text.size();
-  auto r = std::from_chars(b, e, v);
-  std::string unit = r.ptr ? std::string(r.ptr, e) : "";
-  while (!unit.empty() && unit.front() == ' ') unit.erase(0, 1);
-  double scale = unit.empty() || unit == "s" ? 1 : unit == "ms" ? 1e-3 : unit == "us" || unit == "µs" ? 1e-6
-               : unit == "ns" ? 1e-9 : -1;
-  if (r.ec != std::errc() || scale < 0 || v < 0 || !std::isfinite(v))
-    throw CLI::ValidationError(option, "'" + text + "' is not a duration such as 50us, 0.05ms or 2e-5");
-  return femtos_from_seconds(v * scale);
+  if (auto d = servoscope::parse_duration(text)) return *d;
+  throw CLI::ValidationError(option, "'" + text + "' is not a duration such as 50us, 0.05ms or 2e-5 (units: " +
+                                         std::string(kTimeUnits) + ")");
 }
 
 // "16MHz", "8 MHz", "16e6", "16000000" → Hz; throws a usage error.
 inline double parse_clock(const std::string& text, const char* option) {
-  double v = 0;
-  auto r = std::from_chars(text.data(), text.data() + text.size(), v);
-  std::string unit = r.ptr ? std::string(r.ptr, text.data() + text.size()) : "";
-  while (!unit.empty() && unit.front() == ' ') unit.erase(0, 1);
-  const double scale = unit.empty() || unit == "Hz" ? 1 : unit == "kHz" ? 1e3 : unit == "MHz" ? 1e6 : -1;
-  if (r.ec != std::errc() || scale < 0 || !(v > 0) || !std::isfinite(v))
-    throw CLI::ValidationError(option, "'" + text + "' is not a clock such as 16MHz");
-  return v * scale;
+  if (auto f = parse_frequency(text)) return *f;
+  throw CLI::ValidationError(option, "'" + text + "' is not a clock such as 16MHz");
 }
 
 // "0,5" → (0, 5): two levels in volts, LOW < HIGH; throws a usage error.

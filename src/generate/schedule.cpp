@@ -1,5 +1,7 @@
 #include "servoscope/generate/schedule.hpp"
 
+#include "servoscope/base/units.hpp"
+
 #include <fmt/format.h>
 
 #include <charconv>
@@ -34,7 +36,7 @@ class SegmentParser {
     // the duration: up to the first blank or comma
     std::size_t end = text_.find_first_of(" \t,");
     std::string_view dur = text_.substr(0, end);
-    auto d = parse_duration_text(dur);
+    auto d = parse_duration(dur);
     if (!d || *d <= 0) fail(0, fmt::format("'{}' is not a duration such as 0.5s, 100ms or 250us", dur));
     s.duration = *d;
     std::size_t pos = end == std::string_view::npos ? text_.size() : end;
@@ -59,7 +61,7 @@ class SegmentParser {
       s.kind = Segment::Kind::angle;
       s.angle_deg = a;
     } else if (key == "width") {
-      auto w = parse_duration_text(value);
+      auto w = parse_duration(value);
       if (!w || *w <= 0) fail(vcol, fmt::format("'{}' is not a pulse width such as 1.5ms", value));
       s.kind = Segment::Kind::width;
       s.width = *w;
@@ -87,21 +89,6 @@ class SegmentParser {
 };
 
 }  // namespace
-
-std::optional<Femtos> parse_duration_text(std::string_view text) {
-  text = trim(text);
-  double v = 0;
-  auto r = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (r.ec != std::errc() || !std::isfinite(v) || v < 0) return std::nullopt;
-  std::string_view unit = trim(std::string_view(r.ptr, static_cast<std::size_t>(text.data() + text.size() - r.ptr)));
-  double scale = unit.empty() || unit == "s" ? 1
-               : unit == "ms"                ? 1e-3
-               : unit == "us" || unit == "\xC2\xB5s" || unit == "\xCE\xBCs" ? 1e-6
-               : unit == "ns"                ? 1e-9
-                                             : -1;
-  if (scale < 0) return std::nullopt;
-  return femtos_from_seconds(v * scale);
-}
 
 Schedule parse_schedule(std::string_view text, const std::string& name) {
   Schedule out;

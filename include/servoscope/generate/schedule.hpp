@@ -30,9 +30,6 @@ struct Segment {
 
 using Schedule = std::vector<Segment>;
 
-// "2.5ms", "500 us", "0.5s", "20e-3" (seconds): a duration, or nothing.
-std::optional<Femtos> parse_duration_text(std::string_view text);
-
 // Parses schedule text; `name` locates errors (a file name, or "--schedule").
 // Throws InputError at the offending line and column.
 Schedule parse_schedule(std::string_view text, const std::string& name);

@@ -81,16 +81,4 @@ inline const char* scan_decimal(const char* const start, const char* e, char sep
   return p;
 }
 
-// The decimal as a double in one correctly rounded operation, when exact
-// inputs allow it (mantissa below 2^53, |exponent| ≤ 22); else false.
-inline bool decimal_to_double(const Decimal& d, double& out) {
-  static constexpr double p10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                                     1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-  if (d.mantissa >= (1ull << 53) || d.exp10 < -22 || d.exp10 > 22) return false;
-  const double m = static_cast<double>(d.mantissa);
-  out = d.exp10 >= 0 ? m * p10[d.exp10] : m / p10[-d.exp10];
-  if (d.negative) out = -out;
-  return true;
-}
-
 }  // namespace servoscope::csv

@@ -5,6 +5,7 @@
 #include <string_view>
 #include <vector>
 
+#include "servoscope/base/decimal.hpp"
 #include "servoscope/base/diagnostic.hpp"
 #include "servoscope/base/time.hpp"
 
@@ -35,22 +36,6 @@ struct Layout {
 // A line of the file split into fields (trimmed of spaces and quotes).
 std::vector<std::string_view> split(std::string_view line, char sep);
 std::string_view trim(std::string_view s);
-// A number as instruments write it: leading '+', engineering exponents,
-// decimal comma when asked. False when the field is not a number.
-bool parse_number(std::string_view s, bool decimal_comma, double& out);
-
-// A decimal as written: ±mantissa × 10^exp10 (19 significant digits kept).
-struct Decimal {
-  std::uint64_t mantissa = 0;
-  int exp10 = 0;
-  bool negative = false;
-};
-bool parse_decimal(std::string_view s, char point, Decimal& d);
-bool parse_exponent(const char* p, const char* e, Decimal& d);
-// The decimal × 10^scale_exp10 seconds in femtoseconds, exactly (rounded half
-// up below a femtosecond); false when it does not fit.
-bool femtos_of(const Decimal& d, double scale_exp10, Femtos& out);
-
 bool is_number(std::string_view s);
 double time_name_scale(std::string_view name);  // seconds per unit of a time column's name; 0: not one
 

@@ -95,7 +95,7 @@ class CsvReader final : public Reader {
     const char sep = L_.sep;
     const int exp10 = static_cast<int>(time_exp10_);
     while (p < e) {
-      csv::Decimal dt, dv;
+      Decimal dt, dv;
       const char* q = csv::scan_decimal(p, e, sep, dt);
       if (!q || q == e || *q != sep) return p;
       q = csv::scan_decimal(q + 1, e, sep, dv);
@@ -109,7 +109,7 @@ class CsvReader final : public Reader {
       }
       Femtos fs;
       double v;
-      if (!csv::femtos_of(dt, exp10, fs) || !csv::decimal_to_double(dv, v)) return p;
+      if (!femtos_of(dt, exp10, fs) || !decimal_to_double(dv, v)) return p;
       const Tick t = fs >= 0 ? fs / kFsPerTick : -((-fs + kFsPerTick - 1) / kFsPerTick);
       if (t < last_t_) return p;
       ++line_;
@@ -224,7 +224,7 @@ class CsvReader final : public Reader {
         values_[k] = NAN;
         continue;
       }
-      if (!csv::parse_number(f, L_.decimal_comma, v))
+      if (!parse_number(f, L_.decimal_comma, v))
         fail(line, starts_[c.col] + 1, fmt::format("'{}' is not a number", f.substr(0, 40)));
       values_[k] = v * c.scale;
     }
@@ -269,12 +269,12 @@ class CsvReader final : public Reader {
   Femtos time_field(std::uint32_t line) const {
     std::string_view f = fields_[L_.time_col];
     // exact decimal → femtoseconds when the unit is a power of ten (it always is)
-    csv::Decimal d;
+    Decimal d;
     Femtos fs;
-    if (time_exp10_ok_ && csv::parse_decimal(f, L_.decimal_comma ? ',' : '.', d) && csv::femtos_of(d, time_exp10_, fs))
+    if (time_exp10_ok_ && parse_decimal(f, L_.decimal_comma ? ',' : '.', d) && femtos_of(d, time_exp10_, fs))
       return fs;
     double v = 0;
-    if (!csv::parse_number(f, L_.decimal_comma, v))
+    if (!parse_number(f, L_.decimal_comma, v))
       fail(line, starts_[L_.time_col] + 1, fmt::format("time '{}' is not a number", f.substr(0, 40)));
     return femtos_from_seconds(v * L_.time_scale);
   }
@@ -292,7 +292,7 @@ class CsvReader final : public Reader {
   void check_time_column() {
     if (!L_.uniform || !L_.has_time_col || last_time_text_.empty()) return;
     double v = 0;
-    if (!csv::parse_number(last_time_text_, L_.decimal_comma, v)) return;
+    if (!parse_number(last_time_text_, L_.decimal_comma, v)) return;
     const Femtos data = femtos_from_seconds(v * L_.time_scale);
     if (std::llabs(data - last_rebuilt_) > L_.dt)
       warnings_.add({file_, last_time_line_, 0},

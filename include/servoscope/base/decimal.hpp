@@ -1,0 +1,51 @@
+// Numbers as instruments and users write them, kept exact: a decimal is its
+// digits and a power of ten, so a time stamp of 0.000123456789 s becomes an
+// exact count of femtoseconds, and a double only when one correctly rounded
+// operation makes it. The one decimal parser of servoscope: the CSV readers'
+// general and hot paths, durations and the spec all come through here.
+#pragma once
+#define SERVOSCOPE_HEADER_STAGE SERVOSCOPE_STAGE_BASE
+#include "servoscope/base/stage.hpp"
+#include <cstdint>
+#include <string_view>
+
+#include "servoscope/base/time.hpp"
+
+namespace servoscope {
+
+// ±mantissa × 10^exp10, with up to 19 significant digits kept (digits beyond
+// those only move the exponent).
+struct Decimal {
+  std::uint64_t mantissa = 0;
+  int exp10 = 0;
+  bool negative = false;
+};
+
+// [+-]digits[point digits][(e|E)[+-]digits]; false when `s` is anything else
+// (blanks, "nan", "inf", hex).
+bool parse_decimal(std::string_view s, char point, Decimal& d);
+// An exponent part, if any, added to d.exp10; the rest must be empty.
+bool parse_exponent(const char* p, const char* e, Decimal& d);
+
+// The decimal × 10^scale_exp10 seconds in femtoseconds, exactly (rounded half
+// up below a femtosecond); false when it does not fit 64 bits.
+bool femtos_of(const Decimal& d, double scale_exp10, Femtos& out);
+
+// The decimal as a double in one correctly rounded operation, when exact
+// inputs allow it (mantissa below 2^53, |exponent| ≤ 22); else false, and
+// the caller takes the slow, general conversion.
+inline bool decimal_to_double(const Decimal& d, double& out) {
+  static constexpr double p10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                     1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  if (d.mantissa >= (1ull << 53) || d.exp10 < -22 || d.exp10 > 22) return false;
+  const double m = static_cast<double>(d.mantissa);
+  out = d.exp10 >= 0 ? m * p10[d.exp10] : m / p10[-d.exp10];
+  if (d.negative) out = -out;
+  return true;
+}
+
+// A number as instruments write it — leading '+', engineering exponents, a
+// decimal comma when asked — as a double; false when the field is not one.
+bool parse_number(std::string_view s, bool decimal_comma, double& out);
+
+}  // namespace servoscope

@@ -1,0 +1,86 @@
+#include "servoscope/base/units.hpp"
+
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <string>
+
+#include "servoscope/base/decimal.hpp"
+
+namespace servoscope {
+namespace {
+
+std::string_view trim_blanks(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+bool iequals(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
+  return true;
+}
+
+// Where the number ends and the unit begins: after the last character a
+// decimal can hold.
+std::size_t number_end(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size() && (std::isdigit(static_cast<unsigned char>(s[i])) || s[i] == '.' || s[i] == '+' || s[i] == '-' ||
+                          ((s[i] == 'e' || s[i] == 'E') && i + 1 < s.size() &&
+                           (std::isdigit(static_cast<unsigned char>(s[i + 1])) || s[i + 1] == '-' || s[i + 1] == '+'))))
+    ++i;
+  return i;
+}
+
+}  // namespace
+
+std::optional<Femtos> time_unit_femtos(std::string_view unit) {
+  unit = trim_blanks(unit);
+  // µ written as U+00B5 (micro sign) or U+03BC (Greek mu): both are "u"
+  for (std::string_view micro : {"\xC2\xB5", "\xCE\xBC"})
+    if (unit.starts_with(micro)) {
+      std::string_view rest = unit.substr(micro.size());
+      return iequals(rest, "s") ? std::optional<Femtos>(1'000'000'000) : std::nullopt;
+    }
+  if (iequals(unit, "s") || iequals(unit, "sec") || iequals(unit, "second") || iequals(unit, "seconds"))
+    return 1'000'000'000'000'000;
+  if (iequals(unit, "ms")) return 1'000'000'000'000;
+  if (iequals(unit, "us")) return 1'000'000'000;
+  if (iequals(unit, "ns")) return 1'000'000;
+  if (iequals(unit, "ps")) return 1'000;
+  if (iequals(unit, "fs")) return 1;
+  return std::nullopt;
+}
+
+std::optional<Femtos> parse_duration(std::string_view text) {
+  text = trim_blanks(text);
+  const std::size_t cut = number_end(text);
+  Decimal d;
+  if (!parse_decimal(text.substr(0, cut), '.', d) || (d.negative && d.mantissa != 0)) return std::nullopt;
+  const std::string_view unit = trim_blanks(text.substr(cut));
+  const auto per_unit = unit.empty() ? std::optional<Femtos>(1'000'000'000'000'000) : time_unit_femtos(unit);
+  if (!per_unit) return std::nullopt;
+  // the decimal × 10^k s, k the unit's power of ten (every unit is one)
+  int k = 0;
+  for (Femtos f = *per_unit; f > 1; f /= 10) ++k;
+  Femtos out = 0;
+  if (!femtos_of(d, k - 15, out)) return std::nullopt;
+  return out;
+}
+
+std::optional<double> parse_frequency(std::string_view text) {
+  text = trim_blanks(text);
+  const std::size_t cut = number_end(text);
+  double v = 0;
+  if (!parse_number(text.substr(0, cut), false, v) || !std::isfinite(v) || !(v > 0)) return std::nullopt;
+  const std::string_view unit = trim_blanks(text.substr(cut));
+  if (unit.empty() || unit == "Hz") return v;
+  if (unit == "kHz") return v * 1e3;
+  if (unit == "MHz") return v * 1e6;
+  if (unit == "GHz") return v * 1e9;
+  return std::nullopt;
+}
+
+}  // namespace servoscope
