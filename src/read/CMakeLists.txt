@@ -5,5 +5,7 @@ servoscope_stage(read
   SOURCES file_source.cpp formats.cpp signal_select.cpp analog_edges.cpp
           timer_trace_reader.cpp sensor_log.cpp
           vcd/vcd_reader.cpp
-          csv/csv_dialects.cpp csv/csv_reader.cpp
+          csv/csv_reader.cpp csv/dialects.cpp csv/fields.cpp
+          csv/tek_tds.cpp csv/tek_mdo.cpp csv/rigol.cpp csv/siglent.cpp csv/keysight.cpp
+          csv/picoscope.cpp csv/saleae.cpp csv/sigrok.cpp csv/generic.cpp
   LINKS servoscope_avr servoscope_para servoscope_base)

@@ -24,13 +24,8 @@ CsvLog::CsvLog(const std::string& path) : path_(path), in_(path, std::ios::binar
       break;
     }
   std::vector<std::string_view> f;
-  std::size_t b = 0;
-  while (true) {
-    auto e = text_.find(sep_, b);
-    columns_.emplace_back(trim(std::string_view(text_).substr(b, e == std::string::npos ? e : e - b)));
-    if (e == std::string::npos) break;
-    b = e + 1;
-  }
+  csv::split_into(text_, sep_, f);
+  columns_.assign(f.begin(), f.end());
   for (std::size_t i = 0; i < columns_.size(); ++i) {
     const std::string& c = columns_[i];
     double d;
@@ -52,16 +47,7 @@ bool CsvLog::read_line() {
 
 bool CsvLog::next(std::vector<std::string_view>& fields) {
   if (!read_line()) return false;
-  fields.clear();
-  starts_.clear();
-  std::size_t b = 0;
-  while (true) {
-    auto e = text_.find(sep_, b);
-    starts_.push_back(b);
-    fields.push_back(trim(std::string_view(text_).substr(b, e == std::string::npos ? e : e - b)));
-    if (e == std::string::npos) break;
-    b = e + 1;
-  }
+  csv::split_into(text_, sep_, fields, &starts_);
   if (fields.size() == columns_.size() + 1 && fields.back().empty()) fields.pop_back();  // trailing separator
   if (fields.size() != columns_.size())
     fail(fields.size(), fmt::format("{} fields where the header names {} columns", fields.size(), columns_.size()));

@@ -33,7 +33,12 @@ struct Layout {
   std::vector<Channel> channels;
 };
 
-// A line of the file split into fields (trimmed of spaces and quotes).
+// A line of the file split into fields (trimmed of spaces and quotes). The
+// one splitter of header lines and logs; `starts`, when given, receives each
+// field's offset in the line (for error columns). The data rows of a capture
+// take the reader's own memchr loop instead (csv_reader.cpp), for speed.
+void split_into(std::string_view line, char sep, std::vector<std::string_view>& fields,
+                std::vector<std::size_t>* starts = nullptr);
 std::vector<std::string_view> split(std::string_view line, char sep);
 std::string_view trim(std::string_view s);
 bool is_number(std::string_view s);

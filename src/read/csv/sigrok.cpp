@@ -1,0 +1,63 @@
+// sigrok-cli's CSV output and DSView's export: ";" comment lines (the
+// sample rate among them), then a row of names (or numbers straight away),
+// one row per sample. A time column is used when there is one, else the
+// time is rebuilt from the sample rate. DSView writes "Sample rate:".
+#include <fmt/format.h>
+
+#include "dialect.hpp"
+
+namespace servoscope::csv {
+
+namespace {
+
+Layout sigrok_or_dsview(const std::string& file, const std::vector<HeadLine>& head, bool dsview) {
+  Layout L;
+  L.dialect = dsview ? "dsview" : "sigrok";
+  L.digital = true;
+  double rate = 0;
+  std::size_t i = 0;
+  for (; i < head.size() && head[i].text.starts_with(";"); ++i) {
+    auto t = head[i].text;
+    for (std::string_view key : {"Samplerate:", "Sample rate:"})
+      if (auto p = t.find(key); p != std::string_view::npos) rate = rate_of(t.substr(p + key.size()));
+  }
+  if (i == head.size()) fail(file, head.back().line, "no data after the ; comment lines");
+  auto f = split(head[i].text, ',');
+  const bool names = !is_number(f[0]);
+  const double ts = names ? time_name_scale(f[0]) : 0;
+  if (ts > 0) {
+    L.has_time_col = true;
+    L.time_scale = ts;
+    for (std::size_t c = 1; c < f.size(); ++c)
+      if (!f[c].empty()) L.channels.push_back({std::string(f[c]), c, 1.0});
+  } else {
+    if (!(rate > 0)) fail(file, head[i].line, "no time column and no Samplerate in the header");
+    L.uniform = true;
+    L.dt = femtos_from_seconds(1.0 / rate);
+    for (std::size_t c = 0; c < f.size(); ++c)
+      if (!f[c].empty() || !names) L.channels.push_back({names ? std::string(f[c]) : fmt::format("D{}", c), c, 1.0});
+  }
+  L.first_data = names ? i + 1 : i;
+  return L;
+}
+
+}  // namespace
+
+Layout parse_sigrok(const std::string& file, const std::vector<HeadLine>& head) {
+  return sigrok_or_dsview(file, head, false);
+}
+
+Layout parse_dsview(const std::string& file, const std::vector<HeadLine>& head) {
+  return sigrok_or_dsview(file, head, true);
+}
+
+bool detect_dsview(const HeadView& h) {
+  if (!h.l0.starts_with(";")) return false;
+  for (auto& l : h.lines)
+    if (l.find("Sample rate:") != std::string_view::npos) return true;
+  return false;
+}
+
+bool detect_sigrok(const HeadView& h) { return h.l0.starts_with(";"); }
+
+}  // namespace servoscope::csv
