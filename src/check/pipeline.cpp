@@ -8,75 +8,13 @@
 
 #include "servoscope/read/formats.hpp"
 #include "servoscope/check/register_check.hpp"
-#include "servoscope/read/sensor_log.hpp"
 #include "servoscope/read/signal_select.hpp"
+#include "register_signals.hpp"
+#include "state_bits.hpp"
+#include "state_feeds.hpp"
 
 namespace servoscope {
 namespace {
-
-// A time-ordered source of state changes beside the capture (a state log or
-// a sensor log), read as far as the capture has got.
-class StateFeed {
- public:
-  virtual ~StateFeed() = default;
-  // Applies every change at or before capture tick t to the tracker.
-  virtual void advance(Tick t, const Timescale& ts, StateTracker& tracker) = 0;
-};
-
-class StateLogFeed final : public StateFeed {
- public:
-  explicit StateLogFeed(const std::string& path) : log_(path) {
-    if (log_.columns().size() < 2) throw InputError({path, 1, 0}, "a state log needs two columns: time_s,state");
-  }
-  void advance(Tick t, const Timescale& ts, StateTracker& tr) override {
-    while (true) {
-      if (!have_) {
-        if (!log_.next(f_)) return;
-        time_ = log_.time_of(f_[0], 0);
-        const double v = log_.number_of(f_[1], 1);
-        if (v < 0 || v > 12 || v != static_cast<int>(v)) log_.fail(1, fmt::format("state {} is not 0..12", f_[1]));
-        if (time_ < last_) log_.fail(0, "time goes backwards");
-        last_ = time_;
-        state_ = static_cast<int>(v);
-        have_ = true;
-      }
-      const Tick at = ts.floor_ticks(time_);
-      if (at > t) return;
-      tr.change(at, state_);
-      have_ = false;
-    }
-  }
-
- private:
-  CsvLog log_;
-  std::vector<std::string_view> f_;
-  bool have_ = false;
-  Femtos time_ = 0, last_ = 0;
-  int state_ = 0;
-};
-
-class SensorFeed final : public StateFeed {
- public:
-  SensorFeed(const std::string& path, const Spec& spec) : log_(path, spec.evidence), spec_(spec) {}
-  void advance(Tick t, const Timescale& ts, StateTracker& tr) override {
-    while (true) {
-      if (!have_) {
-        if (!log_.next(row_)) return;
-        have_ = true;
-      }
-      const Tick at = ts.floor_ticks(row_.time);
-      if (at > t) return;
-      tr.change(at, para::state_of(row_.mu, row_.lambda, spec_.control, spec_.chain));
-      have_ = false;
-    }
-  }
-
- private:
-  SensorLog log_;
-  const Spec& spec_;
-  EvidenceRow row_;
-  bool have_ = false;
-};
 
 class Pipeline final : public CaptureSink, public PulseSink {
  public:
@@ -107,31 +45,14 @@ class Pipeline final : public CaptureSink, public PulseSink {
     r_.signal = c.display;
     std::vector<Probe> probes{c.probe};
     if (!opt_.state_signal.empty()) {
-      std::vector<std::string_view> parts;
-      std::string_view rest = opt_.state_signal;
-      for (auto comma = rest.find(','); ; comma = rest.find(',')) {
-        parts.push_back(rest.substr(0, comma));
-        if (comma == std::string_view::npos) break;
-        rest.remove_prefix(comma + 1);
-      }
+      const auto parts = StateBits::parts(opt_.state_signal);
       for (auto part : parts)
         probes.push_back(parts.size() == 1 ? select_value(h, file_, part).probe : select_signal(h, file_, part).probe);
-      state_bits_.assign(parts.size(), Value{});
+      state_bits_ = StateBits(parts.size());
     }
     reg_first_ = probes.size();
-    if (opt_.registers && opt_.spec)
-      for (auto& v : h.vars)
-        if (auto reg = timer1_register(v.name); reg && v.width == 8 && !v.is_real &&
-            std::none_of(reg_of_.begin(), reg_of_.end(), [&](auto& x) { return x.first == v.signal; })) {
-          probes.push_back({v.signal, -1});
-          reg_of_.emplace_back(v.signal, *reg);
-        }
-    const bool has_regs = std::any_of(reg_of_.begin(), reg_of_.end(), [](auto& x) { return x.second == T1Reg::ocr1al; }) &&
-                          std::any_of(reg_of_.begin(), reg_of_.end(), [](auto& x) { return x.second == T1Reg::tccr1b; });
-    if (!has_regs) {
-      probes.resize(reg_first_);
-      reg_of_.clear();
-    }
+    if (opt_.registers && opt_.spec) reg_of_ = timer1_register_signals(h);
+    for (auto& [signal, reg] : reg_of_) probes.push_back({signal, -1});
     if (opt_.spec) {
       checker_.emplace(*opt_.spec, h.timescale, r_.violations);
       for (std::size_t i = 0; i < kBaseRules; ++i) r_.checked[i] = checker_->enabled(static_cast<Rule>(i));
@@ -215,19 +136,7 @@ class Pipeline final : public CaptureSink, public PulseSink {
 
   // A change of the state signal (or of one bit of a group of signals).
   void state_value(std::size_t part, Tick t, Value v, std::uint32_t line) {
-    state_bits_[part] = v;
-    std::uint64_t state = 0;
-    bool known = true;
-    if (state_bits_.size() == 1) {
-      state = v.bits;
-      known = v.known;
-    } else {
-      for (std::size_t i = 0; i < state_bits_.size(); ++i) {
-        state |= (state_bits_[i].bits & 1u) << i;
-        known = known && state_bits_[i].known;
-      }
-    }
-    if (!known) state = 0;  // x: no decision yet
+    const std::uint64_t state = state_bits_.set(part, v);
     if (state > 12)
       throw InputError({file_, line, 0}, fmt::format("state signal {} holds {}: Para-analyzer states are 0..12",
                                                      opt_.state_signal, state));
@@ -244,7 +153,7 @@ class Pipeline final : public CaptureSink, public PulseSink {
   std::optional<StateChecker> states_;
   std::unique_ptr<StateFeed> logged_feed_, expected_feed_;
   StateTracker logged_, expected_;
-  std::vector<Value> state_bits_;
+  StateBits state_bits_;
   std::size_t reg_first_ = SIZE_MAX;                    // first register probe
   std::vector<std::pair<std::uint32_t, T1Reg>> reg_of_;  // register probes: signal, register
   std::optional<RegisterCheck> registers_;
