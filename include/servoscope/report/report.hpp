@@ -26,6 +26,11 @@ std::string violation_line(const FileResult& r, const Violation& v);
 // sample interval): a finer capture could give the other verdict.
 bool within_resolution(const FileResult& r, const Violation& v);
 
+// The time resolution a file's figures are printed to: a tenth of a scope's
+// sample interval (interpolated edges resolve better), else the tick.
+double shown_time_resolution(const FileResult& r);
+// "state 3 F" (the number and the Para-analyzer's symbol)
+std::string state_label(int s);
 // A duration of this file as the reports print it: digits down to a tenth of
 // its resolution ("2.040 ms" on a 10 µs scope record, "1.50013 ms" at 10 ns).
 std::string format_file_duration(const FileResult& r, double seconds);

@@ -6,17 +6,8 @@
 namespace servoscope {
 
 namespace {
-
-// Digits down to a tenth of the resolution: interpolated scope edges resolve
-// better than a sample, and VCD ticks are exact.
-double shown_resolution(const FileResult& r) {
-  return r.resolution > r.timescale.fs_per_tick ? seconds_from_femtos(r.resolution) / 10 : r.timescale.tick_seconds();
-}
-std::string dur(const FileResult& r, double s) { return format_duration(s, shown_resolution(r)); }
-
+std::string dur(const FileResult& r, double s) { return format_file_duration(r, s); }
 }  // namespace
-
-std::string format_file_duration(const FileResult& r, double seconds) { return dur(r, seconds); }
 
 namespace {
 
@@ -33,7 +24,7 @@ std::string header_line(const FileResult& r) {
                                ? "resolution " + format_duration(seconds_from_femtos(r.resolution), 1e-15, 0)
                                : "timescale " + r.timescale.to_string();
   return fmt::format("signal {}, {}, {}, {} captured", r.signal, r.format, time,
-                     format_duration(r.timescale.seconds(r.end - r.start), shown_resolution(r)));
+                     format_duration(r.timescale.seconds(r.end - r.start), shown_time_resolution(r)));
 }
 
 std::string transition_lines(const FileResult& r) {
@@ -75,34 +66,6 @@ std::string resolution_notes(const FileResult& r, const Spec& s) {
 
 }  // namespace
 
-bool within_resolution(const FileResult& r, const Violation& v) {
-  if (v.relation != '<' && v.relation != '>') return false;  // not a measured limit
-  return std::llabs(static_cast<Femtos>(v.measured) * r.timescale.fs_per_tick - v.limit) <= r.resolution;
-}
-
-std::string state_label(int s) { return fmt::format("state {} {}", s, para::state_symbol(s)); }
-
-std::string violation_line(const FileResult& r, const Violation& v) {
-  const double res = shown_resolution(r);
-  const std::string where = v.line ? fmt::format("{}:{}", r.file, v.line) : r.file;
-  const std::string at = format_instant(r.timescale.seconds(v.at), res);
-  const std::string measured = format_duration(r.timescale.seconds(v.measured), res);
-  std::string what;
-  if (v.rule == Rule::register_mismatch)
-    what = fmt::format("{} on the pin where the Timer1 registers give {}", measured,
-                       format_duration(seconds_from_femtos(v.limit), res));
-  else if (v.rule == Rule::para_state)
-    what = fmt::format("logged {}, the Para-analyzer gives {}", state_label(v.state), state_label(v.expected));
-  else if (v.relation == '!')
-    what = fmt::format("{} fits no state's window", measured);
-  else
-    what = fmt::format("{} {} {}", measured, v.relation, format_duration(seconds_from_femtos(v.limit), res));
-  std::string tail = v.state >= 0 && v.rule != Rule::para_state ? " (" + state_label(v.state) + ")" : "";
-  if (r.resolution > r.timescale.fs_per_tick && within_resolution(r, v))
-    tail += fmt::format(" (within the {} resolution)", format_duration(seconds_from_femtos(r.resolution), 1e-15, 0));
-  return fmt::format("{}: violation: {} {} at {}{}", where, rule_name(v.rule), what, at, tail);
-}
-
 void write_state_table(std::ostream& out, const FileResult& r, const Spec& spec) {
   out << fmt::format("  states ({}):\n", r.state_source);
   out << fmt::format("  {:>5} {:<6} {:>7}  {:>12} {:>12} {:>12}  {:<25} {}\n", "state", "", "pulses", "min", "mean",
@@ -112,7 +75,7 @@ void write_state_table(std::ostream& out, const FileResult& r, const Spec& spec)
     const StateSpec* st = spec.state(s);
     if (d.count() == 0 && !st) continue;
     const auto& ts = r.timescale;
-    const double res = shown_resolution(r);
+    const double res = shown_time_resolution(r);
     std::string window = st ? fmt::format("{} … {}", format_duration(seconds_from_femtos(st->lo()), res),
                                           format_duration(seconds_from_femtos(st->hi()), res))
                             : "manufacturer's";

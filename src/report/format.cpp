@@ -1,0 +1,69 @@
+// What every report writes the same way: durations with the digits a
+// capture's resolution earns, violation lines, "within the resolution", and
+// text made safe for XML and HTML.
+#include <fmt/format.h>
+
+#include <cstdlib>
+
+#include "servoscope/para/para.hpp"
+#include "servoscope/report/report.hpp"
+
+namespace servoscope {
+
+// Digits down to a tenth of the resolution: interpolated scope edges resolve
+// better than a sample, and VCD ticks are exact.
+double shown_time_resolution(const FileResult& r) {
+  return r.resolution > r.timescale.fs_per_tick ? seconds_from_femtos(r.resolution) / 10 : r.timescale.tick_seconds();
+}
+
+std::string format_file_duration(const FileResult& r, double seconds) {
+  return format_duration(seconds, shown_time_resolution(r));
+}
+
+bool within_resolution(const FileResult& r, const Violation& v) {
+  if (v.relation != '<' && v.relation != '>') return false;  // not a measured limit
+  return std::llabs(static_cast<Femtos>(v.measured) * r.timescale.fs_per_tick - v.limit) <= r.resolution;
+}
+
+std::string state_label(int s) { return fmt::format("state {} {}", s, para::state_symbol(s)); }
+
+std::string violation_line(const FileResult& r, const Violation& v) {
+  const double res = shown_time_resolution(r);
+  const std::string where = v.line ? fmt::format("{}:{}", r.file, v.line) : r.file;
+  const std::string at = format_instant(r.timescale.seconds(v.at), res);
+  const std::string measured = format_duration(r.timescale.seconds(v.measured), res);
+  std::string what;
+  if (v.rule == Rule::register_mismatch)
+    what = fmt::format("{} on the pin where the Timer1 registers give {}", measured,
+                       format_duration(seconds_from_femtos(v.limit), res));
+  else if (v.rule == Rule::para_state)
+    what = fmt::format("logged {}, the Para-analyzer gives {}", state_label(v.state), state_label(v.expected));
+  else if (v.relation == '!')
+    what = fmt::format("{} fits no state's window", measured);
+  else
+    what = fmt::format("{} {} {}", measured, v.relation, format_duration(seconds_from_femtos(v.limit), res));
+  std::string tail = v.state >= 0 && v.rule != Rule::para_state ? " (" + state_label(v.state) + ")" : "";
+  if (r.resolution > r.timescale.fs_per_tick && within_resolution(r, v))
+    tail += fmt::format(" (within the {} resolution)", format_duration(seconds_from_femtos(r.resolution), 1e-15, 0));
+  return fmt::format("{}: violation: {} {} at {}{}", where, rule_name(v.rule), what, at, tail);
+}
+
+std::string xml_escape(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') out += ' ';
+        else out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace servoscope
