@@ -67,64 +67,6 @@ std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions&
   return out;
 }
 
-// The HTML report: each file's plots drawn as SVG into a scratch directory
-// and inlined, the lattice once at the end when the spec has states.
-void write_html(const std::string& path, const std::vector<FileOutcome>& outcomes, const Spec& spec,
-                const std::vector<std::unique_ptr<PlotRecorder>>& recorders, const AnalysisOptions& a) {
-  namespace fs = std::filesystem;
-  OutputFile html(path);
-  std::string tmpl = (fs::temp_directory_path() / "servoscope-html-XXXXXX").string();
-  if (!::mkdtemp(tmpl.data())) throw std::runtime_error("cannot make a temporary directory for the plots");
-  const fs::path dir = tmpl;
-  struct Cleanup {
-    fs::path d;
-    ~Cleanup() {
-      std::error_code ec;
-      fs::remove_all(d, ec);
-    }
-  } cleanup{dir};
-  auto read = [](const std::string& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  };
-  const std::array<std::pair<PlotKind, const char*>, 4> per_file{
-      {{PlotKind::timeline, "Pulse width against time: the spec's band (green) and tolerance (yellow), state windows, violations."},
-       {PlotKind::histogram, "Pulse widths, per state when states are known, with each state's window."},
-       {PlotKind::period, "Frame period and its jitter about the nominal."},
-       {PlotKind::zoom, "One pulse as sampled: state levels, the 50 % reference with its hysteresis band, the crossings."}}};
-  std::vector<std::vector<HtmlFigure>> figures(outcomes.size());
-  for (std::size_t i = 0; i < outcomes.size(); ++i) {
-    if (!outcomes[i].result) continue;
-    PlotRequest req;
-    for (auto& [k, caption] : per_file) {
-      if (!plot_applies(k, *outcomes[i].result, &spec)) continue;
-      req.kinds = {k};
-      for (const auto& p : draw_plots(req, *outcomes[i].result, *recorders[i], &spec, a, (dir / fmt::format("f{}.svg", i)).string(), false))
-        figures[i].push_back({caption, read(p)});
-    }
-  }
-  std::vector<HtmlFigure> shared;
-  if (!spec.states.empty()) {
-    PlotContext c;
-    c.spec = &spec;
-    if (!a.sensors_log.empty()) {
-      c.trajectory = load_trajectory(a.sensors_log, spec);
-      c.trajectory_source = a.sensors_log;
-    }
-    const std::string p = (dir / "lattice.svg").string();
-    render_plot(PlotKind::lattice, c, p);
-    shared.push_back({"The Para-analyzer's lattice for the spec's control values" +
-                          std::string(c.trajectory.empty() ? "." : ", with the sensor log's (μ, λ) trajectory."),
-                      read(p)});
-  }
-  std::ostringstream page;
-  write_html_report(page, outcomes, spec, figures, shared);
-  html.write(page.str());
-  html.commit();
-}
-
 int run(const CheckOptions& o) {
   const Spec spec = load_spec(o.spec);
   OutputFile json, junit;
@@ -183,7 +125,9 @@ int run(const CheckOptions& o) {
             if (!o.quiet && !json.is_stdout()) std::cout << "plot: " << p << "\n";
       }
       if (!o.html.empty()) {
-        write_html(o.html, outcomes, spec, recorders, a);
+        OutputFile html(o.html);
+        html.write(html_report_page(outcomes, spec, recorders, a));
+        html.commit();
         if (!o.quiet && !json.is_stdout()) std::cout << "html report: " << o.html << "\n";
       }
     } catch (const PlotError& e) {

@@ -83,7 +83,7 @@ int run(const ParaOptions& o) {
     pc.control = c;
     pc.chain = chain;
     if (!o.sensors.empty()) {
-      pc.trajectory = load_trajectory(o.sensors, *spec);
+      pc.trajectory = load_trajectory(o.sensors, spec->evidence);
       pc.trajectory_source = o.sensors;
     }
     render_plot(PlotKind::lattice, pc, o.lattice);

@@ -1,36 +1,13 @@
-// Drawing the plots of checked files, for `plot`, `check --plot` and
-// `check --html`: which kinds fit a file, where each goes, the zoom's pulse.
+// The command line's side of the plots: the --kind/--plot-kind list.
 #pragma once
 #include <string>
 #include <vector>
 
-#include "servoscope/plot/plot.hpp"
-#include "servoscope/report/report.hpp"
+#include "servoscope/plot/file_plots.hpp"
 
 namespace servoscope::cli {
 
-struct PlotRequest {
-  std::vector<PlotKind> kinds;  // in order
-  bool explicit_kinds = false;  // asked for by name: a kind that cannot be drawn is an error, not skipped
-  Tick zoom_at = -1;            // the pulse rising at or after this tick; -1: the first violation's, else the first
-  std::string zoom_at_text;     // as given, for messages
-};
-
 // "timeline,zoom" → the kinds; throws a usage error naming `option`.
 std::vector<PlotKind> parse_plot_kinds(const std::string& text, const char* option);
-
-// `out` for one file and one kind, or `out` with "-KIND" (several kinds) and
-// "-FILESTEM" (several files) before its extension.
-std::string plot_path(const std::string& out, PlotKind kind, bool several_kinds, const std::string& file,
-                      bool several_files);
-
-// Whether `kind` can be drawn for this file (zoom: a scope capture; lattice:
-// a spec with [[state]]s).
-bool plot_applies(PlotKind kind, const FileResult& r, const Spec* spec);
-
-// Draws each kind of `req` for one file into plot_path(…); returns the paths
-// written. `analysis` is how the file was analysed (the zoom reads it again).
-std::vector<std::string> draw_plots(const PlotRequest& req, const FileResult& r, const PlotRecorder& rec, const Spec* spec,
-                                    const AnalysisOptions& analysis, const std::string& out, bool several_files);
 
 }  // namespace servoscope::cli

@@ -123,4 +123,26 @@ bool SensorLog::next(EvidenceRow& row) {
   return true;
 }
 
+std::vector<std::pair<int, int>> load_trajectory(const std::string& sensors, const EvidenceSpec& evidence, std::size_t max_points) {
+  std::vector<std::pair<int, int>> all;
+  SensorLog log(sensors, evidence);
+  EvidenceRow row;
+  while (log.next(row)) {
+    if (!all.empty() && all.back() == std::make_pair(row.mu, row.lambda)) continue;
+    all.emplace_back(row.mu, row.lambda);
+    if (all.size() >= 4 * max_points) {  // thin as we go: every other point
+      std::vector<std::pair<int, int>> half;
+      for (std::size_t i = 0; i < all.size(); i += 2) half.push_back(all[i]);
+      all = std::move(half);
+    }
+  }
+  if (all.size() > max_points) {
+    std::vector<std::pair<int, int>> thin;
+    const double step = static_cast<double>(all.size()) / static_cast<double>(max_points);
+    for (std::size_t i = 0; i < max_points; ++i) thin.push_back(all[static_cast<std::size_t>(static_cast<double>(i) * step)]);
+    all = std::move(thin);
+  }
+  return all;
+}
+
 }  // namespace servoscope

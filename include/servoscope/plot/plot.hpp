@@ -57,9 +57,4 @@ std::string find_gnuplot();
 // Draws `kind` into `out` (.svg, .png or .pdf). Throws PlotError.
 void render_plot(PlotKind kind, const PlotContext& c, const std::string& out);
 
-// A sensor log's (μ, λ) trajectory through the spec's [evidence], thinned to
-// at most `max_points` (consecutive repeats dropped first).
-std::vector<std::pair<int, int>> load_trajectory(const std::string& sensors, const Spec& spec,
-                                                 std::size_t max_points = 5000);
-
 }  // namespace servoscope

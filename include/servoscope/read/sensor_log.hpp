@@ -63,4 +63,9 @@ class SensorLog {
   Femtos last_time_ = -1;
 };
 
+// A sensor log's (μ, λ) trajectory through the spec's [evidence], thinned to
+// at most `max_points` (consecutive repeats dropped first).
+std::vector<std::pair<int, int>> load_trajectory(const std::string& sensors, const EvidenceSpec& evidence,
+                                                 std::size_t max_points = 5000);
+
 }  // namespace servoscope

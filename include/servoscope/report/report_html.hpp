@@ -9,6 +9,9 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+
+#include "servoscope/plot/file_plots.hpp"
 #include "servoscope/report/report.hpp"
 
 namespace servoscope {
@@ -24,5 +27,12 @@ struct HtmlFigure {
 void write_html_report(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& spec,
                        const std::vector<std::vector<HtmlFigure>>& figures, const std::vector<HtmlFigure>& shared,
                        std::size_t max_violations = 100);
+
+// The whole page for `check --html`: each file's plots drawn by gnuplot as
+// SVG into a private temporary directory (removed after) and inlined, the
+// lattice once at the end when the spec has states. `recorders[i]` and the
+// analysis options are those that checked `outcomes[i]`. Throws PlotError.
+std::string html_report_page(const std::vector<FileOutcome>& outcomes, const Spec& spec,
+                             const std::vector<std::unique_ptr<PlotRecorder>>& recorders, const AnalysisOptions& a);
 
 }  // namespace servoscope
