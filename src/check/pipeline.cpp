@@ -85,6 +85,8 @@ class Pipeline final : public CaptureSink, public PulseSink {
 
   void on_resolution(Femtos res) override { r_.resolution = std::max(res, ts_.fs_per_tick); }
 
+  TapWindow analog_tap(std::size_t probe) override { return probe == 0 ? opt_.tap : TapWindow{}; }
+
   void on_levels(std::size_t probe, const AnalogLevels& l) override {
     if (probe == 0) r_.levels = l;
   }

@@ -112,9 +112,7 @@ PulseZoom zoom_on_pulse(const std::string& file, const AnalysisOptions& options,
   const Tick w = std::max<Tick>(fall - rise, 1);
   PulseZoom z(rise - w / 2, fall + w / 2);
   AnalysisOptions o = measurement_only(options);
-  o.analog.tap = &z;
-  o.analog.tap_from = z.from;
-  o.analog.tap_to = z.to;
+  o.tap = {&z, z.from, z.to};
   analyse(file, o);
   if (!z.have_levels || z.samples.count() == 0)
     throw InputError({file, 0, 0}, fmt::format("a pulse zoom needs a scope capture with samples; {} ({}) has edges only",

@@ -54,7 +54,7 @@ void AnalogEdges::decide_levels() {
   r90_ = low_ + 0.9 * amp;
   quiet_hi_ = std::max({r90_, upper_, mid_});
   quiet_lo_ = std::min({r10_, lower_, mid_});
-  if (opt_.tap) opt_.tap->levels(low_, high_, lower_, mid_, upper_);
+  if (tap_.tap) tap_.tap->levels(low_, high_, lower_, mid_, upper_);
   out_.levels(AnalogLevels{low_, high_, lower_, mid_, upper_, opt_.levels.has_value()});
   for (auto& b : buffer_) process(b.t, b.v, b.line);
   buffer_.clear();
@@ -99,7 +99,7 @@ void AnalogEdges::deliver(Tick t, int level, std::uint32_t line) {
 }
 
 void AnalogEdges::process(Tick t, double v, std::uint32_t line) {
-  if (opt_.tap && t >= opt_.tap_from && t <= opt_.tap_to) opt_.tap->sample(t, v);
+  if (tap_.tap && t >= tap_.from && t <= tap_.to) tap_.tap->sample(t, v);
   if (have_prev_) {
     // reference crossings between the previous sample and this one
     if (prev_v_ < mid_ && v >= mid_) up_mid_ = cross(prev_t_, prev_v_, t, v, mid_), have_up_mid_ = true;
@@ -136,7 +136,7 @@ void AnalogEdges::process(Tick t, double v, std::uint32_t line) {
       deliver(t, next, line);  // the level at the start is known, not an edge in time
     } else {
       edge_t_ = next == 1 ? (have_up_mid_ ? up_mid_ : t) : (have_down_mid_ ? down_mid_ : t);
-      if (opt_.tap && edge_t_ >= opt_.tap_from && edge_t_ <= opt_.tap_to) opt_.tap->crossing(edge_t_, next);
+      if (tap_.tap && edge_t_ >= tap_.from && edge_t_ <= tap_.to) tap_.tap->crossing(edge_t_, next);
       deliver(edge_t_, next, line);
       pending_metrics_ = EdgeMetrics{next == 1, -1, 0};
       have_metrics_ = true;
@@ -148,7 +148,7 @@ void AnalogEdges::process(Tick t, double v, std::uint32_t line) {
     peak_ = v;
   }
   have_prev_ = true;
-  quiet_ok_ = !opt_.tap;
+  quiet_ok_ = !tap_.tap;
   prev_t_ = t;
   prev_v_ = v;
 }

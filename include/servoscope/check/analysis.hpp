@@ -35,6 +35,7 @@ struct AnalysisOptions {
   const Spec* spec = nullptr;          // no spec: measure only
   std::size_t max_violations = 1000;   // kept in full; all are counted
   PulseListener* listener = nullptr;
+  TapWindow tap;                       // sees an analog signal's samples (a zoom plot's second pass)
 
   // Where the Para-analyzer state comes from (at most one of the first three;
   // sensors may also come with a state signal or log, to check para-state):

@@ -23,19 +23,7 @@
 
 namespace servoscope {
 
-// Sees what AnalogEdges decided and the samples it decided it from, within a
-// window of ticks: what a zoom plot draws.
-class AnalogTap {
- public:
-  virtual ~AnalogTap() = default;
-  virtual void levels(double low, double high, double lower, double mid, double upper) = 0;
-  virtual void sample(Tick t, double v) = 0;   // every sample in the window
-  virtual void crossing(Tick t, int level) = 0;  // every edge in the window (before the glitch filter)
-};
-
 struct AnalogOptions {
-  AnalogTap* tap = nullptr;
-  Tick tap_from = 0, tap_to = -1;  // the window, in the capture's ticks
   std::optional<std::pair<double, double>> levels;  // LOW, HIGH volts
   double mid = 0.5;          // reference, fraction of the amplitude
   double hysteresis = 0.10;  // band width, fraction of the amplitude
@@ -61,8 +49,8 @@ class AnalogEdges {
     virtual void levels(const AnalogLevels&) {}
   };
 
-  AnalogEdges(const AnalogOptions& o, Timescale ts, Output& out)
-      : opt_(o), out_(out), min_width_(ts.ceil_ticks(o.min_width)) {}
+  AnalogEdges(const AnalogOptions& o, Timescale ts, Output& out, TapWindow tap = {})
+      : opt_(o), tap_(tap), out_(out), min_width_(ts.ceil_ticks(o.min_width)) {}
   void sample(Tick t, double v, std::uint32_t line) {
     // Most samples sit on a settled level, beyond every reference, as did
     // the one before: nothing can cross, only the peak moves.
@@ -90,6 +78,7 @@ class AnalogEdges {
   static Tick cross(Tick t0, double v0, Tick t1, double v1, double ref);
 
   AnalogOptions opt_;
+  TapWindow tap_;
   Output& out_;
   Tick min_width_;
   std::vector<Buffered> buffer_;

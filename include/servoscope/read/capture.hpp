@@ -58,6 +58,22 @@ struct AnalogLevels {
   bool given = false;  // --levels, not the histogram
 };
 
+// Sees what AnalogEdges decided and the samples it decided it from, within a
+// window of ticks: what a zoom plot draws.
+class AnalogTap {
+ public:
+  virtual ~AnalogTap() = default;
+  virtual void levels(double low, double high, double lower, double mid, double upper) = 0;
+  virtual void sample(Tick t, double v) = 0;   // every sample in the window
+  virtual void crossing(Tick t, int level) = 0;  // every edge in the window (before the glitch filter)
+};
+
+// The window of ticks an AnalogTap sees; no tap: nothing is shown.
+struct TapWindow {
+  AnalogTap* tap = nullptr;
+  Tick from = 0, to = -1;
+};
+
 class CaptureSink {
  public:
   virtual ~CaptureSink() = default;
@@ -75,6 +91,9 @@ class CaptureSink {
   virtual void on_edge_metrics(std::size_t /*probe*/, const EdgeMetrics&) {}
   // An analog channel's state levels and reference band, once decided (volts).
   virtual void on_levels(std::size_t /*probe*/, const AnalogLevels&) {}
+  // Whether the sink wants to see the samples and decisions of an analog
+  // probe (what a zoom plot draws): asked once per probe, after on_header.
+  virtual TapWindow analog_tap(std::size_t /*probe*/) { return {}; }
   // End of input: the first and last time stamps the capture holds.
   virtual void on_end(Tick start, Tick end) = 0;
 };

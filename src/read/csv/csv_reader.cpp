@@ -167,7 +167,7 @@ class CsvReader final : public Reader {
       ch.out = std::make_unique<Out>();
       ch.out->r = this;
       ch.out->probe = k;
-      if (!L_.digital) ch.edges = std::make_unique<AnalogEdges>(analog_, Timescale{kFsPerTick}, *ch.out);
+      if (!L_.digital) ch.edges = std::make_unique<AnalogEdges>(analog_, Timescale{kFsPerTick}, *ch.out, sink_.analog_tap(k));
       need_cols_ = std::max(need_cols_, c.col + 1);
       chans_.push_back(std::move(ch));
     }
