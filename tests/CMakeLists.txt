@@ -2,8 +2,10 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One executable per module; all share the helpers in support.hpp.
-function(servoscope_test name)
-  add_executable(${name} ${name}.cpp)
+# The suites mirror the stages: tests/STAGE/test_*.cpp.
+function(servoscope_test stage name)
+  add_executable(${name} ${stage}/${name}.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE servoscope_core GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE
     SERVOSCOPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -11,33 +13,33 @@ function(servoscope_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-servoscope_test(test_time)
-servoscope_test(test_vcd_reader)
-servoscope_test(test_signal_select)
-servoscope_test(test_pulse)
-servoscope_test(test_spec)
-servoscope_test(test_checker)
-servoscope_test(test_cli)
+servoscope_test(base test_time)
+servoscope_test(read test_vcd_reader)
+servoscope_test(read test_signal_select)
+servoscope_test(measure test_pulse)
+servoscope_test(check test_spec)
+servoscope_test(check test_checker)
+servoscope_test(cli test_cli)
 add_dependencies(test_cli servoscope)
 
 # Firmware in the loop: avr-gcc + simavr regenerate the committed captures,
 # which must pass; each firmware fault must fail with its rule.
 add_test(NAME simavr.captures_reproduce_and_pass
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/simavr_capture.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/simavr_capture.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
 add_test(NAME simavr.firmware_faults_are_caught
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/simavr_faults.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/simavr_faults.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
 set_tests_properties(simavr.captures_reproduce_and_pass simavr.firmware_faults_are_caught
                      PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
-servoscope_test(test_para)
-servoscope_test(test_states)
-servoscope_test(test_csv_reader)
-servoscope_test(test_timer1)
-servoscope_test(test_timer1_pin)
-servoscope_test(test_generate)
-servoscope_test(test_plot)
+servoscope_test(para test_para)
+servoscope_test(check test_states)
+servoscope_test(read test_csv_reader)
+servoscope_test(avr test_timer1)
+servoscope_test(avr test_timer1_pin)
+servoscope_test(generate test_generate)
+servoscope_test(plot test_plot)
 
 add_dependencies(test_plot servoscope)
 # The VCDs the generator writes, read by sigrok-cli, vcd2fst and simavr.
 add_test(NAME generate.vcd_read_by_other_tools
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/generated_vcd_tools.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/generate/generated_vcd_tools.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
 set_tests_properties(generate.vcd_read_by_other_tools PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
