@@ -2,6 +2,7 @@
 // table over the whole unit square, and the seed's errata demonstrated.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "servoscope/para/para.hpp"
@@ -12,52 +13,65 @@ namespace {
 
 const pa_control kDefault = PA_CONTROL_DEFAULT;
 
-// The reference table of ../shared/reference/para-analyzer.md, row by row,
-// tested in order: written independently of the header's nested form.
-int reference_state(int mu, int la, const pa_control& c) {
+// The conditions of the reference table of ../shared/reference/para-analyzer.md,
+// each evaluated on its own at a point (holds[s] for state s): written
+// independently of the header's nested form.
+std::array<bool, 13> conditions(int mu, int la, const pa_control& c) {
   const int gc = mu - la, gct = mu + la - 1000;
   const int agc = std::abs(gc), agct = std::abs(gct);
-  struct Row {
-    bool holds;
-    int state;
-  } rows[] = {
-      {gc >= c.c1, 1},
-      {gc <= c.c2, 2},
-      {gct >= c.c3, 3},
-      {gct <= c.c4, 4},
-      {0 <= gc && gc < c.c1 && 0 <= gct && gct < c.c3 && gc >= gct, 5},
-      {0 <= gc && gc < c.c1 && 0 <= gct && gct < c.c3 && gc < gct, 6},
-      {0 <= gc && gc < c.c1 && c.c4 < gct && gct <= 0 && gc >= agct, 7},
-      {0 <= gc && gc < c.c1 && c.c4 < gct && gct <= 0 && gc < agct, 8},
-      {c.c2 < gc && gc <= 0 && c.c4 < gct && gct <= 0 && agc >= agct, 9},
-      {c.c2 < gc && gc <= 0 && c.c4 < gct && gct <= 0 && agc < agct, 10},
-      {c.c2 < gc && gc <= 0 && 0 <= gct && gct < c.c3 && agc >= gct, 11},
-      {c.c2 < gc && gc <= 0 && 0 <= gct && gct < c.c3 && agc < gct, 12},
-  };
-  for (auto& r : rows)
-    if (r.holds) return r.state;
-  return 0;
+  return {false,
+          gc >= c.c1,
+          gc <= c.c2,
+          gct >= c.c3,
+          gct <= c.c4,
+          0 <= gc && gc < c.c1 && 0 <= gct && gct < c.c3 && gc >= gct,
+          0 <= gc && gc < c.c1 && 0 <= gct && gct < c.c3 && gc < gct,
+          0 <= gc && gc < c.c1 && c.c4 < gct && gct <= 0 && gc >= agct,
+          0 <= gc && gc < c.c1 && c.c4 < gct && gct <= 0 && gc < agct,
+          c.c2 < gc && gc <= 0 && c.c4 < gct && gct <= 0 && agc >= agct,
+          c.c2 < gc && gc <= 0 && c.c4 < gct && gct <= 0 && agc < agct,
+          c.c2 < gc && gc <= 0 && 0 <= gct && gct < c.c3 && agc >= gct,
+          c.c2 < gc && gc <= 0 && 0 <= gct && gct < c.c3 && agc < gct};
 }
 
-// How many rows of the table hold at a point (before first-match wins).
-int rows_holding_in_quadrants(int mu, int la, const pa_control& c) {
-  const int gc = mu - la, gct = mu + la - 1000;
-  if (gc >= c.c1 || gc <= c.c2 || gct >= c.c3 || gct <= c.c4) return 1;
-  int n = 0;
-  for (int s = 5; s <= 12; ++s) n += reference_state(mu, la, c) == s;
-  return n;
+// The table tested in order: the first condition that holds wins.
+int reference_state(int mu, int la, const pa_control& c) {
+  const auto holds = conditions(mu, la, c);
+  for (int s = 1; s <= 12; ++s)
+    if (holds[static_cast<std::size_t>(s)]) return s;
+  return 0;
 }
 
 }  // namespace
 
+// Every region's condition is checked on its own at each point: every point
+// lies in at least one region; a quasi-state never overlaps an extreme one;
+// two quasi-states overlap only on the lines Gc = 0 or Gct = 0, which the
+// table gives to both neighbours (0 ≤ Gc and Gc ≤ 0); and wherever regions
+// overlap, the state is the first in the table's order.
 TEST(ParaAnalyzer, EveryPointOfTheUnitSquareGetsExactlyOneState) {
-  for (int mu = 0; mu <= 1000; ++mu)
-    for (int la = 0; la <= 1000; ++la) {
-      const int s = state_of(mu, la, kDefault);
-      ASSERT_GE(s, 1) << mu << "," << la;
-      ASSERT_LE(s, 12);
-      ASSERT_EQ(rows_holding_in_quadrants(mu, la, kDefault), 1);
-    }
+  int shared = 0;
+  for (const pa_control& c : {kDefault, pa_control{550, -550, 550, -550}, pa_control{700, -700, 700, -700},
+                              pa_control{600, -300, 400, -200}})
+    for (int mu = 0; mu <= 1000; ++mu)
+      for (int la = 0; la <= 1000; ++la) {
+        const auto holds = conditions(mu, la, c);
+        int extremes = 0, quasi = 0, first = 0;
+        for (int s = 1; s <= 12; ++s) {
+          if (!holds[static_cast<std::size_t>(s)]) continue;
+          (s <= 4 ? extremes : quasi) += 1;
+          if (!first) first = s;
+        }
+        ASSERT_TRUE(extremes + quasi >= 1) << "no region holds at " << mu << "," << la;
+        const bool on_axis = mu - la == 0 || mu + la - 1000 == 0;
+        ASSERT_TRUE(quasi <= 1 || on_axis) << "two quasi-state regions overlap at " << mu << "," << la;
+        shared += quasi > 1;
+        ASSERT_TRUE(extremes == 0 || quasi == 0) << "a quasi-state overlaps an extreme at " << mu << "," << la;
+        const int s = state_of(mu, la, c);
+        ASSERT_EQ(s, first) << mu << "," << la;
+        ASSERT_TRUE(holds[static_cast<std::size_t>(s)]);
+      }
+  EXPECT_GT(shared, 0);  // the shared boundaries are there, and the rule was exercised
 }
 
 TEST(ParaAnalyzer, MatchesTheReferenceTableForManyControlValues) {
