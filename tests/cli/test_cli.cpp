@@ -1,4 +1,6 @@
 // The binary as a user runs it: exit statuses, messages, and golden reports.
+// Over 400 lines because it is the one suite that runs the binary: each case
+// is a command line and its observable outcome, grouped by subcommand.
 // Regenerate the golden files with SERVOSCOPE_UPDATE_GOLDEN=1 after a
 // deliberate change of a report, and review the diff.
 #include <gtest/gtest.h>

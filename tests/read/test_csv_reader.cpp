@@ -1,5 +1,6 @@
 // Scope and logic-analyser CSV: each dialect in its instrument's layout, the
-// real captures' reference figures, chunking, and bad input.
+// real captures' reference figures, chunking, and bad input. Just over 400
+// lines: eleven dialects, each with its layout quoted and read back.
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>

@@ -1,3 +1,9 @@
+// The streaming VCD reader (IEEE 1364 §18, with the dialects simavr,
+// libsigrok and Icarus write). About 530 lines in one file on purpose: the
+// header's declarations and the body's value changes share one identifier
+// table and one state machine, and the hot body loop (fast_body) must see
+// them inline to reach ~1 GB/s; split across files, the state would have to
+// move into a header that only this file reads.
 #include "servoscope/read/vcd_reader.hpp"
 
 #include <fmt/format.h>
