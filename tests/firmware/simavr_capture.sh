@@ -41,4 +41,4 @@ grep -q 'failures="0"' "$out/trace.xml"
 # and agrees with simavr's pin within one CPU cycle per pulse, but for the documented artefacts
 "$bin" measure "$out/corridor-trace.txt" --pulses --json "$out/trace.json" >/dev/null
 "$bin" measure "$out/corridor.vcd" --pulses --json "$out/pin.json" >/dev/null
-/usr/bin/python3 "$root/tests/firmware/compare_trace_pin.py" "$out/trace.json" "$out/pin.json"
+/usr/bin/python3 "$root/tests/firmware/compare_trace_pin.py" "$out/trace.json" "$out/pin.json" "$out/corridor.vcd"
