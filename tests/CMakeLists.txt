@@ -20,6 +20,8 @@ servoscope_test(measure test_pulse)
 servoscope_test(check test_spec)
 servoscope_test(check test_checker)
 servoscope_test(cli test_cli)
+servoscope_test(cli test_trust)
+add_dependencies(test_trust servoscope)
 add_dependencies(test_cli servoscope)
 
 # Firmware in the loop: avr-gcc + simavr regenerate the committed captures,

@@ -4,6 +4,7 @@ namespace servoscope {
 
 std::string_view rule_name(Rule r) {
   switch (r) {
+    case Rule::signal: return "signal";
     case Rule::pulse_width: return "pulse-width";
     case Rule::period: return "period";
     case Rule::frame_gap: return "frame-gap";
@@ -39,6 +40,7 @@ Checker::Checker(const Spec& spec, Timescale ts, ViolationLog& log)
       log_(log),
       width_lo_(ts.ceil_ticks(spec.pulse_min - spec.tolerance)),
       width_hi_(ts.floor_ticks(spec.pulse_max + spec.tolerance)) {
+  enabled_[static_cast<std::size_t>(Rule::signal)] = true;
   enabled_[static_cast<std::size_t>(Rule::pulse_width)] = true;
   enabled_[static_cast<std::size_t>(Rule::period)] = spec.has_period;
   enabled_[static_cast<std::size_t>(Rule::frame_gap)] = spec.has_gap;
@@ -63,6 +65,7 @@ void Checker::close_run(Tick end) {
 }
 
 void Checker::on_pulse(const Pulse& p) {
+  ++pulses_;
   const Tick w = p.width();
   if (w < width_lo_) log_.add({Rule::pulse_width, p.rise, w, spec_.pulse_min - spec_.tolerance, '<', p.line, state_});
   else if (w > width_hi_) log_.add({Rule::pulse_width, p.rise, w, spec_.pulse_max + spec_.tolerance, '>', p.line, state_});
@@ -99,6 +102,9 @@ void Checker::on_pulse(const Pulse& p) {
 }
 
 void Checker::end(Tick end) {
+  if (pulses_ < spec_.min_pulses)
+    log_.add({Rule::signal, start_, end - start_, static_cast<Femtos>(spec_.min_pulses), '#', 0, -1,
+              static_cast<int>(std::min<std::uint64_t>(pulses_, INT32_MAX))});
   const Tick from = have_rise_ ? last_rise_ : start_;
   if (spec_.has_gap && end - from > gap_)
     log_.add({Rule::frame_gap, from, end - from, spec_.max_gap, '>', have_rise_ ? last_line_ : 0, last_state_});

@@ -104,12 +104,16 @@ Spec load_spec(const std::string& path) {
   }
 
   const toml::table& pulse = *r.section(root, "pulse", true);
-  r.only(pulse, "pulse", {"min_ms", "max_ms", "tolerance_us"});
+  r.only(pulse, "pulse", {"min_ms", "max_ms", "tolerance_us", "min_count"});
   s.pulse_min = *r.duration(pulse, "pulse", "min_ms", 1e-3, true);
   s.pulse_max = *r.duration(pulse, "pulse", "max_ms", 1e-3, true);
   if (s.pulse_max <= s.pulse_min) r.fail(r.last(), "pulse.max_ms must be greater than pulse.min_ms");
   s.tolerance = r.duration(pulse, "pulse", "tolerance_us", 1e-6, false, true).value_or(0);
   if (s.tolerance >= s.pulse_min) r.fail(r.last(), "pulse.tolerance_us must be smaller than pulse.min_ms");
+  if (auto n = r.number(pulse, "pulse", "min_count", false)) {
+    if (*n < 1 || *n > 1e12 || *n != std::floor(*n)) r.fail(r.last(), "pulse.min_count must be a whole number from 1");
+    s.min_pulses = static_cast<std::uint64_t>(*n);
+  }
 
   if (auto* period = r.section(root, "period", false)) {
     r.only(*period, "period", {"nominal_ms", "min_ms", "max_ms", "max_gap_ms"});

@@ -33,7 +33,14 @@ std::string violation_line(const FileResult& r, const Violation& v) {
   const std::string at = format_instant(r.timescale.seconds(v.at), res);
   const std::string measured = format_duration(r.timescale.seconds(v.measured), res);
   std::string what;
-  if (v.rule == Rule::register_mismatch)
+  if (v.rule == Rule::signal)
+    what = v.expected == 0
+               ? fmt::format("{} holds no complete pulse in the {} captured (a wrong --signal, a dead pin or an "
+                             "unplugged probe? `servoscope signals {}` lists what the file holds)",
+                             r.signal.empty() ? "the signal" : r.signal, measured, r.file)
+               : fmt::format("{} holds {} complete pulse{} in the {} captured, the spec asks at least {}", r.signal,
+                             v.expected, v.expected == 1 ? "" : "s", measured, v.limit);
+  else if (v.rule == Rule::register_mismatch)
     what = fmt::format("{} on the pin where the Timer1 registers give {}", measured,
                        format_duration(seconds_from_femtos(v.limit), res));
   else if (v.rule == Rule::para_state)

@@ -71,6 +71,18 @@ json result_json(const FileResult& r, const Spec* spec) {
                     {"line", v.line ? json(v.line) : json(nullptr)},
                     {"state", v.state >= 0 ? json(v.state) : json(nullptr)},
                     {"within_resolution", within_resolution(r, v)}});
+  {
+    // signal: a count, not a duration — the pulses found and the minimum
+    std::size_t k = 0;
+    for (auto& v : r.violations.kept()) {
+      if (v.rule == Rule::signal) {
+        list[k]["limit"] = v.limit;
+        list[k]["pulses"] = v.expected;
+        list[k]["message"] = violation_line(r, v);
+      }
+      ++k;
+    }
+  }
   if (v_expected_needed(r)) {
     std::size_t k = 0;
     for (auto& v : r.violations.kept()) {

@@ -55,7 +55,7 @@ INSTANTIATE_TEST_SUITE_P(
         SpecCase{"syntax", "[pulse]\nmin_ms = = 1\n", ":2:10: error: Error while parsing value: could not determine value type"},
         SpecCase{"type", "[pulse]\nmin_ms = \"one\"\nmax_ms = 2\n", ":2:10: error: pulse.min_ms must be a number"},
         SpecCase{"typo", "[pulse]\nmin_ms = 1\nmax_ms = 2\ntolerence_us = 5\n",
-                 ":4:16: error: unknown key 'tolerence_us' in [pulse]; expected one of: min_ms, max_ms, tolerance_us"},
+                 ":4:16: error: unknown key 'tolerence_us' in [pulse]; expected one of: min_ms, max_ms, tolerance_us, min_count"},
         SpecCase{"missing_pulse", "name = \"x\"\n", ": error: missing section [pulse]"},
         SpecCase{"missing_key", "[pulse]\nmin_ms = 1\n", ":1:1: error: [pulse] needs 'max_ms'"},
         SpecCase{"order", "[pulse]\nmin_ms = 2\nmax_ms = 1\n", ":3:10: error: pulse.max_ms must be greater than pulse.min_ms"},

@@ -1,7 +1,8 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<testsuites name="servoscope" tests="4" failures="4" errors="0">
-  <testsuite name="faults.vcd" tests="4" failures="4" errors="0" skipped="0">
+<testsuites name="servoscope" tests="5" failures="4" errors="0">
+  <testsuite name="faults.vcd" tests="5" failures="4" errors="0" skipped="0">
     <properties><property name="spec" value="hobby.toml"/><property name="signal" value="bench.servo"/><property name="pulses" value="78"/></properties>
+    <testcase classname="faults.vcd" name="signal" file="faults.vcd"/>
     <testcase classname="faults.vcd" name="pulse-width" file="faults.vcd">
       <failure type="pulse-width" message="1 violation; first: faults.vcd:49: violation: pulse-width 2.503 ms &gt; 2.020 ms at 0.201000 s">faults.vcd:49: violation: pulse-width 2.503 ms &gt; 2.020 ms at 0.201000 s
 </failure>

@@ -1,7 +1,8 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<testsuites name="servoscope" tests="54" failures="4" errors="0">
-  <testsuite name="states.vcd" tests="54" failures="4" errors="0" skipped="0">
+<testsuites name="servoscope" tests="55" failures="4" errors="0">
+  <testsuite name="states.vcd" tests="55" failures="4" errors="0" skipped="0">
     <properties><property name="spec" value="corridor.toml"/><property name="signal" value="logic.OC1A"/><property name="pulses" value="60"/></properties>
+    <testcase classname="states.vcd" name="signal" file="states.vcd"/>
     <testcase classname="states.vcd" name="pulse-width" file="states.vcd"/>
     <testcase classname="states.vcd" name="period" file="states.vcd"/>
     <testcase classname="states.vcd" name="frame-gap" file="states.vcd"/>

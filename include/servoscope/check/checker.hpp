@@ -1,4 +1,7 @@
 // The spec's rules, applied pulse by pulse in constant memory.
+//   signal       the chosen signal holds fewer complete pulses than the spec
+//                asks ([pulse].min_count, default 1): no pulses never passes,
+//                so a wrong --signal, a dead pin or an unplugged probe fails
 //   pulse-width  width outside [min − tolerance, max + tolerance]
 //   period       rise-to-rise outside [period.min, period.max]
 //   frame-gap    no rising edge for longer than max_gap (a rise-to-rise this
@@ -23,6 +26,7 @@
 namespace servoscope {
 
 enum class Rule : std::uint8_t {
+  signal,
   pulse_width,
   period,
   frame_gap,
@@ -32,13 +36,13 @@ enum class Rule : std::uint8_t {
   para_state,
   register_mismatch
 };
-inline constexpr std::size_t kRuleCount = 8;
-inline constexpr std::size_t kBaseRules = 4;  // the rules every spec has; the rest need states or registers
+inline constexpr std::size_t kRuleCount = 9;
+inline constexpr std::size_t kBaseRules = 5;  // the rules every spec has; the rest need states or registers
 std::string_view rule_name(Rule r);
 inline bool is_optional_rule(Rule r) { return static_cast<std::size_t>(r) >= kBaseRules; }
 
 struct Violation {
-  Rule rule = Rule::pulse_width;
+  Rule rule = Rule::pulse_width;  // signal: at = the capture's start, measured = its span
   Tick at = 0;           // the rise concerned, or where the gap or run starts
   Tick measured = 0;     // ticks
   Femtos limit = 0;
@@ -98,6 +102,7 @@ class Checker final : public PulseSink {
   Tick run_start_ = 0, run_last_fall_ = 0;
   std::uint32_t run_line_ = 0;
   int state_ = -1, last_state_ = -1, run_state_ = -1;
+  std::uint64_t pulses_ = 0;
 };
 
 }  // namespace servoscope

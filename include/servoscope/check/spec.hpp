@@ -32,6 +32,8 @@ struct Spec {
 
   // [pulse]: the manufacturer's pulse range and how far beyond it is allowed
   Femtos pulse_min = 0, pulse_max = 0, tolerance = 0;
+  // [pulse].min_count: fewer complete pulses than this fail rule `signal`
+  std::uint64_t min_pulses = 1;
 
   // [period]: frame period limits; optional (rule `period` is off without it)
   bool has_period = false;
