@@ -1,6 +1,8 @@
 // Helpers shared by the tests: temporary files, running the binary, the
 // shared real captures (absent in some checkouts: tests then skip).
 #pragma once
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -12,13 +14,29 @@
 
 namespace servoscope::test {
 
+// This test process's scratch directory, removed when the process ends —
+// kept when a test failed, or when SERVOSCOPE_KEEP_TEST_TMP is set, so that
+// what a failing test wrote can be looked at.
 inline std::filesystem::path temp_dir() {
-  static const std::filesystem::path dir = [] {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "servoscope-test-XXXXXX").string();
-    if (!::mkdtemp(tmpl.data())) std::abort();
-    return std::filesystem::path(tmpl);
-  }();
-  return dir;
+  struct Scratch {
+    std::filesystem::path dir;
+    Scratch() {
+      std::string tmpl = (std::filesystem::temp_directory_path() / "servoscope-test-XXXXXX").string();
+      if (!::mkdtemp(tmpl.data())) std::abort();
+      dir = tmpl;
+    }
+    ~Scratch() {
+      const bool failed = ::testing::UnitTest::GetInstance()->Failed();
+      if (failed || std::getenv("SERVOSCOPE_KEEP_TEST_TMP")) {
+        std::fprintf(stderr, "test files kept in %s\n", dir.c_str());
+        return;
+      }
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  };
+  static const Scratch scratch;
+  return scratch.dir;
 }
 
 inline std::string write_file(const std::string& name, const std::string& content) {
