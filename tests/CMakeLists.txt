@@ -38,6 +38,8 @@ servoscope_test(read test_csv_reader)
 servoscope_test(avr test_timer1)
 servoscope_test(avr test_timer1_pin)
 servoscope_test(generate test_generate)
+servoscope_test(generate test_layouts)
+add_dependencies(test_layouts servoscope)
 servoscope_test(plot test_plot)
 
 add_dependencies(test_plot servoscope)
