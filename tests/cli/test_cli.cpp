@@ -7,15 +7,22 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
+#include <regex>
+#include <set>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "para/reference_table.hpp"
 #include "support.hpp"
 
 using namespace servoscope;
 using test::run_servoscope;
 namespace fs = std::filesystem;
+const pa_control PA_CONTROL_DEFAULT_VALUE = PA_CONTROL_DEFAULT;
 
 namespace {
 
@@ -101,6 +108,56 @@ TEST_F(Cli, CheckSweepPasses) {
   golden("check-sweep.junit.xml", file("sweep.xml"));
 }
 
+// The sweep's figures against the firmware that made them: the steps table
+// of firmware/servo_sweep.c (ticks of 0.5 µs: 16 MHz / 8, frames held), not
+// the golden files. Every pulse is the table's width within one CPU cycle
+// and the 10 ns grid, but the first frame of each new step, which the
+// simulator work-around stretches by a few µs (documented in the firmware).
+TEST_F(Cli, SweepFollowsTheFirmwaresSchedule) {
+  const std::string fw = test::read_file(test::source_path("firmware/servo_sweep.c"));
+  ASSERT_NE(fw.find("#define TICKS_PER_MS 2000u"), std::string::npos);
+  const std::regex step(R"(\{(\d+), (\d+)\}, /\*)");
+  std::vector<double> expected;
+  std::set<std::size_t> new_step;
+  for (auto it = std::sregex_iterator(fw.begin(), fw.end(), step); it != std::sregex_iterator(); ++it) {
+    if (!expected.empty()) new_step.insert(expected.size());
+    for (int k = 0; k < std::stoi((*it)[2]); ++k) expected.push_back(std::stoi((*it)[1]) * 0.5e-6);
+  }
+  ASSERT_EQ(new_step.size(), 5u);
+  auto r = run("measure sweep.vcd --pulses --json -");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  const auto& pulses = j["pulses"];
+  ASSERT_EQ(pulses.size(), expected.size());
+  EXPECT_EQ(j["count"], expected.size());
+  double sum = 0;
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    const double w = pulses[i]["width_s"].get<double>(), d = w - expected[i];
+    sum += expected[i];
+    if (new_step.count(i)) {
+      EXPECT_GT(d, 0) << "pulse " << i;
+      EXPECT_LT(d, 10e-6) << "pulse " << i;
+    } else {
+      EXPECT_LE(std::abs(d), 62.5e-9 + 10e-9) << "pulse " << i << ": " << w << " s, the firmware's " << expected[i];
+    }
+    if (i + 1 < expected.size() && !new_step.count(i) && !new_step.count(i + 1)) {
+      EXPECT_LE(std::abs(pulses[i]["period_s"].get<double>() - 20e-3), 62.5e-9 + 10e-9) << "period " << i;
+    }
+  }
+  EXPECT_NEAR(j["width_s"]["mean"].get<double>(), sum / static_cast<double>(expected.size()), 1e-6);
+  EXPECT_NEAR(j["width_s"]["min"].get<double>(), 1.0e-3, 72.5e-9);
+  EXPECT_NEAR(j["width_s"]["max"].get<double>(), 2.0e-3, 10e-6);
+  // the signals: the pin and the registers the firmware's _traces declare
+  const std::regex traced(R"re(AVR_MCU_VCD_SYMBOL\("(\w+)"\))re");
+  auto sig = run("signals sweep.vcd");
+  EXPECT_NE(sig.out.find("logic.OC1A "), std::string::npos) << sig.out;  // AVR_MCU_VCD_PORT_PIN('B', 1, "OC1A")
+  int n = 0;
+  for (auto it = std::sregex_iterator(fw.begin(), fw.end(), traced); it != std::sregex_iterator(); ++it, ++n)
+    EXPECT_NE(sig.out.find("logic." + (*it)[1].str() + " "), std::string::npos) << (*it)[1];
+  EXPECT_EQ(n, 3);
+  EXPECT_NE(sig.out.find(fmt::format("{} variables", n + 1)), std::string::npos) << sig.out;
+}
+
 TEST_F(Cli, CheckFaultsFindsEveryRule) {
   auto r = run("check faults.vcd --spec hobby.toml --json faults.json --junit faults.xml");
   EXPECT_EQ(r.status, 1) << r.err;
@@ -113,6 +170,17 @@ TEST_F(Cli, CheckFaultsFindsEveryRule) {
   EXPECT_EQ(j["violation_counts"]["period"], 1);
   EXPECT_EQ(j["violation_counts"]["frame-gap"], 1);
   EXPECT_EQ(j["violation_counts"]["end-dwell"], 1);
+  // each violation's figures against what faults_vcd() wrote
+  std::map<std::string, std::pair<double, double>> seen;  // rule → (at, measured)
+  for (auto& v : j["violations"]) seen[v["rule"]] = {v["at_s"].get<double>(), v["measured"].get<double>()};
+  EXPECT_DOUBLE_EQ(seen["pulse-width"].first, 0.201);    // the 11th pulse: 1 ms + 10 × 20 ms
+  EXPECT_DOUBLE_EQ(seen["pulse-width"].second, 2.503e-3);
+  EXPECT_DOUBLE_EQ(seen["period"].first, 0.221);         // the 12th rise: the next comes 25 ms later
+  EXPECT_DOUBLE_EQ(seen["period"].second, 25e-3);
+  EXPECT_DOUBLE_EQ(seen["frame-gap"].first, 0.246);      // the 13th rise: the next comes 100 ms later
+  EXPECT_DOUBLE_EQ(seen["frame-gap"].second, 0.1);
+  EXPECT_DOUBLE_EQ(seen["end-dwell"].first, 0.346);      // the first of 60 pulses at 2 ms (180°)…
+  EXPECT_NEAR(seen["end-dwell"].second, 60 * 20e-3, 1e-9);  // …to the rise that leaves the end zone
   EXPECT_DOUBLE_EQ(j["violations"][0]["measured"].get<double>(), 2.503e-3);
   EXPECT_EQ(j["violations"][0]["line"], 49);  // the "1!" of the 11th pulse
 }
@@ -218,6 +286,13 @@ TEST_F(Cli, ParaEvaluatesOnePointWithTheSpecsAction) {
   auto r = run("para 0.7 0.4 --spec " + test::source_path("specs/corridor-robot.toml"));
   EXPECT_EQ(r.status, 0) << r.err;
   golden("para-point.txt", r.out);
+  // the figures against the reference table and the spec: Gc = μ − λ,
+  // Gct = μ + λ − 1, the table's state, and state 5's 160° on a 1–2 ms servo
+  EXPECT_EQ(test::reference_state(700, 400, PA_CONTROL_DEFAULT_VALUE), 5);
+  EXPECT_NE(r.out.find("Gc 0.3  Gct 0.1   state 5 "), std::string::npos) << r.out;
+  const std::string corridor = test::read_file(test::source_path("specs/corridor-robot.toml"));
+  EXPECT_TRUE(std::regex_search(corridor, std::regex(R"(id = 5[^\[]*angle_deg = 160)"))) << "state 5 commands 160° in the spec";
+  EXPECT_NE(r.out.find(fmt::format("160°, {:.5f} ms", 1.0 + 160.0 / 180.0)), std::string::npos) << r.out;
   auto j = run("para 0.07 0.57 --json -");
   ASSERT_EQ(j.status, 0);
   auto js = nlohmann::json::parse(j.out);
@@ -230,6 +305,15 @@ TEST_F(Cli, ParaGridShowsTheSeedErrata) {
   auto r = run("para --grid 0.01 --chain seed");
   EXPECT_EQ(r.status, 0);
   golden("para-grid-seed.txt", r.out);
+  // the counts against the reference table on the same grid: the seed's chain
+  // equals the table's for states 1–9 and never reaches 10–12 (errata)
+  std::array<int, 13> table{};
+  for (int mu = 0; mu <= 1000; mu += 10)
+    for (int la = 0; la <= 1000; la += 10) ++table[static_cast<std::size_t>(test::reference_state(mu, la, PA_CONTROL_DEFAULT_VALUE))];
+  for (int st = 1; st <= 9; ++st)
+    EXPECT_TRUE(std::regex_search(r.out, std::regex(fmt::format(R"(\n +{} +\S+ +{} )", st, table[static_cast<std::size_t>(st)]))))
+        << "state " << st << ": the table gives " << table[static_cast<std::size_t>(st)] << "\n" << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(fmt::format(R"(none +{} )", table[10] + table[11] + table[12])))) << r.out;
   auto j = nlohmann::json::parse(run("para --grid 0.01 --json -").out);
   EXPECT_EQ(j["points"], 10201);
   EXPECT_EQ(j["none"], 0);
@@ -257,6 +341,19 @@ TEST_F(Cli, ParaOverASensorLog) {
   auto r = run("para --sensors corridor.csv --spec " + test::source_path("specs/corridor-robot.toml"));
   EXPECT_EQ(r.status, 0) << r.err;
   golden("para-sensors.txt", r.out);
+  // each row by the evidence rule of specs/README.md, worked here: per mille
+  // floor(1000 (d − 2) / (200 − 2)) clamped, μ = the right side's minimum,
+  // λ = 1 − the left side's minimum; then the reference table's state
+  auto norm = [](int d) { return std::clamp(1000 * (d - 2) / (200 - 2), 0, 1000); };
+  const int rows[][6] = {{300, 300, 300, 300, 300, 300}, {30, 40, 50, 300, 250, 200}, {300, 250, 200, 30, 40, 50},
+                         {10, 12, 15, 12, 10, 11}};
+  for (const auto& d : rows) {
+    const int left = std::min({norm(d[0]), norm(d[1]), norm(d[2])}), right = std::min({norm(d[3]), norm(d[4]), norm(d[5])});
+    const int mu = right, la = 1000 - left;
+    const int st = test::reference_state(mu, la, PA_CONTROL_DEFAULT_VALUE);
+    auto g = [](int pm) { return pm == 0 ? std::string("0") : pm == 1000 ? std::string("1") : fmt::format("{:g}", pm / 1000.0); };
+    EXPECT_TRUE(std::regex_search(r.out, std::regex(fmt::format(R"( {} +{} +\S+ +\S+ +{} )", g(mu), g(la), st)))) << "μ " << mu << " λ " << la << " state " << st << "\n" << r.out;
+  }
 }
 
 TEST_F(Cli, CheckAgainstAStateSignal) {
@@ -330,6 +427,13 @@ TEST_F(Cli, TdsCsvAtTheSeedPapersFigures) {
   auto m = run("measure tds-2040.csv");
   EXPECT_EQ(m.status, 0) << m.err;
   golden("measure-tds-2040.txt", m.out);
+  // the figures against what tds_csv wrote: 2.040 ms pulses every 20 ms,
+  // sampled every 10 µs (an edge is found within one sample of the truth)
+  auto mj = nlohmann::json::parse(run("measure tds-2040.csv --json -").out);
+  EXPECT_EQ(mj["count"], 2);
+  EXPECT_NEAR(mj["width_s"]["min"].get<double>(), 2.040e-3, 10e-6);
+  EXPECT_NEAR(mj["width_s"]["max"].get<double>(), 2.040e-3, 10e-6);
+  EXPECT_NEAR(mj["period_s"]["mean"].get<double>(), 20e-3, 10e-6);
   auto bad = run("check tds-2040.csv --spec hobby.toml --max-lines 1");
   EXPECT_EQ(bad.status, 1);
   golden("check-tds-2040.txt", bad.out);
