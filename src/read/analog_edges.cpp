@@ -17,9 +17,12 @@ void AnalogEdges::decide_levels() {
     low_ = opt_.levels->first;
     high_ = opt_.levels->second;
   } else if (!buffer_.empty()) {
-    float lo = buffer_[0].v, hi = lo;
-    for (auto& b : buffer_) lo = std::min(lo, b.v), hi = std::max(hi, b.v);
-    if (!(hi > lo)) {
+    // the finite samples only (invalid ones are NaN); no index below is
+    // computed from a value that was not checked
+    float lo = INFINITY, hi = -INFINITY;
+    for (auto& b : buffer_)
+      if (std::isfinite(b.v)) lo = std::min(lo, b.v), hi = std::max(hi, b.v);
+    if (!(hi > lo) || !std::isfinite(hi - lo)) {
       flat_ = true;
       return;
     }
@@ -29,7 +32,8 @@ void AnalogEdges::decide_levels() {
     std::vector<double> sum(kBins, 0);
     const double scale = (kBins - 1) / (static_cast<double>(hi) - lo);
     for (auto& b : buffer_) {
-      const int k = static_cast<int>((b.v - lo) * scale);
+      if (!std::isfinite(b.v)) continue;
+      const int k = std::clamp(static_cast<int>((b.v - lo) * scale), 0, kBins - 1);
       ++count[static_cast<std::size_t>(k)];
       sum[static_cast<std::size_t>(k)] += b.v;
     }
@@ -98,7 +102,21 @@ void AnalogEdges::deliver(Tick t, int level, std::uint32_t line) {
   held_line_ = line;
 }
 
+void AnalogEdges::invalid(Tick t, std::uint32_t line) {
+  // the level is unknown from here: what was held is delivered, the edge in
+  // progress and its metrics are dropped, and the next valid sample starts
+  // afresh (its level known, not an edge)
+  if (held_) out_.edge(held_t_, held_level_, held_line_);
+  held_ = false;
+  if (state_ >= 0) out_.edge(t, -1, line);
+  state_ = -1;
+  have_prev_ = have_metrics_ = false;
+  have_up_mid_ = have_down_mid_ = have_up10_ = have_down90_ = want90_ = want10_ = false;
+  quiet_ok_ = false;
+}
+
 void AnalogEdges::process(Tick t, double v, std::uint32_t line) {
+  if (!std::isfinite(v)) return invalid(t, line);
   if (tap_.tap && t >= tap_.from && t <= tap_.to) tap_.tap->sample(t, v);
   if (have_prev_) {
     // reference crossings between the previous sample and this one

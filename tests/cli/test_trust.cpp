@@ -5,6 +5,9 @@
 
 #include <fmt/format.h>
 
+#include <map>
+#include <nlohmann/json.hpp>
+
 #include "support.hpp"
 
 using namespace servoscope::test;
@@ -63,4 +66,95 @@ TEST(Trust, MinCountIsTheFewestPulsesThatPass) {
   auto e = run_servoscope(fmt::format("check '{}' --spec '{}'", file, bad));
   EXPECT_EQ(e.status, 2);
   EXPECT_NE(e.err.find("min0.toml:5:"), std::string::npos) << e.err;
+}
+
+namespace {
+
+// A scope record of 1.5 ms pulses every 20 ms at 10 µs a sample, 0 / 3.3 V:
+// sample i's value, as an exact decimal-friendly integer phase.
+double servo_volts(int i) {
+  const int ph = i % 2000;  // 2000 samples = 20 ms
+  return ph >= 100 && ph < 250 ? 3.3 : 0.0;
+}
+
+// Keysight InfiniiVision's layout (scope_16_1.csv): x-axis,1 / second,Volt,
+// explicit signs and engineering exponents; `bad` maps sample → text.
+std::string keysight(int n, const std::map<int, std::string>& bad) {
+  std::string s = "x-axis,1\r\nsecond,Volt\r\n";
+  for (int i = 0; i < n; ++i) {
+    auto b = bad.find(i);
+    s += fmt::format("{:+.6E},{}\r\n", i * 10e-6, b != bad.end() ? b->second : fmt::format("{:+.6E}", servo_volts(i)));
+  }
+  return s;
+}
+
+nlohmann::json measure_json(const std::string& file) {
+  auto r = run_servoscope(fmt::format("measure '{}' --pulses --json -", file));
+  EXPECT_EQ(r.status, 0) << r.err;
+  return nlohmann::json::parse(r.out.empty() ? "{}" : r.out);
+}
+
+}  // namespace
+
+// NaN, ±Inf, values beyond float range and Keysight's 9.9E+37 overrange mark
+// never crash: they are counted (first line), left out of the levels, and
+// break the pulse train — the pulse they fall in is not measured, every other
+// pulse measures as in the clean record.
+TEST(Trust, OverrangeAndNonFiniteSamplesBreakThePulseTrain) {
+  const std::string clean = write_file("trust/ks-clean.csv", keysight(10000, {}));
+  // samples 4150–4152 sit inside the third pulse (4100..4249); the others in low phases
+  const std::map<int, std::string> bad{{4150, "+9.9E+37"}, {4151, "+9.9E+37"}, {4152, "+9.9E+37"},
+                                       {6500, "nan"},      {7000, "inf"},      {7500, "-inf"},
+                                       {8500, "1e39"}};
+  const std::string dirty = write_file("trust/ks-overrange.csv", keysight(10000, bad));
+  const auto c = measure_json(clean), d = measure_json(dirty);
+  ASSERT_EQ(c["count"], 5);
+  ASSERT_EQ(d["count"], 4);  // the pulse with the overrange samples is not measured
+  const auto& cp = c["pulses"];
+  const auto& dp = d["pulses"];
+  for (std::size_t i = 0, k = 0; i < 5; ++i) {
+    if (i == 2) continue;
+    EXPECT_EQ(dp[k]["rise_s"], cp[i]["rise_s"]) << i;
+    EXPECT_EQ(dp[k]["width_s"], cp[i]["width_s"]) << i;
+    ++k;
+  }
+  EXPECT_EQ(d["levels_v"], c["levels_v"]);  // the levels are the clean record's
+  auto r = run_servoscope(fmt::format("measure '{}'", dirty));
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("ks-overrange.csv:4153: warning: column 2: 7 samples are NaN, ±Inf or overrange"), std::string::npos)
+      << r.out;
+  // the time column is held to more: a NaN time is a located error
+  const std::string badtime = write_file("trust/nan-time.csv", "time,v\n0,0\nnan,1\n");
+  auto e = run_servoscope(fmt::format("measure '{}'", badtime));
+  EXPECT_EQ(e.status, 2);
+  EXPECT_NE(e.err.find("nan-time.csv:3:1: error: time 'nan' is not a number"), std::string::npos) << e.err;
+}
+
+// Tektronix TDS records are timed by their header (Sample Interval): rows
+// whose value is empty are skipped but keep their place, so a 1.5 ms pulse
+// stays 1.5 ms and a 20 ms frame 20 ms; all are told in one warning.
+TEST(Trust, HeaderTimedRecordsKeepTheirTimeAcrossEmptyRows) {
+  auto tds = [](bool holes) {
+    std::string s;
+    const char* hdr[][2] = {{"Record Length", "6.000000e+03"}, {"Sample Interval", "1.000000e-05"},
+                            {"Trigger Point", "0.000000000000e+00"}, {"Source", "CH1"}, {"Horizontal Units", "s"}};
+    for (int i = 0; i < 6000; ++i) {
+      if (i < 5) s += fmt::format("{},{},,", hdr[i][0], hdr[i][1]);
+      else s += ",,,";
+      const bool hole = holes && i >= 500 && i < 510;  // ten rows in the first frame's low phase
+      s += hole ? fmt::format("{:16.12f},,\r\n", i * 10e-6) : fmt::format("{:16.12f},{:9.5f},\r\n", i * 10e-6, servo_volts(i));
+    }
+    return s;
+  };
+  const auto c = measure_json(write_file("trust/tds-clean.csv", tds(false)));
+  const std::string holed = write_file("trust/tds-holes.csv", tds(true));
+  const auto d = measure_json(holed);
+  ASSERT_EQ(d["count"], c["count"]);
+  EXPECT_EQ(d["width_s"], c["width_s"]);
+  EXPECT_EQ(d["period_s"], c["period_s"]);
+  EXPECT_NEAR(d["period_s"]["min"].get<double>(), 20e-3, 1e-9);
+  EXPECT_NEAR(d["width_s"]["min"].get<double>(), 1.5e-3, 10e-6);
+  auto r = run_servoscope(fmt::format("measure '{}'", holed));
+  EXPECT_NE(r.out.find("tds-holes.csv:501:21: warning: empty values: 10 rows skipped"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("time column says"), std::string::npos) << r.out;  // the header's timing and the column agree
 }

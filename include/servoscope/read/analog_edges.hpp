@@ -8,6 +8,10 @@
 //                 between the two samples around it
 //   metrics       10–90 % transition time and overshoot of each edge
 //   glitches      optional: two edges closer than min_width are both dropped
+//   invalid       a NaN sample (the reader's mark for NaN, ±Inf and overrange
+//                 values) breaks the pulse train like x in a VCD: the level
+//                 becomes unknown, no width is measured across it, and it
+//                 counts for no level
 // Levels come from the first samples (up to kLevelSamples), buffered; the
 // rest streams through in constant memory.
 #pragma once
@@ -74,6 +78,7 @@ class AnalogEdges {
   void sample_any(Tick t, double v, std::uint32_t line);
   void decide_levels();
   void process(Tick t, double v, std::uint32_t line);
+  void invalid(Tick t, std::uint32_t line);
   void deliver(Tick t, int level, std::uint32_t line);
   static Tick cross(Tick t0, double v0, Tick t1, double v1, double ref);
 

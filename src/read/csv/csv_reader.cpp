@@ -62,6 +62,17 @@ class CsvReader final : public Reader {
         warnings_.add({file_, 0, 0}, fmt::format("column {} stays at one level: no edges (is it the servo signal?)",
                                                  c.col + 1));
     }
+    if (skipped_ == 1) warnings_.add(first_skipped_, "empty value: row skipped");
+    if (skipped_ > 1)
+      warnings_.add(first_skipped_, fmt::format("empty values: {} rows skipped, the first here{}", skipped_,
+                                                L_.uniform ? " (each keeps its place in the header's timing)" : ""));
+    for (const Chan& c : chans_)
+      if (c.invalid)
+        warnings_.add({file_, c.first_invalid, static_cast<std::uint32_t>(0)},
+                      fmt::format("column {}: {} sample{} NaN, ±Inf or overrange (≥ 9.9E+37, the instruments' mark for "
+                                  "beyond the ADC's range), the first here: left out of the levels, and no pulse is "
+                                  "measured across {}",
+                                  c.col + 1, c.invalid, c.invalid == 1 ? " is" : "s are", c.invalid == 1 ? "it" : "them"));
     check_time_column();
     sink_.on_end(first_t_, last_t_);
   }
@@ -73,7 +84,7 @@ class CsvReader final : public Reader {
     CsvReader* r;
     std::size_t probe;
     void edge(Tick t, int level, std::uint32_t line) override {
-      r->sink_.on_value(probe, t, Value{static_cast<std::uint64_t>(level), true}, line);
+      r->sink_.on_value(probe, t, level < 0 ? Value{0, false} : Value{static_cast<std::uint64_t>(level), true}, line);
     }
     void metrics(const EdgeMetrics& m) override { r->sink_.on_edge_metrics(probe, m); }
     void levels(const AnalogLevels& l) override { r->sink_.on_levels(probe, l); }
@@ -84,6 +95,8 @@ class CsvReader final : public Reader {
     std::unique_ptr<Out> out;
     std::unique_ptr<AnalogEdges> edges;  // analog channels
     int last_level = -2;                 // digital channels
+    std::uint64_t invalid = 0;           // NaN, ±Inf, overrange samples
+    std::uint32_t first_invalid = 0;     // their first line
   };
 
   // Whole `time,value[,…]` rows from p, as many as it can; returns where it
@@ -216,22 +229,26 @@ class CsvReader final : public Reader {
       const Chan& c = chans_[k];
       std::string_view f = fields_[c.col];
       double v = 0;
-      if (f.empty()) {
-        warnings_.add({file_, line, static_cast<std::uint32_t>(starts_[c.col] + 1)}, "empty value: row skipped");
-        return;
-      }
+      if (f.empty()) return skip_row(line, starts_[c.col] + 1);
       if (L_.digital && (f == "X" || f == "x")) {
         values_[k] = NAN;
         continue;
       }
       if (!parse_number(f, L_.decimal_comma, v))
         fail(line, starts_[c.col] + 1, fmt::format("'{}' is not a number", f.substr(0, 40)));
+      if (!std::isfinite(v) || std::fabs(v) >= kOverrange) {
+        // NaN, ±Inf, or Keysight's 9.9E+37 for a sample beyond the ADC's range:
+        // marked invalid (NaN), which breaks the pulse train downstream
+        if (chans_[k].invalid++ == 0) chans_[k].first_invalid = line;
+        values_[k] = NAN;
+        continue;
+      }
       values_[k] = v * c.scale;
     }
     Tick t = 0;
     if (L_.uniform) {
-      if (L_.t0_from_first_row && rows_ == 0) L_.t0 = time_field(line);
-      const Femtos fs = L_.t0 + static_cast<Femtos>(rows_) * L_.dt;
+      if (L_.t0_from_first_row && rows_ == 0) L_.t0 = time_field(line) - static_cast<Femtos>(holes_) * L_.dt;
+      const Femtos fs = L_.t0 + static_cast<Femtos>(rows_ + holes_) * L_.dt;
       t = fs >= 0 ? fs / kFsPerTick : -((-fs + kFsPerTick - 1) / kFsPerTick);
       if (L_.has_time_col) {
         last_time_text_.assign(fields_[L_.time_col]);
@@ -266,6 +283,14 @@ class CsvReader final : public Reader {
     }
   }
 
+  // A row without a value is skipped; in a record timed by its header it
+  // still takes its place (the sample interval goes on), so later samples
+  // keep their times. All are told in one warning at the end.
+  void skip_row(std::uint32_t line, std::size_t col) {
+    if (skipped_++ == 0) first_skipped_ = {file_, line, static_cast<std::uint32_t>(col)};
+    if (L_.uniform) ++holes_;
+  }
+
   Femtos time_field(std::uint32_t line) const {
     std::string_view f = fields_[L_.time_col];
     // exact decimal → femtoseconds when the unit is a power of ten (it always is)
@@ -274,8 +299,11 @@ class CsvReader final : public Reader {
     if (time_exp10_ok_ && parse_decimal(f, L_.decimal_comma ? ',' : '.', d) && femtos_of(d, time_exp10_, fs))
       return fs;
     double v = 0;
-    if (!parse_number(f, L_.decimal_comma, v))
+    if (!parse_number(f, L_.decimal_comma, v) || !std::isfinite(v))
       fail(line, starts_[L_.time_col] + 1, fmt::format("time '{}' is not a number", f.substr(0, 40)));
+    if (!(std::fabs(v * L_.time_scale) < 9.2e3))
+      fail(line, starts_[L_.time_col] + 1,
+           fmt::format("time '{}' is beyond ±9200 s, the longest span servoscope times exactly", f.substr(0, 40)));
     return femtos_from_seconds(v * L_.time_scale);
   }
 
@@ -316,6 +344,10 @@ class CsvReader final : public Reader {
   std::vector<std::size_t> starts_;
   std::vector<double> values_;
   std::uint64_t rows_ = 0;
+  std::uint64_t holes_ = 0;                 // skipped rows of a header-timed record
+  std::uint64_t skipped_ = 0;               // rows skipped for an empty value
+  Location first_skipped_;
+  static constexpr double kOverrange = 9.9e37;  // Keysight/Agilent write 9.9E+37 beyond the ADC's range
   Tick first_t_ = 0, last_t_ = 0;
   std::string last_time_text_;
   std::uint32_t last_time_line_ = 0;
