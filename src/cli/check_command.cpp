@@ -72,6 +72,10 @@ int run(const CheckOptions& o) {
   OutputFile json, junit;
   if (!o.json.empty()) json = OutputFile(o.json);
   if (!o.junit.empty()) junit = OutputFile(o.junit);
+  // the plots' and the HTML report's paths fail now too, not after the work
+  OutputFile html;
+  if (!o.html.empty()) html = OutputFile(o.html);
+  if (!o.plot.empty()) check_plot_directory(o.plot);
   const std::vector<PlotKind> plot_kinds = o.plot.empty() ? std::vector<PlotKind>{} : parse_plot_kinds(o.plot_kind, "--plot-kind");
   AnalysisOptions a = analysis_options(o.capture);
   a.spec = &spec;
@@ -100,8 +104,9 @@ int run(const CheckOptions& o) {
     write_spec_text(std::cout, spec);
     write_check_text(std::cout, outcomes, spec, o.max_lines);
   }
-  // Reports are written only for a complete run: never half of one.
-  if (!errors) {
+  // Reports are written whatever happened: a file that could not be read is
+  // an error in them (JSON "error", JUnit <error>), so CI keeps its report.
+  {
     if (json.is_open()) {
       json.write(json_results(outcomes, &spec) + "\n");
       json.commit();
@@ -124,8 +129,7 @@ int run(const CheckOptions& o) {
           for (const auto& p : draw_plots(req, *outcomes[i].result, *recorders[i], &spec, a, o.plot, outcomes.size() > 1))
             if (!o.quiet && !json.is_stdout()) std::cout << "plot: " << p << "\n";
       }
-      if (!o.html.empty()) {
-        OutputFile html(o.html);
+      if (html.is_open()) {
         html.write(html_report_page(outcomes, spec, recorders, a));
         html.commit();
         if (!o.quiet && !json.is_stdout()) std::cout << "html report: " << o.html << "\n";

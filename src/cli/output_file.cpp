@@ -1,5 +1,7 @@
 #include "output_file.hpp"
 
+#include <filesystem>
+
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -73,6 +75,16 @@ void OutputFile::commit() {
     ::unlink(tmp_.c_str());
     throw std::runtime_error(fmt::format("{}: error: cannot write: {}", path_, why));
   }
+}
+
+void check_plot_directory(const std::string& plot_path) {
+  namespace fs = std::filesystem;
+  const fs::path parent = fs::path(plot_path).parent_path();
+  const std::string dir = parent.empty() ? "." : parent.string();
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec) || ::access(dir.c_str(), W_OK) != 0)
+    throw std::runtime_error(plot_path + ": error: cannot write: " +
+                             (fs::is_directory(dir, ec) ? "the directory is not writable" : "no such directory"));
 }
 
 }  // namespace servoscope::cli

@@ -31,4 +31,8 @@ class OutputFile {
   std::FILE* f_ = nullptr;
 };
 
+// The directory a plot (or a family of plots named after it) goes into must
+// exist and be writable; throws std::runtime_error "PATH: error: …".
+void check_plot_directory(const std::string& plot_path);
+
 }  // namespace servoscope::cli

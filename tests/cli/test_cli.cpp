@@ -216,7 +216,10 @@ TEST_F(Cli, PulsesJsonStreamsEveryPulse) {
   EXPECT_EQ(j["signal"], "bench.servo");
 }
 
-TEST_F(Cli, BadInputExits2WithLocationAndWritesNothing) {
+// Bad input exits 2 with its location; the reports are still written, with
+// the files that could be read reported and the others as errors, so CI
+// keeps its report exactly when it needs one.
+TEST_F(Cli, BadInputExits2WithLocationAndReportsIt) {
   test::write_file("cli/empty.vcd", "");
   test::write_file("cli/trunc.vcd", "$timescale 1 us $end\n$var wire 1 ! a $end\n$enddefinitions $end\n#0 b10");
   test::write_file("cli/back.vcd", "$timescale 1 us $end\n$var wire 1 ! a $end\n$enddefinitions $end\n#9 1!\n#3 0!\n");
@@ -234,11 +237,34 @@ TEST_F(Cli, BadInputExits2WithLocationAndWritesNothing) {
       {"measure hobby.toml", "hobby.toml:1:1: error: not a capture servoscope can read"},
   };
   for (auto& c : cases) {
+    fs::remove(dir + "/out.json");
     auto r = run(c.args);
     EXPECT_EQ(r.status, 2) << c.args;
     EXPECT_EQ(r.err.rfind(c.error, 0), 0u) << c.args << "\n" << r.err;
-    EXPECT_FALSE(fs::exists(dir + "/out.json")) << c.args;
+    if (c.args.find("--json") == std::string::npos) continue;
+    ASSERT_TRUE(fs::exists(dir + "/out.json")) << c.args;
+    auto j = nlohmann::json::parse(file("out.json"));
+    if (!j.is_array()) j = nlohmann::json::array({j});
+    int errors = 0, read = 0;
+    for (auto& f : j) {
+      if (f["verdict"] == "error") {
+        ++errors;
+        EXPECT_EQ(f["error"].get<std::string>().rfind(c.error, 0), 0u) << f.dump();
+      } else {
+        ++read;
+        EXPECT_TRUE(f.contains("violation_counts")) << f.dump();
+      }
+    }
+    EXPECT_EQ(errors, 1) << c.args;
+    EXPECT_EQ(read, c.args.find("sweep.vcd faults.vcd") != std::string::npos ? 2 : 0) << c.args;
   }
+  // JUnit too: the unreadable file is an <error>, the others their testcases
+  auto x = run("check sweep.vcd back.vcd --spec hobby.toml --junit out.xml");
+  EXPECT_EQ(x.status, 2);
+  const std::string xml = file("out.xml");
+  EXPECT_NE(xml.find("errors=\"1\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<error type=\"input\" message=\"back.vcd:5:1: error: time goes backwards"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<testcase classname=\"sweep.vcd\" name=\"pulse-width\""), std::string::npos) << xml;
   for (auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos);
 }
 
@@ -271,6 +297,13 @@ TEST_F(Cli, UnwritableReportFailsBeforeWork) {
   auto r = run("check sweep.vcd --spec hobby.toml --junit /nonexistent-dir/x.xml");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("/nonexistent-dir/x.xml: error: cannot write"), std::string::npos) << r.err;
+  // the plots and the HTML report too, before the analysis (no text report printed)
+  for (const char* opt : {"--html /nonexistent-dir/r.html", "--plot /nonexistent-dir/p.svg"}) {
+    auto p = run(fmt::format("check sweep.vcd --spec hobby.toml {}", opt));
+    EXPECT_EQ(p.status, 2) << opt;
+    EXPECT_NE(p.err.find("/nonexistent-dir/"), std::string::npos) << p.err;
+    EXPECT_EQ(p.out.find("PASS"), std::string::npos) << opt << ": the analysis ran first\n" << p.out;
+  }
 }
 
 TEST_F(Cli, LowPolarityMeasuresTheLowTime) {
