@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 namespace servoscope {
 
@@ -11,8 +12,35 @@ Tick AnalogEdges::cross(Tick t0, double v0, Tick t1, double v1, double ref) {
   return t0 + static_cast<Tick>(std::llround(f * static_cast<double>(t1 - t0)));
 }
 
+namespace {
+
+// Otsu's separability of a histogram given as (count, sum) per bin: the best
+// between-class variance over the total (the spread within a bin ignored).
+double otsu(const std::vector<std::uint64_t>& n, const std::vector<double>& sum) {
+  double N = 0, S = 0;
+  for (std::size_t k = 0; k < n.size(); ++k) N += static_cast<double>(n[k]), S += sum[k];
+  if (N < 2) return 1;
+  const double mean = S / N;
+  double total = 0;
+  for (std::size_t k = 0; k < n.size(); ++k)
+    if (n[k]) total += static_cast<double>(n[k]) * (sum[k] / static_cast<double>(n[k]) - mean) * (sum[k] / static_cast<double>(n[k]) - mean);
+  if (!(total > 0)) return 1;
+  double w0 = 0, s0 = 0, best = 0;
+  for (std::size_t k = 0; k + 1 < n.size(); ++k) {
+    w0 += static_cast<double>(n[k]);
+    s0 += sum[k];
+    if (w0 == 0 || w0 == N) continue;
+    const double m0 = s0 / w0, m1 = (S - s0) / (N - w0);
+    best = std::max(best, w0 * (N - w0) / N * (m0 - m1) * (m0 - m1));
+  }
+  return best / total;
+}
+
+}  // namespace
+
 void AnalogEdges::decide_levels() {
   ready_ = true;
+  std::uint64_t surveyed = 0;
   if (opt_.levels) {
     low_ = opt_.levels->first;
     high_ = opt_.levels->second;
@@ -28,7 +56,7 @@ void AnalogEdges::decide_levels() {
     }
     // histogram, then the mode of each half, refined to the mean of its bin
     constexpr int kBins = 1000;
-    std::vector<std::uint32_t> count(kBins, 0);
+    std::vector<std::uint64_t> count(kBins, 0);
     std::vector<double> sum(kBins, 0);
     const double scale = (kBins - 1) / (static_cast<double>(hi) - lo);
     for (auto& b : buffer_) {
@@ -36,16 +64,25 @@ void AnalogEdges::decide_levels() {
       const int k = std::clamp(static_cast<int>((b.v - lo) * scale), 0, kBins - 1);
       ++count[static_cast<std::size_t>(k)];
       sum[static_cast<std::size_t>(k)] += b.v;
+      ++surveyed;
     }
+    separability_ = otsu(count, sum);
     auto mode = [&](int from, int to) {
       int best = from;
       for (int k = from; k < to; ++k)
         if (count[static_cast<std::size_t>(k)] > count[static_cast<std::size_t>(best)]) best = k;
-      return sum[static_cast<std::size_t>(best)] / std::max<std::uint32_t>(1, count[static_cast<std::size_t>(best)]);
+      return sum[static_cast<std::size_t>(best)] / static_cast<double>(std::max<std::uint64_t>(1, count[static_cast<std::size_t>(best)]));
     };
     low_ = mode(0, kBins / 2);
     high_ = mode(kBins / 2, kBins);
   }
+  set_references(surveyed, false);
+  for (auto& b : buffer_) process(b.t, b.v, b.line);
+  buffer_.clear();
+  buffer_.shrink_to_fit();
+}
+
+void AnalogEdges::set_references(std::uint64_t surveyed, bool late) {
   const double amp = high_ - low_;
   if (!(amp > 0)) {
     flat_ = true;
@@ -59,8 +96,96 @@ void AnalogEdges::decide_levels() {
   quiet_hi_ = std::max({r90_, upper_, mid_});
   quiet_lo_ = std::min({r10_, lower_, mid_});
   if (tap_.tap) tap_.tap->levels(low_, high_, lower_, mid_, upper_);
-  out_.levels(AnalogLevels{low_, high_, lower_, mid_, upper_, opt_.levels.has_value()});
-  for (auto& b : buffer_) process(b.t, b.v, b.line);
+  AnalogLevels l{low_, high_, lower_, mid_, upper_, opt_.levels.has_value()};
+  l.separability = opt_.levels ? 1 : separability_;
+  l.bimodal = opt_.levels || separability_ >= kBimodal;
+  l.surveyed = surveyed;
+  l.late = late;
+  out_.levels(l);
+}
+
+// ---- the survey: levels from every sample until two clear modes appear ----
+
+void AnalogEdges::Survey::start(double from, double to) {
+  n.assign(kBins, 0);
+  sum.assign(kBins, 0);
+  lo = from;
+  width = to > from ? (to - from) / (kBins - 1) : std::max(std::fabs(from) * 1e-9, 1e-12);
+  vmin = from;
+  vmax = from;
+}
+
+void AnalogEdges::Survey::add(double v) {
+  // widen (bins merge in pairs) until v fits: to the right, or to the left
+  // with the old range becoming the upper half
+  for (int guard = 0; guard < 2100 && !(v >= lo && v < lo + kBins * width); ++guard) {
+    const bool left = v < lo;
+    std::vector<std::uint64_t> n2(kBins, 0);
+    std::vector<double> s2(kBins, 0);
+    for (int k = 0; k < kBins; ++k) {
+      const auto j = static_cast<std::size_t>(((left ? kBins : 0) + k) / 2);
+      n2[j] += n[static_cast<std::size_t>(k)];
+      s2[j] += sum[static_cast<std::size_t>(k)];
+    }
+    if (left) lo -= kBins * width;
+    width *= 2;
+    n.swap(n2);
+    sum.swap(s2);
+  }
+  const int k = std::clamp(static_cast<int>(std::floor((v - lo) / width)), 0, kBins - 1);
+  ++n[static_cast<std::size_t>(k)];
+  sum[static_cast<std::size_t>(k)] += v;
+  if (total++ == 0) vmin = vmax = v;
+  vmin = std::min(vmin, v);
+  vmax = std::max(vmax, v);
+}
+
+double AnalogEdges::Survey::separability() const { return otsu(n, sum); }
+
+std::pair<double, double> AnalogEdges::Survey::modes() const {
+  // the fullest bin of each half of [vmin, vmax], refined to its mean
+  const double cut = (vmin + vmax) / 2;
+  int lo_best = -1, hi_best = -1;
+  for (int k = 0; k < kBins; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (!n[i]) continue;
+    int& best = sum[i] / static_cast<double>(n[i]) < cut ? lo_best : hi_best;
+    if (best < 0 || n[i] > n[static_cast<std::size_t>(best)]) best = k;
+  }
+  auto mean = [&](int k, double fallback) {
+    return k < 0 ? fallback : sum[static_cast<std::size_t>(k)] / static_cast<double>(n[static_cast<std::size_t>(k)]);
+  };
+  return {mean(lo_best, vmin), mean(hi_best, vmax)};
+}
+
+void AnalogEdges::survey(Tick t, double v, std::uint32_t line) {
+  // the ring: the last kLevelSamples samples, for the replay
+  buffer_[ring_next_] = {t, static_cast<float>(v), line};
+  ring_next_ = (ring_next_ + 1) % buffer_.size();
+  if (!std::isfinite(v)) return;
+  survey_->add(v);
+  if (++since_check_ < kSurveyCheck) return;
+  since_check_ = 0;
+  separability_ = survey_->separability();
+  if (separability_ >= kBimodal) decide_from_survey(true);
+}
+
+void AnalogEdges::decide_from_survey(bool bimodal) {
+  surveying_ = false;
+  ready_ = true;
+  if (!bimodal) separability_ = survey_->separability();
+  std::tie(low_, high_) = survey_->modes();
+  set_references(survey_->total, true);
+  replay_ring();
+  survey_.reset();
+}
+
+void AnalogEdges::replay_ring() {
+  if (!flat_)
+    for (std::size_t i = 0; i < buffer_.size(); ++i) {
+      const Buffered& b = buffer_[(ring_next_ + i) % buffer_.size()];
+      process(b.t, b.v, b.line);
+    }
   buffer_.clear();
   buffer_.shrink_to_fit();
 }
@@ -70,16 +195,59 @@ void AnalogEdges::sample_any(Tick t, double v, std::uint32_t line) {
     if (!flat_) process(t, v, line);
     return;
   }
+  if (surveying_) return survey(t, v, line);
   if (opt_.levels) {
     decide_levels();
     if (!flat_) process(t, v, line);
     return;
   }
   buffer_.push_back({t, static_cast<float>(v), line});
-  if (buffer_.size() >= kLevelSamples) decide_levels();
+  if (buffer_.size() >= kLevelSamples) first_window_full();
+}
+
+// The first window is full: its levels stand when it shows two clear modes;
+// else the survey goes on over the whole record.
+void AnalogEdges::first_window_full() {
+  std::vector<std::uint64_t> count;
+  float lo = INFINITY, hi = -INFINITY;
+  for (auto& b : buffer_)
+    if (std::isfinite(b.v)) lo = std::min(lo, b.v), hi = std::max(hi, b.v);
+  if (hi > lo && std::isfinite(hi - lo)) {
+    constexpr int kBins = Survey::kBins;
+    count.assign(kBins, 0);
+    std::vector<double> sum(kBins, 0);
+    const double scale = (kBins - 1) / (static_cast<double>(hi) - lo);
+    for (auto& b : buffer_) {
+      if (!std::isfinite(b.v)) continue;
+      const int k = std::clamp(static_cast<int>((b.v - lo) * scale), 0, kBins - 1);
+      ++count[static_cast<std::size_t>(k)];
+      sum[static_cast<std::size_t>(k)] += b.v;
+    }
+    if (otsu(count, sum) >= kBimodal) return decide_levels();
+  }
+  surveying_ = true;
+  survey_.emplace();
+  bool any = false;
+  for (auto& b : buffer_)
+    if (std::isfinite(b.v)) {
+      if (!any) survey_->start(std::isfinite(lo) ? lo : b.v, std::isfinite(hi) ? hi : b.v), any = true;
+      survey_->add(b.v);
+    }
+  if (!any) survey_->start(0, 0);
+  ring_next_ = 0;  // the buffer is the ring now, full, oldest first
 }
 
 void AnalogEdges::finish() {
+  if (surveying_) {
+    if (survey_->total == 0 || !(survey_->vmax > survey_->vmin)) {
+      flat_ = true;
+      surveying_ = false;
+      ready_ = true;
+    } else {
+      separability_ = survey_->separability();
+      decide_from_survey(separability_ >= kBimodal);
+    }
+  }
   if (!ready_) decide_levels();
   if (have_metrics_) {
     out_.metrics(pending_metrics_);

@@ -12,8 +12,16 @@
 //                 values) breaks the pulse train like x in a VCD: the level
 //                 becomes unknown, no width is measured across it, and it
 //                 counts for no level
-// Levels come from the first samples (up to kLevelSamples), buffered; the
-// rest streams through in constant memory.
+// Levels come from the first kLevelSamples samples, buffered, when their
+// histogram has two clear modes (separability η ≥ 0.9). When it has not — a
+// servo that starts late in a single-shot record, a probe not yet connected
+// — every sample goes on into a histogram whose range adapts (bins merge in
+// pairs as it grows: constant memory, exact counts), the last kLevelSamples
+// samples are kept in a ring, and the levels are decided from everything
+// seen as soon as two clear modes appear; the ring is then replayed, so the
+// first pulses are measured as if the servo had started at t = 0. A record
+// that never shows two clear modes gets levels from its whole histogram,
+// flagged (AnalogLevels::bimodal) so that every report says so.
 #pragma once
 #define SERVOSCOPE_HEADER_STAGE SERVOSCOPE_STAGE_READ
 #include "servoscope/base/stage.hpp"
@@ -43,6 +51,7 @@ struct EdgeMetrics {
 class AnalogEdges {
  public:
   static constexpr std::size_t kLevelSamples = 1u << 18;
+  static constexpr std::uint64_t kSurveyCheck = 1u << 16;  // samples between two looks for two modes
 
   // `emit(t, level)` is called for each edge (level 0 or 1) and `metrics` for
   // its transition time and overshoot once known.
@@ -77,13 +86,37 @@ class AnalogEdges {
   };
   void sample_any(Tick t, double v, std::uint32_t line);
   void decide_levels();
+  void first_window_full();
+  void set_references(std::uint64_t surveyed, bool late);
   void process(Tick t, double v, std::uint32_t line);
   void invalid(Tick t, std::uint32_t line);
   void deliver(Tick t, int level, std::uint32_t line);
   static Tick cross(Tick t0, double v0, Tick t1, double v1, double ref);
 
+  // The amplitude histogram of every sample while no two clear modes appeared.
+  struct Survey {
+    static constexpr int kBins = 1000;
+    double lo = 0, width = 0;  // bin k holds [lo + k·width, lo + (k+1)·width)
+    std::vector<std::uint64_t> n;
+    std::vector<double> sum;
+    std::uint64_t total = 0;
+    double vmin = 0, vmax = 0;
+    void start(double lo, double hi);
+    void add(double v);
+    double separability() const;
+    std::pair<double, double> modes() const;  // of the lower and upper half of [vmin, vmax]
+  };
+  void survey(Tick t, double v, std::uint32_t line);
+  void decide_from_survey(bool bimodal);
+  void replay_ring();
+
   AnalogOptions opt_;
   TapWindow tap_;
+  bool surveying_ = false;
+  std::optional<Survey> survey_;
+  std::size_t ring_next_ = 0;     // the oldest sample of the full ring
+  std::uint64_t since_check_ = 0;
+  double separability_ = 1;
   Output& out_;
   Tick min_width_;
   std::vector<Buffered> buffer_;

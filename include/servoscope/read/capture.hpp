@@ -56,7 +56,15 @@ struct EdgeMetrics;  // analog_edges.hpp
 struct AnalogLevels {
   double low = 0, high = 0, lower = 0, mid = 0, upper = 0;
   bool given = false;  // --levels, not the histogram
+  // How clearly the amplitude histogram falls into two modes: Otsu's
+  // separability η (between-class over total variance; 1 for a clean square
+  // wave, about 0.81 for a sine, 0.75 for a triangle, 0.64 for noise).
+  double separability = 1;
+  bool bimodal = true;           // η ≥ kBimodal: the levels are sound
+  std::uint64_t surveyed = 0;    // samples the histogram was built from
+  bool late = false;             // not from the first window: two modes appeared only later
 };
+inline constexpr double kBimodal = 0.9;
 
 // Sees what AnalogEdges decided and the samples it decided it from, within a
 // window of ticks: what a zoom plot draws.
