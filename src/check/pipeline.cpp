@@ -99,6 +99,10 @@ class Pipeline final : public CaptureSink, public PulseSink {
     ++r_.overshoot_n;
   }
 
+  void on_doubt(std::string_view figure, const std::string& reason, std::uint32_t line) override {
+    r_.doubts.push_back({std::string(figure), reason, line});
+  }
+
   void on_end(Tick start, Tick end) override {
     r_.start = start;
     r_.end = end;
@@ -108,6 +112,7 @@ class Pipeline final : public CaptureSink, public PulseSink {
     if (states_) states_->end(end);
     if (registers_) r_.register_artefacts = registers_->artefacts();
     r_.state_widths = states_ ? states_->widths() : r_.state_widths;
+    judge_evidence();
   }
 
   void on_pulse(const Pulse& p) override {
@@ -129,6 +134,31 @@ class Pipeline final : public CaptureSink, public PulseSink {
   }
 
  private:
+  // The figures' soundness, said out loud (FileResult::Doubt).
+  void judge_evidence() {
+    if (r_.levels && !r_.levels->bimodal) {
+      const std::string why = fmt::format(
+          "the amplitude histogram has no two clear modes (separability {:.2f}, a clean pulse train gives above {:.2f}): "
+          "a sine, a triangle, a slow edge or noise? widths taken at its reference are not a servo's pulses",
+          r_.levels->separability, kBimodal);
+      r_.warnings.add({file_, 0, 0}, why);
+      r_.doubts.push_back({"levels", why, 0});
+    }
+    if (r_.width.count() && r_.width.mean() > 0) {
+      const double slowest = std::max(r_.rise_time.count() ? r_.rise_time.mean() : 0.0,
+                                      r_.fall_time.count() ? r_.fall_time.mean() : 0.0);
+      if (slowest > kSlowEdge * r_.width.mean()) {
+        const std::string why = fmt::format(
+            "the edges are slow against the widths: a 10–90 % transition takes {:.0f} % of the mean width, so each "
+            "width depends on where the reference sits (--mid)",
+            100 * slowest / r_.width.mean());
+        r_.warnings.add({file_, 0, 0}, why);
+        r_.doubts.push_back({"edges", why, 0});
+      }
+    }
+  }
+  static constexpr double kSlowEdge = 0.2;  // a transition beyond 20 % of the width
+
   bool has_logged() const { return !opt_.state_signal.empty() || logged_feed_ != nullptr; }
 
   void advance(Tick t) {

@@ -100,7 +100,7 @@ void write_html_report(std::ostream& out, const std::vector<FileOutcome>& outcom
     }
     const FileResult& r = *o.result;
     out << fmt::format("<h2 id=\"file-{}\">{} <span class=\"badge {}\">{}</span></h2>\n", f, esc(r.file),
-                       r.passed() ? "pass" : "fail", r.passed() ? "PASS" : "FAIL");
+                       r.passed() ? "pass" : "fail", r.verdict() == "pass" ? "PASS" : r.verdict() == "fail" ? "FAIL" : "UNCERTAIN");
     out << fmt::format("<p>signal <b>{}</b>, {}, {} {}, {} captured</p>\n", esc(r.signal), esc(r.format),
                        r.resolution > r.timescale.fs_per_tick ? "resolution" : "timescale",
                        esc(r.resolution > r.timescale.fs_per_tick ? format_duration(seconds_from_femtos(r.resolution), 1e-15, 0)

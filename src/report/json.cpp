@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <fmt/format.h>
 
 #include <charconv>
@@ -48,6 +49,17 @@ json result_json(const FileResult& r, const Spec* spec) {
                      {"reference", r.levels->mid},
                      {"hysteresis", {r.levels->lower, r.levels->upper}},
                      {"from", r.levels->given ? "given" : "histogram"}};
+  if (r.levels && !r.levels->given && (r.levels->late || !r.levels->bimodal)) {
+    j["levels_v"]["separability"] = r.levels->separability;
+    j["levels_v"]["surveyed_samples"] = r.levels->surveyed;
+  }
+  if (!r.doubts.empty()) {
+    json u = json::array();
+    for (auto& d : r.doubts) u.push_back({{"figure", d.figure}, {"reason", d.reason}, {"line", d.line ? json(d.line) : json(nullptr)}});
+    j["uncertain"] = u;
+    j["width_s"]["uncertain"] = true;  // every doubt bears on the widths
+    j["period_s"]["uncertain"] = std::any_of(r.doubts.begin(), r.doubts.end(), [](auto& d) { return d.figure != "edges"; });
+  }
   if (r.rise_time.count()) j["rise_time_s"] = stats_json(r, r.rise_time);
   if (r.fall_time.count()) j["fall_time_s"] = stats_json(r, r.fall_time);
   if (r.overshoot_n) j["overshoot"] = {{"max", r.overshoot_max}, {"mean", r.overshoot_sum / static_cast<double>(r.overshoot_n)}};
@@ -55,7 +67,7 @@ json result_json(const FileResult& r, const Spec* spec) {
   for (auto& w : r.warnings.list()) warnings.push_back({{"line", w.at.line}, {"message", w.message}});
   j["warnings"] = warnings;
   if (!spec) return j;
-  j["verdict"] = r.passed() ? "pass" : "fail";
+  j["verdict"] = std::string(r.verdict());
   json rules = json::array(), counts = json::object(), list = json::array();
   for (std::size_t i = 0; i < kRuleCount; ++i) {
     const Rule rule = static_cast<Rule>(i);

@@ -56,6 +56,7 @@ void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, co
       if (!r.checked[i]) ++c.skipped;
       else if (r.violations.count(rule)) ++c.failures;
     }
+    if (!r.doubts.empty()) ++c.tests, ++c.failures;  // the evidence testcase
     if (!r.state_source.empty())
       for (int s = 0; s <= 12; ++s) {
         if (!spec.state(s) && r.state_widths[static_cast<std::size_t>(s)].count() == 0) continue;
@@ -102,6 +103,15 @@ void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, co
       if (is_optional_rule(rule) && !r.checked[i]) continue;
       testcase(out, r, std::string(rule_name(rule)), r.checked[i], r.violations.count(rule),
                [rule](const Violation& v) { return v.rule == rule; }, rule_name(rule));
+    }
+    if (!r.doubts.empty()) {
+      // the figures behind the verdict are not sound: no pass without saying so
+      std::string body;
+      for (auto& d : r.doubts) body += fmt::format("{}: {}\n", d.figure, d.reason);
+      out << fmt::format("    <testcase classname=\"{}\" name=\"evidence\" file=\"{}\">\n      <failure type=\"uncertain\" "
+                         "message=\"{}: {}\">{}</failure>\n    </testcase>\n",
+                         xml_escape(r.file), xml_escape(r.file), xml_escape(r.doubts[0].figure), xml_escape(r.doubts[0].reason),
+                         xml_escape(body));
     }
     if (!r.state_source.empty())
       for (int s = 0; s <= 12; ++s) {

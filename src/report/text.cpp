@@ -31,8 +31,12 @@ std::string transition_lines(const FileResult& r) {
   std::string out;
   if (r.levels) {
     const AnalogLevels& l = *r.levels;
+    const std::string from = l.given ? "given"
+                             : l.late ? fmt::format("histogram modes of {} samples: two appeared only after the first window", l.surveyed)
+                             : !l.bimodal ? fmt::format("histogram modes, NOT two clear ones: separability {:.2f}", l.separability)
+                                          : "histogram modes";
     out += fmt::format("  levels   low {:.4g} V, high {:.4g} V ({}); reference {:.4g} V, hysteresis {:.4g} … {:.4g} V\n", l.low,
-                       l.high, l.given ? "given" : "histogram modes", l.mid, l.lower, l.upper);
+                       l.high, from, l.mid, l.lower, l.upper);
   }
   for (auto [label, d] : {std::pair{"rise", &r.rise_time}, std::pair{"fall", &r.fall_time}})
     if (d->count()) out += stats_row(r, label, *d);
@@ -115,7 +119,7 @@ void write_spec_text(std::ostream& out, const Spec& s) {
 
 void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& spec,
                       std::size_t max_lines) {
-  std::size_t passed = 0, failed = 0, errors = 0;
+  std::size_t passed = 0, failed = 0, errors = 0, uncertain = 0;
   std::array<std::uint64_t, kRuleCount> totals{};
   for (auto& o : outcomes) {
     out << "\n";
@@ -125,8 +129,9 @@ void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcome
       continue;
     }
     const FileResult& r = *o.result;
-    (r.passed() ? passed : failed) += 1;
-    out << fmt::format("{}: {}  {}\n", r.file, r.passed() ? "PASS" : "FAIL", header_line(r));
+    (r.verdict() == "pass" ? passed : r.verdict() == "fail" ? failed : uncertain) += 1;
+    out << fmt::format("{}: {}  {}\n", r.file, r.verdict() == "pass" ? "PASS" : r.verdict() == "fail" ? "FAIL" : "UNCERTAIN",
+                       header_line(r));
     out << fmt::format("  {:<8} {:>8}  {:>14} {:>14} {:>14} {:>14}\n", "", "count", "min", "mean", "max", "stddev");
     out << stats_row(r, "width", r.width) << stats_row(r, "period", r.period) << resolution_notes(r, spec);
     for (std::size_t i = 0; i < kRuleCount; ++i) {
@@ -143,6 +148,7 @@ void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcome
       out << fmt::format("  {:<18}{}\n", rule_name(rule), verdict);
       totals[i] += r.violations.count(rule);
     }
+    for (auto& d : r.doubts) out << fmt::format("  {:<18}UNCERTAIN: {}\n", d.figure, d.reason);
     if (!r.state_source.empty()) write_state_table(out, r, spec);
     for (auto& w : r.warnings.list()) out << w.to_string() << "\n";
     if (r.warnings.dropped()) out << fmt::format("{}: … {} more warnings\n", r.file, r.warnings.dropped());
@@ -173,6 +179,7 @@ void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcome
   }
   out << fmt::format("\n{} file{}: {} passed, {} failed", outcomes.size(), outcomes.size() == 1 ? "" : "s", passed,
                      failed);
+  if (uncertain) out << fmt::format(", {} uncertain", uncertain);
   if (errors) out << fmt::format(", {} unreadable", errors);
   if (total) out << fmt::format(" ({} violation{}: {})", total, total == 1 ? "" : "s", counts);
   out << "\n";

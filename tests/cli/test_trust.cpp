@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -157,4 +159,100 @@ TEST(Trust, HeaderTimedRecordsKeepTheirTimeAcrossEmptyRows) {
   auto r = run_servoscope(fmt::format("measure '{}'", holed));
   EXPECT_NE(r.out.find("tds-holes.csv:501:21: warning: empty values: 10 rows skipped"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("time column says"), std::string::npos) << r.out;  // the header's timing and the column agree
+}
+
+// A 1 MS/s single-shot record that starts at power-on: 0.3 s of noise about
+// 0 V before the servo's first pulse. Its levels come from the whole record,
+// and it measures as the same servo started at t = 0 does.
+TEST(Trust, ALateServoMeasuresAsIfItStartedAtZero) {
+  std::filesystem::create_directories(temp_dir() / "trust");
+  const std::string late = (temp_dir() / "trust/late.csv").string(), early = (temp_dir() / "trust/early.csv").string();
+  for (const auto& [file, schedule] : {std::pair{late, "0.3s off; 0.4s angle=90"}, std::pair{early, "0.4s angle=90"}}) {
+    auto g = run_servoscope(fmt::format("generate --spec specs/hobby-servo-180.toml --schedule '{}' --to generic "
+                                        "--sample-interval 1us --seed 7 -o '{}'",
+                                        schedule, file));
+    ASSERT_EQ(g.status, 0) << g.err;
+  }
+  const auto l = measure_json(late), e = measure_json(early);
+  ASSERT_EQ(l["count"], 20);  // the schedule's 0.4 s at 20 ms
+  ASSERT_EQ(e["count"], 20);
+  for (const char* k : {"min", "max"}) {
+    EXPECT_NEAR(l["width_s"][k].get<double>(), 1.5e-3, 1e-6) << k;  // within one sample interval
+    EXPECT_NEAR(l["width_s"][k].get<double>(), e["width_s"][k].get<double>(), 1e-6) << k;
+    EXPECT_NEAR(l["period_s"][k].get<double>(), 20e-3, 1e-6) << k;
+  }
+  EXPECT_NEAR(l["levels_v"]["low"].get<double>(), e["levels_v"]["low"].get<double>(), 0.05);
+  EXPECT_NEAR(l["levels_v"]["high"].get<double>(), e["levels_v"]["high"].get<double>(), 0.05);
+  EXPECT_TRUE(l["levels_v"].contains("surveyed_samples"));
+  EXPECT_FALSE(l.contains("uncertain")) << l.dump();
+  // checked, the only violation is the truth: 0.3 s without a pulse is a frame gap
+  auto c = run_servoscope(fmt::format("check '{}' --spec specs/hobby-servo-180.toml --json -", late));
+  EXPECT_EQ(c.status, 1) << c.out;
+  const auto cj = nlohmann::json::parse(c.out);
+  EXPECT_EQ(cj["violation_counts"]["frame-gap"], 1);
+  EXPECT_EQ(cj["violation_counts"]["pulse-width"], 0);
+  EXPECT_EQ(cj["violation_counts"]["period"], 0);
+}
+
+namespace {
+
+// A generic time,value CSV of n samples every dt seconds.
+std::string generic_csv(int n, double dt, const std::function<double(double)>& v, const char* time_format = "{:.9f}") {
+  std::string s = "time,ch1\n";
+  for (int i = 0; i < n; ++i) s += fmt::format(fmt::runtime(std::string(time_format) + ",{:.5f}\n"), i * dt, v(i * dt));
+  return s;
+}
+
+}  // namespace
+
+// Shapes that are not two levels, and time printed too coarsely: the report
+// says why the figures cannot be trusted, in text, JSON and JUnit, and the
+// verdict is "uncertain" (exit 1), never PASS.
+TEST(Trust, ShapesThatAreNotTwoLevelsAreUncertain) {
+  const double pi = 3.14159265358979;
+  const char* spec = "[pulse]\nmin_ms = 1\nmax_ms = 30\n";  // wide enough that no width rule fails
+  const std::string sp = write_file("trust/wide.toml", spec);
+  struct Case {
+    std::string name, figure;
+    std::string text;
+  } cases[] = {
+      {"sine", "levels", generic_csv(20000, 10e-6, [&](double t) { return 2.5 + 2.5 * std::sin(2 * pi * 25 * t); })},
+      {"triangle", "levels", generic_csv(20000, 10e-6, [](double t) {
+         const double ph = std::fmod(t * 25, 1.0);
+         return 5 * (ph < 0.5 ? 2 * ph : 2 - 2 * ph);
+       })},
+      // an RC low-pass of τ = 2 ms on a 5 ms pulse every 40 ms: 10–90 % takes 4.4 ms
+      {"rc", "edges", generic_csv(40000, 10e-6, [](double t) {
+         const double ph = std::fmod(t, 40e-3);
+         return ph < 5e-3 ? 5 * (1 - std::exp(-ph / 2e-3)) : 5 * (1 - std::exp(-5e-3 / 2e-3)) * std::exp(-(ph - 5e-3) / 2e-3);
+       })},
+      // 1.5 ms pulses sampled every 10 µs, the time printed to 0.1 ms: nine steps in ten are zero
+      {"coarse", "time", generic_csv(8000, 10e-6, [](double t) { return std::fmod(t, 20e-3) < 1.5e-3 ? 5.0 : 0.0; }, "{:.4f}")},
+  };
+  for (auto& c : cases) {
+    const std::string file = write_file("trust/" + c.name + ".csv", c.text);
+    auto r = run_servoscope(fmt::format("check '{}' --spec '{}' --json '{}.json' --junit '{}.xml'", file, sp, file, file));
+    EXPECT_EQ(r.status, 1) << c.name << "\n" << r.out;
+    EXPECT_NE(r.out.find(": UNCERTAIN  signal"), std::string::npos) << c.name << "\n" << r.out;
+    EXPECT_NE(r.out.find(fmt::format("  {:<18}UNCERTAIN: ", c.figure)), std::string::npos) << c.name << "\n" << r.out;
+    EXPECT_NE(r.out.find("1 uncertain"), std::string::npos) << r.out;
+    const auto j = nlohmann::json::parse(read_file(file + ".json"));
+    EXPECT_EQ(j["verdict"], "uncertain") << c.name;
+    ASSERT_TRUE(j.contains("uncertain")) << c.name;
+    bool found = false;
+    for (auto& d : j["uncertain"]) found = found || d["figure"] == c.figure;
+    EXPECT_TRUE(found) << c.name << ": " << j["uncertain"].dump();
+    EXPECT_EQ(j["width_s"]["uncertain"], true);
+    EXPECT_FALSE(j["warnings"].empty());
+    const std::string xml = read_file(file + ".xml");
+    EXPECT_NE(xml.find("name=\"evidence\""), std::string::npos) << xml;
+    EXPECT_NE(xml.find("<failure type=\"uncertain\""), std::string::npos) << xml;
+  }
+  // and a clean pulse train of the same kind is not in doubt
+  const std::string ok = write_file("trust/square.csv", generic_csv(8000, 10e-6, [](double t) {
+                                      return std::fmod(t, 20e-3) < 1.5e-3 ? 5.0 : 0.0;
+                                    }));
+  auto r = run_servoscope(fmt::format("check '{}' --spec '{}'", ok, sp));
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.out.find("UNCERTAIN"), std::string::npos) << r.out;
 }

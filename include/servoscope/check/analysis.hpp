@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "servoscope/read/analog_edges.hpp"
 #include "servoscope/check/checker.hpp"
@@ -72,8 +74,21 @@ struct FileResult {
   std::string state_source;  // how states were known ("" = not at all)
   std::array<DurationStats, 13> state_widths;  // pulse widths by state 0..12
 
+  // Why a figure cannot be trusted: "levels" (no two clear amplitude modes),
+  // "edges" (transitions slow against the widths), "time" (a time column
+  // printed coarser than the samples). A verdict resting on them is
+  // "uncertain", never a plain pass.
+  struct Doubt {
+    std::string figure, reason;
+    std::uint32_t line = 0;
+  };
+  std::vector<Doubt> doubts;
+
   std::uint64_t pulses() const { return width.count(); }
-  bool passed() const { return violations.total() == 0; }
+  bool trusted() const { return doubts.empty(); }
+  // "fail" on any violation; else "uncertain" when a figure is in doubt; else "pass"
+  std::string_view verdict() const { return violations.total() ? "fail" : doubts.empty() ? "pass" : "uncertain"; }
+  bool passed() const { return violations.total() == 0 && doubts.empty(); }
 };
 
 // Throws InputError for input that cannot be read.

@@ -99,6 +99,8 @@ class CaptureSink {
   virtual void on_edge_metrics(std::size_t /*probe*/, const EdgeMetrics&) {}
   // An analog channel's state levels and reference band, once decided (volts).
   virtual void on_levels(std::size_t /*probe*/, const AnalogLevels&) {}
+  // Evidence the reader itself finds unsound: `figure` ("time", …), why, where.
+  virtual void on_doubt(std::string_view /*figure*/, const std::string& /*reason*/, std::uint32_t /*line*/) {}
   // Whether the sink wants to see the samples and decisions of an analog
   // probe (what a zoom plot draws): asked once per probe, after on_header.
   virtual TapWindow analog_tap(std::size_t /*probe*/) { return {}; }

@@ -73,6 +73,14 @@ class CsvReader final : public Reader {
                                   "beyond the ADC's range), the first here: left out of the levels, and no pulse is "
                                   "measured across {}",
                                   c.col + 1, c.invalid, c.invalid == 1 ? " is" : "s are", c.invalid == 1 ? "it" : "them"));
+    if (repeats_) {
+      const std::string why = fmt::format(
+          "{} of {} rows repeat the time stamp before them, the first here: the time column is printed with fewer "
+          "digits than the samples need, so edge times and widths are off by up to a printed step",
+          repeats_, rows_);
+      warnings_.add({file_, first_repeat_, 0}, why);
+      sink_.on_doubt("time", why, first_repeat_);
+    }
     check_time_column();
     sink_.on_end(first_t_, last_t_);
   }
@@ -259,6 +267,7 @@ class CsvReader final : public Reader {
       const Femtos fs = time_field(line);
       t = fs >= 0 ? fs / kFsPerTick : -((-fs + kFsPerTick - 1) / kFsPerTick);
       if (rows_ > 0 && t < last_t_) fail(line, starts_[L_.time_col] + 1, "time goes backwards");
+      if (rows_ > 0 && t == last_t_ && !L_.digital && repeats_++ == 0) first_repeat_ = line;
       if (rows_ == 1 && !L_.digital) sink_.on_resolution((t - last_t_) * kFsPerTick);
       if (rows_ == 0 && L_.digital) sink_.on_resolution(decimals_resolution(fields_[L_.time_col]));
     }
@@ -344,7 +353,9 @@ class CsvReader final : public Reader {
   std::vector<std::size_t> starts_;
   std::vector<double> values_;
   std::uint64_t rows_ = 0;
-  std::uint64_t holes_ = 0;                 // skipped rows of a header-timed record
+  std::uint64_t holes_ = 0;
+  std::uint64_t repeats_ = 0;               // rows whose time equals the row before (a coarse time column)
+  std::uint32_t first_repeat_ = 0;                 // skipped rows of a header-timed record
   std::uint64_t skipped_ = 0;               // rows skipped for an empty value
   Location first_skipped_;
   static constexpr double kOverrange = 9.9e37;  // Keysight/Agilent write 9.9E+37 beyond the ADC's range
