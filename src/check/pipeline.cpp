@@ -111,7 +111,10 @@ class Pipeline final : public CaptureSink, public PulseSink {
     if (checker_) checker_->end(end);
     if (states_) states_->end(end);
     if (registers_) r_.register_artefacts = registers_->artefacts();
-    r_.state_widths = states_ ? states_->widths() : r_.state_widths;
+    if (states_) {
+      r_.state_widths = states_->widths();
+      r_.state_settling = states_->settling();
+    }
     judge_evidence();
   }
 

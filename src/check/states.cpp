@@ -79,9 +79,10 @@ int StateChecker::on_pulse(const Pulse& p, const StateTracker* logged, const Sta
     change_met_ = since == StateTracker::kNever || !windows_[static_cast<std::size_t>(s)];
     change_line_ = p.line;
   }
-  widths_[static_cast<std::size_t>(s)].add(w);
   const bool in_window = since != StateTracker::kNever && p.rise < since + latency_;
   const bool in_progress = logged->changed_within(p.rise, p.fall);
+  const bool judged = !windows_[static_cast<std::size_t>(s)] || (!in_window && !in_progress);
+  (judged ? widths_ : settling_)[static_cast<std::size_t>(s)].add(w);
   if (const auto& win = windows_[static_cast<std::size_t>(s)]) {
     const bool fits = w >= win->lo && w <= win->hi;
     if (in_window) {

@@ -123,19 +123,22 @@ void write_html_report(std::ostream& out, const std::vector<FileOutcome>& outcom
     if (!r.state_source.empty()) {
       out << fmt::format("<p>states from {}</p>\n", esc(r.state_source));
       out << "<table><tr><th>state</th><th class=\"l\">name</th><th>pulses</th><th>min</th><th>mean</th><th>max</th>"
-             "<th>window</th><th>violations</th><th class=\"l\">verdict</th></tr>\n";
+             "<th>window</th><th>violations</th><th class=\"l\">verdict</th><th>settling, not judged</th></tr>\n";
       for (const auto& st : spec.states) {
         const DurationStats& d = r.state_widths[static_cast<std::size_t>(st.id)];
+        const DurationStats& settle = r.state_settling[static_cast<std::size_t>(st.id)];
         const auto n = r.violations.count_in_state(st.id);
         const auto& ts = r.timescale;
         out << fmt::format(
             "<tr><td>{} {}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{} … {}</td><td>{}</td>"
-            "<td class=\"l {}\">{}</td></tr>\n",
+            "<td class=\"l {}\">{}</td><td>{}</td></tr>\n",
             st.id, esc(para::state_symbol(st.id)), esc(st.action.empty() ? std::string(para::state_name(st.id)) : st.action),
             d.count(), d.count() ? esc(dur(r, ts.seconds(d.min()))) : "", d.count() ? esc(dur(r, ts.seconds_f(d.mean()))) : "",
             d.count() ? esc(dur(r, ts.seconds(d.max()))) : "", esc(dur(r, seconds_from_femtos(st.lo()))),
             esc(dur(r, seconds_from_femtos(st.hi()))), n, n ? "fail" : d.count() ? "pass" : "",
-            n ? "FAIL" : d.count() ? "pass" : "not seen");
+            n ? "FAIL" : d.count() ? "pass" : settle.count() ? "not judged" : "not seen",
+            settle.count() ? esc(fmt::format("{}: {} … {}", settle.count(), dur(r, ts.seconds(settle.min())), dur(r, ts.seconds(settle.max()))))
+                           : std::string("-"));
       }
       out << "</table>\n";
     }

@@ -112,17 +112,20 @@ json result_json(const FileResult& r, const Spec* spec) {
   json states = json::array();
   for (int s = 0; s <= 12; ++s) {
     const DurationStats& d = r.state_widths[static_cast<std::size_t>(s)];
+    const DurationStats& settle = r.state_settling[static_cast<std::size_t>(s)];
     const StateSpec* st = spec->state(s);
-    if (d.count() == 0 && !st) continue;
+    if (d.count() == 0 && settle.count() == 0 && !st) continue;
     json e{{"id", s},
            {"name", para::state_name(s)},
            {"symbol", para::state_symbol(s)},
            {"action", st ? json(st->action) : json(nullptr)},
-           {"pulses", d.count()},
+           {"pulses", d.count() + settle.count()},
+           {"judged", d.count()},
            {"width_s", stats_json(r, d)},
            {"window_s", st ? json::array({seconds_from_femtos(st->lo()), seconds_from_femtos(st->hi())}) : json(nullptr)},
            {"violations", r.violations.count_in_state(s)},
-           {"verdict", r.violations.count_in_state(s) ? "fail" : d.count() ? "pass" : "not seen"}};
+           {"settling", {{"pulses", settle.count()}, {"width_s", stats_json(r, settle)}}},
+           {"verdict", r.violations.count_in_state(s) ? "fail" : d.count() ? "pass" : settle.count() ? "not judged" : "not seen"}};
     states.push_back(e);
   }
   j["states"] = states;

@@ -59,7 +59,9 @@ void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, co
     if (!r.doubts.empty()) ++c.tests, ++c.failures;  // the evidence testcase
     if (!r.state_source.empty())
       for (int s = 0; s <= 12; ++s) {
-        if (!spec.state(s) && r.state_widths[static_cast<std::size_t>(s)].count() == 0) continue;
+        if (!spec.state(s) && r.state_widths[static_cast<std::size_t>(s)].count() == 0 &&
+            r.state_settling[static_cast<std::size_t>(s)].count() == 0)
+          continue;
         for (Rule rule : kStateRules) {
           if (!r.checked[static_cast<std::size_t>(rule)]) continue;
           ++c.tests;
@@ -115,7 +117,9 @@ void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, co
     }
     if (!r.state_source.empty())
       for (int s = 0; s <= 12; ++s) {
-        if (!spec.state(s) && r.state_widths[static_cast<std::size_t>(s)].count() == 0) continue;
+        if (!spec.state(s) && r.state_widths[static_cast<std::size_t>(s)].count() == 0 &&
+            r.state_settling[static_cast<std::size_t>(s)].count() == 0)
+          continue;
         for (Rule rule : kStateRules) {
           if (!r.checked[static_cast<std::size_t>(rule)]) continue;
           testcase(out, r, fmt::format("state {} {}: {}", s, para::state_symbol(s), rule_name(rule)), true,

@@ -72,12 +72,13 @@ std::string resolution_notes(const FileResult& r, const Spec& s) {
 
 void write_state_table(std::ostream& out, const FileResult& r, const Spec& spec) {
   out << fmt::format("  states ({}):\n", r.state_source);
-  out << fmt::format("  {:>5} {:<6} {:>7}  {:>12} {:>12} {:>12}  {:<25} {}\n", "state", "", "pulses", "min", "mean",
-                     "max", "window", "verdict");
+  out << fmt::format("  {:>5} {:<6} {:>7}  {:>12} {:>12} {:>12}  {:<25} {:<14}{}\n", "state", "", "judged", "min", "mean",
+                     "max", "window", "verdict", "settling (not judged against the window)");
   for (int s = 0; s <= 12; ++s) {
     const DurationStats& d = r.state_widths[static_cast<std::size_t>(s)];
+    const DurationStats& settle = r.state_settling[static_cast<std::size_t>(s)];
     const StateSpec* st = spec.state(s);
-    if (d.count() == 0 && !st) continue;
+    if (d.count() == 0 && settle.count() == 0 && !st) continue;
     const auto& ts = r.timescale;
     const double res = shown_time_resolution(r);
     std::string window = st ? fmt::format("{} … {}", format_duration(seconds_from_femtos(st->lo()), res),
@@ -87,9 +88,12 @@ void write_state_table(std::ostream& out, const FileResult& r, const Spec& spec)
                                                 dur(r, ts.seconds_f(d.mean())), dur(r, ts.seconds(d.max())))
                                   : fmt::format("{:>12} {:>12} {:>12}", "-", "-", "-");
     const auto bad = r.violations.count_in_state(s);
-    std::string verdict = bad ? fmt::format("FAIL ({})", bad) : d.count() ? "pass" : "not seen";
-    out << fmt::format("  {:>5} {:<6} {:>7}  {}  {:<25} {}\n", s, para::state_symbol(s), d.count(), stats, window,
-                       verdict);
+    std::string verdict = bad ? fmt::format("FAIL ({})", bad) : d.count() ? "pass" : settle.count() ? "not judged" : "not seen";
+    const std::string settling =
+        settle.count() ? fmt::format("{}: {} … {}", settle.count(), dur(r, ts.seconds(settle.min())), dur(r, ts.seconds(settle.max())))
+                       : "-";
+    out << fmt::format("  {:>5} {:<6} {:>7}  {}  {:<25} {:<14}{}\n", s, para::state_symbol(s), d.count(), stats, window,
+                       verdict, settling);
   }
 }
 

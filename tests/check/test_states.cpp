@@ -82,14 +82,14 @@ TEST(States, FirmwareThatFollowsItsStatesPasses) {
   std::string f = make_capture("follows", {{30, 1}, {30, 5}, {30, 6}, {30, 9}, {30, 3}});
   FileResult r = check(f, by_signal());
   EXPECT_TRUE(r.passed()) << r.violations.total();
-  EXPECT_EQ(r.state_widths[5].count(), 30u);
-  EXPECT_EQ(r.state_widths[0].count(), 0u);
+  EXPECT_EQ(r.state_widths[5].count() + r.state_settling[5].count(), 30u);
+  EXPECT_EQ(r.state_widths[0].count() + r.state_settling[0].count(), 0u);
   // the same through a state log
   AnalysisOptions o;
   o.states_log = test::temp_dir() / "follows.csv";
   FileResult l = check(f, o);
   EXPECT_TRUE(l.passed());
-  EXPECT_EQ(l.state_widths[9].count(), 30u);
+  EXPECT_EQ(l.state_widths[9].count() + l.state_settling[9].count(), 30u);
 }
 
 TEST(States, AWrongWidthAfterTheWindowIsStateWidth) {
@@ -126,8 +126,8 @@ TEST(States, AStateShorterThanItsWindowIsNotJudged) {
 TEST(States, NoDecisionPulsesAreHeldToTheManufacturerOnly) {
   FileResult r = check(make_capture("nodecision", {{30, 0, 1234}, {30, 1}}), by_signal());
   EXPECT_TRUE(r.passed());
-  EXPECT_EQ(r.state_widths[0].count(), 30u);
-  EXPECT_EQ(r.state_widths[1].count(), 30u);  // its first pulse, still 1.234 ms, is inside the window
+  EXPECT_EQ(r.state_widths[0].count() + r.state_settling[0].count(), 30u);
+  EXPECT_EQ(r.state_widths[1].count() + r.state_settling[1].count(), 30u);  // its first pulse, still 1.234 ms, is inside the window
 }
 
 TEST(States, InferredStatesClassifyByWidth) {
@@ -135,9 +135,9 @@ TEST(States, InferredStatesClassifyByWidth) {
   AnalysisOptions o;
   o.infer_states = true;
   FileResult r = check(f, o);
-  EXPECT_EQ(r.state_widths[1].count(), 11u);  // state 1 and 2 share 1.5 ms: the lower id wins
-  EXPECT_EQ(r.state_widths[2].count(), 0u);
-  EXPECT_EQ(r.state_widths[5].count(), 10u);
+  EXPECT_EQ(r.state_widths[1].count() + r.state_settling[1].count(), 11u);  // state 1 and 2 share 1.5 ms: the lower id wins
+  EXPECT_EQ(r.state_widths[2].count() + r.state_settling[2].count(), 0u);
+  EXPECT_EQ(r.state_widths[5].count() + r.state_settling[5].count(), 10u);
   EXPECT_EQ(r.violations.count(Rule::state_width), 4u);  // 1.7 ms fits no state (the first 1700 frame lags)
   EXPECT_EQ(r.violations.count(Rule::state_latency), 0u);
   EXPECT_EQ(r.violations.kept()[0].state, -1);
@@ -154,7 +154,7 @@ TEST(States, SensorLogGivesStatesAndChecksParaState) {
   alone.sensors_log = sensors;
   FileResult a = check(f, alone);
   EXPECT_TRUE(a.passed()) << a.violations.total();
-  EXPECT_EQ(a.state_widths[3].count(), 30u);
+  EXPECT_EQ(a.state_widths[3].count() + a.state_settling[3].count(), 30u);
   // the firmware says 1 throughout the second half: para-state (and the widths still say 3)
   std::string wrong = make_capture("para-wrong", {{30, 1}, {30, 1, 1750}});
   AnalysisOptions both = by_signal();

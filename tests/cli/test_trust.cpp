@@ -256,3 +256,24 @@ TEST(Trust, ShapesThatAreNotTwoLevelsAreUncertain) {
   EXPECT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(r.out.find("UNCERTAIN"), std::string::npos) << r.out;
 }
+
+// The per-state table never contradicts its verdict: on the corridor's timer
+// trace every state passes, so every judged width lies in its state's
+// window; the pulses of the latency windows (state 1 reaches 1.889 ms while
+// the servo turns back from state 5) are listed apart, as settling.
+TEST(Trust, PerStateTablesNeverContradictTheirVerdict) {
+  auto r = run_servoscope("check captures/timer-trace/corridor.txt --spec specs/corridor-robot.toml --state-signal PORTD --json -");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  std::uint64_t settling = 0;
+  for (auto& s : j["states"]) {
+    if (s["window_s"].is_null()) continue;  // state 0: the manufacturer's limits only
+    ASSERT_EQ(s["verdict"], "pass") << s.dump();
+    const double lo = s["window_s"][0].get<double>(), hi = s["window_s"][1].get<double>();
+    EXPECT_GE(s["width_s"]["min"].get<double>(), lo - 1e-12) << s.dump();
+    EXPECT_LE(s["width_s"]["max"].get<double>(), hi + 1e-12) << s.dump();
+    settling += s["settling"]["pulses"].get<std::uint64_t>();
+  }
+  EXPECT_GT(settling, 0u);
+  EXPECT_NEAR(j["states"][1]["settling"]["width_s"]["max"].get<double>(), 1.889e-3, 1e-6);  // state 1, from state 5
+}

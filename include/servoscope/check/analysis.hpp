@@ -72,7 +72,8 @@ struct FileResult {
   std::uint64_t register_artefacts = 0;  // pulses in frames where the firmware restarted Timer1
 
   std::string state_source;  // how states were known ("" = not at all)
-  std::array<DurationStats, 13> state_widths;  // pulse widths by state 0..12
+  std::array<DurationStats, 13> state_widths;    // judged pulse widths by state 0..12
+  std::array<DurationStats, 13> state_settling;  // pulses of a latency window or in progress at a change
 
   // Why a figure cannot be trusted: "levels" (no two clear amplitude modes),
   // "edges" (transitions slow against the widths), "time" (a time column

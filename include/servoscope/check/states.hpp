@@ -51,7 +51,12 @@ class StateChecker {
   // Returns the state the pulse is counted in (-1: none).
   int on_pulse(const Pulse& p, const StateTracker* logged, const StateTracker* expected);
   void end(Tick end);
+  // Widths by state of the pulses judged against their state's window, and
+  // of those only held to the manufacturer's limits (in a latency window, or
+  // in progress at a change): kept apart so a table never shows a settling
+  // pulse's width beside a "pass" it was not judged for.
   const std::array<DurationStats, 13>& widths() const { return widths_; }
+  const std::array<DurationStats, 13>& settling() const { return settling_; }
 
  private:
   struct Window {
@@ -62,7 +67,7 @@ class StateChecker {
   const Spec& spec_;
   ViolationLog& log_;
   std::array<std::optional<Window>, 13> windows_;  // in ticks, per state id
-  std::array<DurationStats, 13> widths_;
+  std::array<DurationStats, 13> widths_, settling_;
   Femtos latency_fs_ = 0;
   Tick latency_ = 0;
   // the state change whose latency is being judged
