@@ -49,7 +49,13 @@ std::optional<Timescale> parse_timescale(std::string_view magnitude, std::string
   return Timescale{m * u};
 }
 
-Femtos femtos_from_seconds(double s) { return static_cast<Femtos>(std::llround(s * 1e15)); }
+Femtos femtos_from_seconds(double s) {
+  // callers check their input's range and say so; beyond ±9223 s (or NaN)
+  // this saturates rather than leave std::llround undefined
+  const double fs = s * 1e15;
+  if (!(std::fabs(fs) < 9.2e18)) return std::isnan(fs) ? 0 : fs < 0 ? -INT64_MAX : INT64_MAX;
+  return static_cast<Femtos>(std::llround(fs));
+}
 
 namespace {
 struct Unit { double scale; const char* name; };

@@ -44,13 +44,15 @@ std::optional<Femtos> time_unit_femtos(std::string_view unit) {
       std::string_view rest = unit.substr(micro.size());
       return iequals(rest, "s") ? std::optional<Femtos>(1'000'000'000) : std::nullopt;
     }
-  if (iequals(unit, "s") || iequals(unit, "sec") || iequals(unit, "second") || iequals(unit, "seconds"))
+  if (iequals(unit, "s") || iequals(unit, "sec") || iequals(unit, "secs") || iequals(unit, "second") ||
+      iequals(unit, "seconds"))
     return 1'000'000'000'000'000;
-  if (iequals(unit, "ms")) return 1'000'000'000'000;
-  if (iequals(unit, "us")) return 1'000'000'000;
-  if (iequals(unit, "ns")) return 1'000'000;
-  if (iequals(unit, "ps")) return 1'000;
-  if (iequals(unit, "fs")) return 1;
+  if (iequals(unit, "ms") || iequals(unit, "msec")) return 1'000'000'000'000;
+  if (iequals(unit, "us") || iequals(unit, "usec")) return 1'000'000'000;
+  if (iequals(unit, "ns") || iequals(unit, "nsec")) return 1'000'000;
+  if (iequals(unit, "ps") || iequals(unit, "psec")) return 1'000;
+  if (iequals(unit, "fs") || iequals(unit, "fsec")) return 1;
+  if (iequals(unit, "min")) return 60'000'000'000'000'000;
   return std::nullopt;
 }
 

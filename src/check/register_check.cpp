@@ -54,7 +54,7 @@ void RegisterCheck::on_pulse(const Pulse& p, int state) {
   bool mismatch = true;
   if (!expected_.empty() && std::llabs(expected_.front().rise - p.rise) <= near) {
     const Tick w = expected_.front().fall - expected_.front().rise;
-    expected_width = w * ts_.fs_per_tick;
+    if (__builtin_mul_overflow(w, ts_.fs_per_tick, &expected_width)) expected_width = INT64_MAX / 2;
     mismatch = std::llabs(p.width() - w) > tol;
   }
   if (!mismatch) return;

@@ -74,7 +74,9 @@ void PlotRecorder::on_pulse(const Pulse& p) {
   }
   widths.add(p.rise, timescale.seconds(p.width()));
   if (p.period >= 0) periods.add(p.rise, timescale.seconds(p.period));
-  histogram.add(p.width() * timescale.fs_per_tick, std::max(state, 0));
+  Femtos w;
+  if (__builtin_mul_overflow(p.width(), timescale.fs_per_tick, &w)) w = INT64_MAX / 2;  // beyond every bin: counted as over
+  histogram.add(w, std::max(state, 0));
   if (state < 0) return;
   states_known = true;
   if (!segments.empty() && segments.back().state == state) {

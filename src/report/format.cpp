@@ -22,7 +22,9 @@ std::string format_file_duration(const FileResult& r, double seconds) {
 
 bool within_resolution(const FileResult& r, const Violation& v) {
   if (v.relation != '<' && v.relation != '>') return false;  // not a measured limit
-  return std::llabs(static_cast<Femtos>(v.measured) * r.timescale.fs_per_tick - v.limit) <= r.resolution;
+  // in 128 bits: a measured duration of a long capture times its tick need not fit 64
+  const __int128 d = static_cast<__int128>(v.measured) * r.timescale.fs_per_tick - v.limit;
+  return (d < 0 ? -d : d) <= r.resolution;
 }
 
 std::string state_label(int s) { return fmt::format("state {} {}", s, para::state_symbol(s)); }

@@ -52,7 +52,10 @@ std::string resolution_notes(const FileResult& r, const Spec& s) {
   if (r.width.count() == 0) return "";
   std::string out;
   const Femtos res = r.resolution;
-  auto fs = [&](Tick t) { return static_cast<Femtos>(t) * r.timescale.fs_per_tick; };
+  auto fs = [&](Tick t) {  // saturated: a width beyond ±9223 s is far from every limit anyway
+    Femtos f;
+    return __builtin_mul_overflow(t, r.timescale.fs_per_tick, &f) ? (t < 0 ? INT64_MIN / 2 : INT64_MAX / 2) : f;
+  };
   auto note = [&](const char* what, Femtos value, Femtos limit) {
     if (std::llabs(value - limit) <= res)
       out += fmt::format("  note: {} {} is within the {} resolution of the {} limit\n", what,

@@ -277,3 +277,41 @@ TEST(Trust, PerStateTablesNeverContradictTheirVerdict) {
   EXPECT_GT(settling, 0u);
   EXPECT_NEAR(j["states"][1]["settling"]["width_s"]["max"].get<double>(), 1.889e-3, 1e-6);  // state 1, from state 5
 }
+
+// Exact time at every timescale: 1 s and 100 s ticks over spans of hours,
+// a time stamp past what 64 bits of femtoseconds hold is a located error,
+// and time columns name their unit or are refused with the units listed.
+TEST(Trust, LongSpansAndTimeUnitsAreExactOrRefused) {
+  for (const auto& [scale, tick_s] : {std::pair{"1 s", 1.0}, std::pair{"100 s", 100.0}}) {
+    // a 1-tick pulse every 2 ticks for 9000 s
+    const long n = static_cast<long>(9000 / tick_s);
+    std::string v = fmt::format("$timescale {} $end\n$var wire 1 ! p $end\n$enddefinitions $end\n#0\n0!\n", scale);
+    for (long t = 0; t + 2 <= n; t += 2) v += fmt::format("#{}\n1!\n#{}\n0!\n", t + 1, t + 2);
+    const std::string file = write_file(fmt::format("trust/long-{}.vcd", tick_s), v);
+    const auto j = measure_json(file);
+    EXPECT_EQ(j["count"], n / 2) << scale;
+    EXPECT_DOUBLE_EQ(j["width_s"]["min"].get<double>(), tick_s) << scale;
+    EXPECT_DOUBLE_EQ(j["width_s"]["max"].get<double>(), tick_s) << scale;
+    EXPECT_DOUBLE_EQ(j["period_s"]["mean"].get<double>(), 2 * tick_s) << scale;
+    EXPECT_DOUBLE_EQ(j["end_s"].get<double>(), static_cast<double>(n) * tick_s) << scale;
+    auto c = run_servoscope(fmt::format("check '{}' --spec specs/hobby-servo-180.toml --json -", file));
+    EXPECT_EQ(c.status, 1) << scale;  // 1 s pulses are no servo's: a located pulse-width failure, not a wrap
+  }
+  const std::string huge = write_file("trust/huge.vcd", "$timescale 1 s $end\n$var wire 1 ! p $end\n$enddefinitions $end\n"
+                                                        "#0\n0!\n#9223372036854775807\n1!\n");
+  auto e = run_servoscope(fmt::format("measure '{}'", huge));
+  EXPECT_EQ(e.status, 2);
+  EXPECT_NE(e.err.find("huge.vcd:6:1: error: time stamp #9223372036854775807 at 1 s is beyond 9223 s"), std::string::npos)
+      << e.err;
+  // time columns: usual unit spellings are read, a column without a known unit is refused
+  for (const auto& [name, step] : {std::pair{"time_usec", 1e-6}, std::pair{"Time (min)", 60.0}, std::pair{"time_ms", 1e-3}}) {
+    const std::string f = write_file(fmt::format("trust/unit-{}.csv", step), fmt::format("{},v\n0,0\n1,5\n2,0\n3,5\n", name));
+    const auto j = measure_json(f);
+    EXPECT_NEAR(j["width_s"]["min"].get<double>(), step, step * 1e-9) << name;
+  }
+  const std::string ts = write_file("trust/timestamp.csv", "Timestamp,v\n0,0\n1,5\n");
+  auto u = run_servoscope(fmt::format("measure '{}'", ts));
+  EXPECT_EQ(u.status, 2);
+  EXPECT_NE(u.err.find("timestamp.csv:1: error: the time column 'Timestamp' names no unit"), std::string::npos) << u.err;
+  EXPECT_NE(u.err.find("units: s, ms, us"), std::string::npos) << u.err;
+}

@@ -13,11 +13,12 @@
 
 namespace servoscope {
 
-// Femtoseconds per unit: s, ms, us/µs/μs, ns, ps, fs, and "sec", "second(s)";
-// any case. nullopt for anything else.
+// Femtoseconds per unit: s, ms, us/µs/μs, ns, ps, fs, min, and the spellings
+// sec(s), second(s), msec, usec, nsec, psec, fsec; any case. nullopt for
+// anything else.
 std::optional<Femtos> time_unit_femtos(std::string_view unit);
 // The units time_unit_femtos knows, for messages.
-inline constexpr std::string_view kTimeUnits = "s, ms, us (µs), ns, ps, fs";
+inline constexpr std::string_view kTimeUnits = "s, ms, us (µs, usec), ns, ps, fs, min";
 
 // A duration: a non-negative decimal and a time unit, seconds when none
 // ("50us", "0.05 ms", "2e-5", "1.5 µs"), exact to the femtosecond. nullopt

@@ -42,7 +42,10 @@ void split_into(std::string_view line, char sep, std::vector<std::string_view>& 
 std::vector<std::string_view> split(std::string_view line, char sep);
 std::string_view trim(std::string_view s);
 bool is_number(std::string_view s);
-double time_name_scale(std::string_view name);  // seconds per unit of a time column's name; 0: not one
+// Seconds per unit of a time column's name ("time_ms", "Time (us)", "t [s]";
+// "time" and "t" alone are seconds); 0: not a time column; -1: a time
+// column whose unit is not known ("Timestamp", "time_days").
+double time_name_scale(std::string_view name);
 
 struct HeadLine {
   std::string_view text;  // without the line end

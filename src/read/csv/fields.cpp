@@ -96,9 +96,9 @@ double time_name_scale(std::string_view name) {
         l.starts_with("t(")))
     return 0;
   auto cut = l.find_first_of("_([ ");
-  if (cut == std::string::npos) return 1;
+  if (cut == std::string::npos) return l == "time" || l == "t" ? 1 : -1;  // "timestamp": which unit?
   double s = unit_scale(std::string_view(l).substr(cut + 1), 's');
-  return s > 0 ? s : 1;
+  return s > 0 ? s : -1;
 }
 
 // "1 MHz", "250 kHz", "24000000" → Hz

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "dialect.hpp"
+#include "servoscope/base/units.hpp"
 
 namespace servoscope::csv {
 
@@ -15,6 +16,11 @@ Layout generic(const std::string& file, const std::vector<HeadLine>& head, char 
   L.sep = sep;
   auto f0 = split(head[0].text, sep);
   L.time_scale = time_name_scale(f0[0]);
+  if (L.time_scale < 0)
+    fail(file, head[0].line,
+         fmt::format("the time column '{}' names no unit servoscope knows: name it time_s, time_ms, time_us, "
+                     "Time (ns)… (units: {})",
+                     f0[0], kTimeUnits));
   if (!(L.time_scale > 0))
     fail(file, head[0].line, fmt::format("the first column '{}' is not a time column (time, time_ms, Time (us), …)", f0[0]));
   L.has_time_col = true;
@@ -45,7 +51,7 @@ bool detect_ltspice(const HeadView& h) {
 bool detect_generic(const HeadView& h) {
   const char sep = h.l0.find(',') != std::string_view::npos ? ',' : ';';
   auto f = split(h.l0, sep);
-  return f.size() >= 2 && !is_number(f[0]) && time_name_scale(f[0]) > 0;
+  return f.size() >= 2 && !is_number(f[0]) && time_name_scale(f[0]) != 0;
 }
 
 }  // namespace servoscope::csv

@@ -265,6 +265,11 @@ class VcdReader final : public Reader {
     if (r.ec != std::errc() || r.ptr != e || v > static_cast<std::uint64_t>(INT64_MAX))
       fail(t, fmt::format("bad time stamp '{}'", printable(std::string_view(t, static_cast<std::size_t>(e - t)))));
     const Tick now = static_cast<Tick>(v);
+    // every instant must fit 64 bits of femtoseconds, so that no duration
+    // the reports compute from it can wrap
+    if (now > INT64_MAX / header_.timescale.fs_per_tick)
+      fail(t, fmt::format("time stamp #{} at {} is beyond {} s, the longest capture servoscope times exactly", now,
+                          header_.timescale.to_string(), INT64_MAX / 1'000'000'000'000'000));
     if (!have_time_) {
       have_time_ = true;
       start_ = values_before_time_ ? 0 : now;
