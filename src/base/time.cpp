@@ -43,6 +43,8 @@ std::optional<Timescale> parse_timescale(std::string_view magnitude, std::string
   else if (magnitude == "10") m = 10;
   else if (magnitude == "100") m = 100;
   else return std::nullopt;
+  // IEEE 1364 names six units; the table knows more spellings than a VCD may use
+  if (unit != "s" && unit != "ms" && unit != "us" && unit != "ns" && unit != "ps" && unit != "fs") return std::nullopt;
   const auto per_unit = time_unit_femtos(unit);
   if (!per_unit) return std::nullopt;
   const Femtos u = *per_unit;

@@ -64,11 +64,13 @@ std::optional<Femtos> parse_duration(std::string_view text) {
   const std::string_view unit = trim_blanks(text.substr(cut));
   const auto per_unit = unit.empty() ? std::optional<Femtos>(1'000'000'000'000'000) : time_unit_femtos(unit);
   if (!per_unit) return std::nullopt;
-  // the decimal × 10^k s, k the unit's power of ten (every unit is one)
+  // the unit as m × 10^k fs (a minute is 6 × 10^16): the decimal × 10^k
+  // exactly, then × m with the overflow checked
   int k = 0;
-  for (Femtos f = *per_unit; f > 1; f /= 10) ++k;
+  Femtos m = *per_unit;
+  for (; m % 10 == 0; m /= 10) ++k;
   Femtos out = 0;
-  if (!femtos_of(d, k - 15, out)) return std::nullopt;
+  if (!femtos_of(d, k - 15, out) || __builtin_mul_overflow(out, m, &out)) return std::nullopt;
   return out;
 }
 

@@ -58,7 +58,8 @@ TEST(Units, DurationsInEveryUnitSpellingAreExact) {
   EXPECT_EQ(*parse_duration("62.5 ns"), 62'500'000);
   EXPECT_EQ(*parse_duration("0.1 ms"), 100'000'000'000);         // exact, not 0.1 × 1e-3 in doubles
   EXPECT_EQ(*parse_duration("9000 s"), 9'000'000'000'000'000'000);
-  for (const char* bad : {"", "ms", "-1ms", "5 min", "nan", "inf", "1e400", "10000s", "1.5.3ms", "5 m s"})
+  EXPECT_EQ(*parse_duration("5 min"), 300'000'000'000'000'000);
+  for (const char* bad : {"", "ms", "-1ms", "5 mins", "nan", "inf", "1e400", "10000s", "1.5.3ms", "5 m s"})
     EXPECT_FALSE(parse_duration(bad)) << bad;
 }
 
@@ -66,7 +67,9 @@ TEST(Units, TimeUnitsAndFrequencies) {
   EXPECT_EQ(*time_unit_femtos("ps"), 1000);
   EXPECT_EQ(*time_unit_femtos("Seconds"), 1'000'000'000'000'000);
   EXPECT_EQ(*time_unit_femtos("\xCE\xBCs"), *time_unit_femtos("us"));
-  EXPECT_FALSE(time_unit_femtos("min"));
+  EXPECT_EQ(*time_unit_femtos("min"), 60'000'000'000'000'000);
+  EXPECT_EQ(*time_unit_femtos("usec"), 1'000'000'000);
+  EXPECT_FALSE(time_unit_femtos("h"));
   EXPECT_DOUBLE_EQ(*parse_frequency("16MHz"), 16e6);
   EXPECT_DOUBLE_EQ(*parse_frequency("8 MHz"), 8e6);
   EXPECT_DOUBLE_EQ(*parse_frequency("16e6"), 16e6);

@@ -97,7 +97,8 @@ double time_name_scale(std::string_view name) {
     return 0;
   auto cut = l.find_first_of("_([ ");
   if (cut == std::string::npos) return l == "time" || l == "t" ? 1 : -1;  // "timestamp": which unit?
-  double s = unit_scale(std::string_view(l).substr(cut + 1), 's');
+  // "time_ms", "Time (us)": the unit after the separator; "time(s)", "t[s]": the bracket is the unit's
+  double s = unit_scale(std::string_view(l).substr(l[cut] == '_' || l[cut] == ' ' ? cut + 1 : cut), 's');
   return s > 0 ? s : -1;
 }
 
