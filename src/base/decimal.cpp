@@ -1,5 +1,6 @@
 #include "servoscope/base/decimal.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cstring>
 #include <string>
@@ -135,5 +136,20 @@ bool parse_number(std::string_view s, bool decimal_comma, double& out) {
   return r.ec == std::errc() && r.ptr == s.data() + s.size();
 }
 
+
+bool decimal_difference(const Decimal& a, const Decimal& b, Decimal& out) {
+  const int e = std::min(a.exp10, b.exp10);
+  if (a.exp10 - e > 18 || b.exp10 - e > 18) return false;
+  __int128 p = 1, q = 1;
+  for (int k = 0; k < a.exp10 - e; ++k) p *= 10;
+  for (int k = 0; k < b.exp10 - e; ++k) q *= 10;
+  const __int128 x = static_cast<__int128>(a.mantissa) * p * (a.negative ? -1 : 1);
+  const __int128 y = static_cast<__int128>(b.mantissa) * q * (b.negative ? -1 : 1);
+  const __int128 d = x - y;
+  const __int128 m = d < 0 ? -d : d;
+  if (m > static_cast<__int128>(UINT64_MAX)) return false;
+  out = Decimal{static_cast<std::uint64_t>(m), e, d < 0};
+  return true;
+}
 
 }  // namespace servoscope

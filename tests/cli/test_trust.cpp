@@ -315,3 +315,21 @@ TEST(Trust, LongSpansAndTimeUnitsAreExactOrRefused) {
   EXPECT_NE(u.err.find("timestamp.csv:1: error: the time column 'Timestamp' names no unit"), std::string::npos) << u.err;
   EXPECT_NE(u.err.find("units: s, ms, us"), std::string::npos) << u.err;
 }
+
+// A generic CSV stamped in Unix epoch seconds with µs steps: the stamps are
+// counted from the first one in exact decimal, so the µs steps survive.
+TEST(Trust, EpochTimeStampsKeepTheirMicroseconds) {
+  std::string s = "time,servo\n";
+  for (int i = 0; i < 60000; ++i) s += fmt::format("{}.{:06d},{}\n", 1700000000 + i / 1000000, i % 1000000, servo_volts(i / 10));
+  const std::string file = write_file("trust/epoch.csv", s);
+  const auto j = measure_json(file);
+  ASSERT_EQ(j["count"], 3);  // pulses at 1, 21, 41 ms: 1.5 ms each (servo_volts of a 10 µs index)
+  EXPECT_NEAR(j["width_s"]["min"].get<double>(), 1.5e-3, 1e-6);
+  EXPECT_NEAR(j["width_s"]["max"].get<double>(), 1.5e-3, 1e-6);
+  EXPECT_NEAR(j["period_s"]["mean"].get<double>(), 20e-3, 1e-9);
+  EXPECT_DOUBLE_EQ(j["start_s"].get<double>(), 0.0);
+  EXPECT_NEAR(j["end_s"].get<double>(), 59999e-6, 1e-12);
+  bool told = false;
+  for (auto& w : j["warnings"]) told = told || w["message"].get<std::string>().find("epoch time?") != std::string::npos;
+  EXPECT_TRUE(told) << j["warnings"].dump();
+}

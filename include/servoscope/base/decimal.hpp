@@ -31,6 +31,10 @@ bool parse_exponent(const char* p, const char* e, Decimal& d);
 // up below a femtosecond); false when it does not fit 64 bits.
 bool femtos_of(const Decimal& d, double scale_exp10, Femtos& out);
 
+// a − b, exactly; false when the exponents lie too far apart or the
+// difference needs more than 64 bits of mantissa.
+bool decimal_difference(const Decimal& a, const Decimal& b, Decimal& out);
+
 // The decimal as a double in one correctly rounded operation, when exact
 // inputs allow it (mantissa below 2^53, |exponent| ≤ 22); else false, and
 // the caller takes the slow, general conversion.

@@ -300,13 +300,30 @@ class CsvReader final : public Reader {
     if (L_.uniform) ++holes_;
   }
 
-  Femtos time_field(std::uint32_t line) const {
+  Femtos time_field(std::uint32_t line) {
     std::string_view f = fields_[L_.time_col];
     // exact decimal → femtoseconds when the unit is a power of ten (it always is)
     Decimal d;
     Femtos fs;
-    if (time_exp10_ok_ && parse_decimal(f, L_.decimal_comma ? ',' : '.', d) && femtos_of(d, time_exp10_, fs))
-      return fs;
+    if (time_exp10_ok_ && parse_decimal(f, L_.decimal_comma ? ',' : '.', d)) {
+      // time stamps of epoch size (1.7e9 s in µs steps) are kept exact as
+      // offsets from the first stamp, taken in decimal before any rounding
+      if (offset_) {
+        Decimal rel;
+        if (decimal_difference(d, origin_, rel) && femtos_of(rel, time_exp10_, fs)) return fs;
+      } else if (femtos_of(d, time_exp10_, fs) && std::llabs(fs) < kMaxAbsoluteFs) {
+        return fs;
+      } else if (rows_ == 0 && !L_.uniform) {
+        offset_ = true;
+        origin_ = d;
+        fast_ = false;  // the hot path reads absolute times only
+        warnings_.add({file_, line, static_cast<std::uint32_t>(starts_[L_.time_col] + 1)},
+                      fmt::format("time stamps of {} s (epoch time?): times are counted from this first stamp, "
+                                  "exactly; start_s and every instant are relative to it",
+                                  f.substr(0, 40)));
+        return 0;
+      }
+    }
     double v = 0;
     if (!parse_number(f, L_.decimal_comma, v) || !std::isfinite(v))
       fail(line, starts_[L_.time_col] + 1, fmt::format("time '{}' is not a number", f.substr(0, 40)));
@@ -354,6 +371,9 @@ class CsvReader final : public Reader {
   std::vector<double> values_;
   std::uint64_t rows_ = 0;
   std::uint64_t holes_ = 0;
+  bool offset_ = false;                     // times counted from the first stamp (epoch-scale stamps)
+  Decimal origin_;
+  static constexpr Femtos kMaxAbsoluteFs = 9'200'000'000'000'000'000;  // ±9200 s: beyond, stamps are offsets
   std::uint64_t repeats_ = 0;               // rows whose time equals the row before (a coarse time column)
   std::uint32_t first_repeat_ = 0;                 // skipped rows of a header-timed record
   std::uint64_t skipped_ = 0;               // rows skipped for an empty value
