@@ -119,6 +119,7 @@ class Pipeline final : public CaptureSink, public PulseSink {
   }
 
   void on_pulse(const Pulse& p) override {
+    if (p.width() == 0 && zero_widths_++ == 0) zero_line_ = p.line;
     r_.width.add(p.width());
     if (p.period >= 0) r_.period.add(p.period);
     if (checker_) {
@@ -139,6 +140,21 @@ class Pipeline final : public CaptureSink, public PulseSink {
  private:
   // The figures' soundness, said out loud (FileResult::Doubt).
   void judge_evidence() {
+    if (zero_widths_)
+      r_.warnings.add({file_, zero_line_, 0},
+                      fmt::format("{} pulse{} of 0 s, the first here: rise and fall at the same instant (a glitch of the "
+                                  "capture, or an edge finer than its timescale)",
+                                  zero_widths_, zero_widths_ == 1 ? "" : "s"));
+    if (bad_states_) {
+      const std::string why = fmt::format(
+          "the state signal {} holds {} here ({} change{} to values above 12 in all): not a Para-analyzer state; those "
+          "pulses are counted in state 0, no decision, and not judged against a state's window. Other pins of the "
+          "port in use? Give the state's bits, LSB first: --state-signal '{}[0],{}[1],{}[2],{}[3]'",
+          opt_.state_signal, bad_state_.first, bad_states_, bad_states_ == 1 ? "" : "s", opt_.state_signal,
+          opt_.state_signal, opt_.state_signal, opt_.state_signal);
+      r_.warnings.add({file_, bad_state_.second, 0}, why);
+      r_.doubts.push_back({"states", why, bad_state_.second});
+    }
     if (r_.levels && !r_.levels->bimodal) {
       const std::string why = fmt::format(
           "the amplitude histogram has no two clear modes (separability {:.2f}, a clean pulse train gives above {:.2f}): "
@@ -171,10 +187,13 @@ class Pipeline final : public CaptureSink, public PulseSink {
 
   // A change of the state signal (or of one bit of a group of signals).
   void state_value(std::size_t part, Tick t, Value v, std::uint32_t line) {
-    const std::uint64_t state = state_bits_.set(part, v);
-    if (state > 12)
-      throw InputError({file_, line, 0}, fmt::format("state signal {} holds {}: Para-analyzer states are 0..12",
-                                                     opt_.state_signal, state));
+    std::uint64_t state = state_bits_.set(part, v);
+    if (state > 12) {
+      // not a Para-analyzer state (other pins of the port in use?): the
+      // pulses under it are counted in state 0, no decision, and said so
+      if (bad_states_++ == 0) bad_state_ = {state, line};
+      state = 0;
+    }
     advance(t);
     logged_.change(t, static_cast<int>(state));
   }
@@ -189,6 +208,9 @@ class Pipeline final : public CaptureSink, public PulseSink {
   std::unique_ptr<StateFeed> logged_feed_, expected_feed_;
   StateTracker logged_, expected_;
   StateBits state_bits_;
+  std::uint64_t bad_states_ = 0, zero_widths_ = 0;   // state values above 12; pulses of 0 s
+  std::pair<std::uint64_t, std::uint32_t> bad_state_;  // the first: value, line
+  std::uint32_t zero_line_ = 0;
   std::size_t reg_first_ = SIZE_MAX;                    // first register probe
   std::vector<std::pair<std::uint32_t, T1Reg>> reg_of_;  // register probes: signal, register
   std::optional<RegisterCheck> registers_;

@@ -1,8 +1,10 @@
 // servoscope: checks servo signals against their manufacturer's timing.
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <exception>
 #include <map>
+#include <system_error>
 
 #include "commands.hpp"
 #include "servoscope/base/diagnostic.hpp"
@@ -60,6 +62,16 @@ int main(int argc, char** argv) {
     print_error(e.what());
     return 2;
   } catch (const servoscope::PlotError& e) {
+    print_error(std::string("servoscope: error: ") + e.what());
+    return 2;
+  } catch (const std::system_error& e) {
+    if (e.code().value() == EPIPE) {
+      // the reader of our output has gone (`servoscope … | head`): stop as
+      // any Unix tool does, by the SIGPIPE that was ignored for gnuplot
+      std::signal(SIGPIPE, SIG_DFL);
+      std::raise(SIGPIPE);
+      return 141;
+    }
     print_error(std::string("servoscope: error: ") + e.what());
     return 2;
   } catch (const std::exception& e) {

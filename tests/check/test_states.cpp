@@ -172,12 +172,13 @@ TEST(States, SensorLogGivesStatesAndChecksParaState) {
 TEST(States, BadStateInputIsRejected) {
   std::string f = make_capture("bad13", {{5, 1}});
   test::write_file("bad13.vcd", test::read_file(f) + "#999999\nb00001101 \"\n");
-  EXPECT_THROW(check(f, by_signal()), InputError);
-  try {
-    check(f, by_signal());
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("holds 13: Para-analyzer states are 0..12"), std::string::npos) << e.what();
-  }
+  // a value above 12 does not abort the file: it is reported, and the
+  // verdict is uncertain, never a plain pass
+  FileResult r13 = check(f, by_signal());
+  ASSERT_EQ(r13.doubts.size(), 1u);
+  EXPECT_EQ(r13.doubts[0].figure, "states");
+  EXPECT_NE(r13.doubts[0].reason.find("holds 13 here"), std::string::npos) << r13.doubts[0].reason;
+  EXPECT_NE(r13.verdict(), "pass");
   AnalysisOptions missing;
   missing.state_signal = "PORTB";
   EXPECT_THROW(check(f, missing), InputError);

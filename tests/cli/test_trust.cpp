@@ -333,3 +333,23 @@ TEST(Trust, EpochTimeStampsKeepTheirMicroseconds) {
   for (auto& w : j["warnings"]) told = told || w["message"].get<std::string>().find("epoch time?") != std::string::npos;
   EXPECT_TRUE(told) << j["warnings"].dump();
 }
+
+// The smaller points: a VCD cut inside its last time stamp says so; pulses
+// of 0 s are told; `servoscope … | head` stops quietly, as Unix tools do.
+TEST(Trust, TruncationZeroWidthsAndClosedPipesAreHandledAsATool) {
+  const std::string cut = write_file("trust/cut.vcd", "$timescale 1us $end\n$var wire 1 ! a $end\n$enddefinitions $end\n"
+                                                      "#100\n1!\n#200\n0!\n#123456\n1!\n#12");
+  auto c = run_servoscope(fmt::format("measure '{}'", cut));
+  EXPECT_EQ(c.status, 2);
+  EXPECT_NE(c.err.find("cut.vcd:10:1: error: file ends inside a time stamp"), std::string::npos) << c.err;
+  const std::string zero = write_file("trust/zero.vcd", "$timescale 1us $end\n$var wire 1 ! a $end\n$enddefinitions $end\n"
+                                                        "#0\n0!\n#100\n1!\n0!\n#200\n1!\n#1700\n0!\n#3000\n");
+  auto z = run_servoscope(fmt::format("measure '{}'", zero));
+  EXPECT_EQ(z.status, 0) << z.err;
+  EXPECT_NE(z.out.find("1 pulse of 0 s, the first here: rise and fall at the same instant"), std::string::npos) << z.out;
+  const std::string err = (temp_dir() / "trust/pipe.err").string();
+  const std::string cmd = fmt::format("'{}' measure '{}' --pulses 2>'{}' | head -1 >/dev/null", SERVOSCOPE_BINARY,
+                                      source_path("captures/simavr/sweep.vcd"), err);
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(read_file(err), "");  // no "Broken pipe" message
+}

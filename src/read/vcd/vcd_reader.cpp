@@ -92,6 +92,7 @@ class VcdReader final : public Reader {
     if (done_) return;
     if (!tail_.empty()) {
       tail_.push_back('\n');
+      unterminated_ = true;  // the file's last line has no newline: it may be cut short
       process(tail_.data(), tail_.data() + tail_.size());
       tail_.clear();
       if (done_) return;
@@ -275,6 +276,10 @@ class VcdReader final : public Reader {
       start_ = values_before_time_ ? 0 : now;
       if (!values_before_time_) sink_.on_start(start_);
     } else if (now < time_) {
+      if (unterminated_)
+        fail(t, fmt::format("file ends inside a time stamp: #{} after #{} on a last line without a newline "
+                            "(truncated file?)",
+                            now, time_));
       fail(t, fmt::format("time goes backwards: #{} after #{}", now, time_));
     }
     time_ = now;
@@ -522,6 +527,7 @@ class VcdReader final : public Reader {
   std::vector<std::string> args_;
   std::vector<std::string> scopes_;
   CaptureHeader header_;
+  bool unterminated_ = false;  // reading the last line, which had no newline
   std::array<std::int32_t, 256> id1_;
   std::array<std::int32_t, 256> fast1_;
   std::unordered_map<std::string, std::int32_t, StringHash, std::equal_to<>> ids_;
