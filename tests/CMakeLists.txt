@@ -21,6 +21,8 @@ servoscope_test(check test_spec)
 servoscope_test(check test_checker)
 servoscope_test(cli test_cli)
 servoscope_test(cli test_trust)
+servoscope_test(cli test_regress)
+add_dependencies(test_regress servoscope)
 add_dependencies(test_trust servoscope)
 add_dependencies(test_cli servoscope)
 

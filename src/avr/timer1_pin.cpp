@@ -28,6 +28,7 @@ bool Timer1Pin::phase_correct() const {
 void Timer1Pin::set_pin(std::uint64_t cycle, int level) {
   if (level == pin_) return;
   pin_ = level;
+  ++changes_;
   out_(cycle, level);
 }
 
@@ -42,7 +43,21 @@ void Timer1Pin::sync(std::uint64_t cycle) {
 }
 
 void Timer1Pin::run_until(std::uint64_t until) {
+  bottom_.valid = false;  // registers may have changed since the last call
   while (running_) {
+    // At BOTTOM with the pin, the latched compare value and the direction as
+    // they were one BOTTOM ago, and no pin change in between, every later
+    // period is the same and changes nothing (TOP = 0, or OCR1A beyond TOP):
+    // skip to the last whole period before `until` instead of stepping
+    // through billions of them.
+    if (tcnt_ == 0) {
+      if (bottom_.valid && bottom_.changes == changes_ && bottom_.pin == pin_ && bottom_.ocr == ocr_latched_ &&
+          bottom_.down == down_ && base_ > bottom_.cycle) {
+        const std::uint64_t period = base_ - bottom_.cycle;
+        if (until > base_) base_ += (until - base_) / period * period;
+      }
+      bottom_ = {base_, changes_, pin_, ocr_latched_, down_, true};
+    }
     const std::uint64_t n = static_cast<std::uint64_t>(regs_.prescaler());
     const int com = regs_.com1a();
     const std::uint32_t t = top();

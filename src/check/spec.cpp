@@ -1,5 +1,12 @@
 #include "servoscope/check/spec.hpp"
 
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include "toml_guard.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -85,8 +92,20 @@ class SpecReader {
 
 Spec load_spec(const std::string& path) {
   toml::table root;
+  std::string text;
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError({path, 0, 0}, std::string("cannot read spec: ") + std::strerror(errno));
+    in.seekg(0, std::ios::end);
+    const auto size = in.tellg();
+    if (size > static_cast<std::streamoff>(kMaxSpecBytes))
+      throw InputError({path, 0, 0}, "a spec file larger than 1 MiB: not a spec");
+    in.seekg(0);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  guard_toml(path, text);
   try {
-    root = toml::parse_file(path);
+    root = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
     std::string d(e.description());

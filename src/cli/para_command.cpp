@@ -106,7 +106,7 @@ int run(const ParaOptions& o) {
       j["resultant_evidence"] = e.resultant_evidence;
       j["interval"] = e.interval;
       j["chain"] = chain_name;
-      out.write(j.dump(2) + "\n");
+      out.write(j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
       out.commit();
     }
     if (!out.is_stdout()) {
@@ -165,7 +165,7 @@ int run(const ParaOptions& o) {
       j["gc"] = e.gc / 1000.0;
       j["gct"] = e.gct / 1000.0;
       j["line"] = row.line;
-      out.write((first ? "\n  " : ",\n  ") + j.dump());
+      out.write((first ? "\n  " : ",\n  ") + j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
     } else {
       const StateSpec* st = sp->state(e.state);
       fmt::print("{:>12.6f}  {:>6} {:>6} {:>6} {:>6}  {:>5} {:<6} {}\n", t, para::format_permille(e.mu),

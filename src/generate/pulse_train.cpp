@@ -6,11 +6,18 @@
 #include <cmath>
 
 namespace servoscope {
+namespace {
+constexpr Femtos kMaxSchedule = 9'000'000'000'000'000'000;  // 9000 s
+}  // namespace
 
 PulseTrain plan_pulses(const Schedule& schedule, const Spec& spec, Femtos period) {
   PulseTrain t;
   t.period = period > 0 ? period : spec.has_period ? spec.period_nominal : femtos_from_seconds(20e-3);
-  for (const auto& s : schedule) t.end += s.duration;
+  for (const auto& s : schedule)
+    if (__builtin_add_overflow(t.end, s.duration, &t.end) || t.end > kMaxSchedule)
+      throw InputError(s.at, fmt::format("the schedule runs past {} s here: servoscope times a waveform exactly up to "
+                                         "that",
+                                         kMaxSchedule / 1'000'000'000'000'000));
 
   // Segment boundaries, and the width each segment commands.
   std::vector<Femtos> starts;

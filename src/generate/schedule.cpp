@@ -153,7 +153,7 @@ Schedule schedule_from_sensors(const std::string& path, const Spec& spec) {
     s.kind = s.state == 0 ? Segment::Kind::off : Segment::Kind::state;
     // Merge rows that command the same thing into one segment.
     if (!out.empty() && out.back().kind == s.kind && out.back().state == s.state)
-      out.back().duration += duration;
+      out.back().duration += duration;  // bounded: plan_pulses checks the total
     else
       out.push_back(s);
   };

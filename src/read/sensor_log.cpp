@@ -110,6 +110,10 @@ bool SensorLog::next(EvidenceRow& row) {
     for (auto c : cols) {
       const double d = log_.number_of(fields_[c], c);
       if (d < 0) log_.fail(c, fmt::format("negative distance {} in column {}", d, log_.columns()[c]));
+      // beyond 10^9 units no sensor reads; the bound keeps the sum of six in 64 bits
+      if (!(d <= 1e9))
+        log_.fail(c, fmt::format("distance {} in column {} is beyond 10^9 {}", d,
+                                 log_.columns()[c].empty() ? std::to_string(c + 1) : log_.columns()[c], ev_.unit));
       const std::int64_t milli = std::llround(d * 1000);
       acc = ev_.mean ? acc + milli : std::min(acc, milli);
     }

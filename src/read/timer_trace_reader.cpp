@@ -82,6 +82,10 @@ class TimerTraceReader final : public Reader {
     std::uint64_t cycle = 0, value = 0;
     if (!integer(cyc, cycle)) fail(1, fmt::format("cycle '{}' is not a whole number", cyc));
     if (cycle < last_) fail(1, fmt::format("cycle {} goes back from {}", cycle, last_));
+    // every instant must fit 64 bits of femtoseconds (9223 s), as in a VCD
+    if (cycle > static_cast<std::uint64_t>(INT64_MAX) / (1'000'000'000'000'000ull / clock_))
+      fail(1, fmt::format("cycle {} at {} Hz is beyond 9223 s, the longest capture servoscope times exactly", cycle,
+                          clock_));
     if (!integer(val, value)) fail(c2 + 2, fmt::format("value '{}' is not a number", val));
     last_ = cycle;
     write_line_ = line_;

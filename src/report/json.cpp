@@ -11,6 +11,11 @@
 namespace servoscope {
 namespace {
 
+// File and signal names come from other people's files: bytes that are not
+// UTF-8 become U+FFFD rather than stop the report.
+constexpr auto kReplace = nlohmann::json::error_handler_t::replace;
+
+
 using nlohmann::json;
 
 json stats_json(const FileResult& r, const DurationStats& d) {
@@ -134,7 +139,7 @@ json result_json(const FileResult& r, const Spec* spec) {
 
 }  // namespace
 
-std::string json_result(const FileResult& r, const Spec* spec) { return result_json(r, spec).dump(2); }
+std::string json_result(const FileResult& r, const Spec* spec) { return result_json(r, spec).dump(2, ' ', false, kReplace); }
 
 std::string json_results(const std::vector<FileOutcome>& outcomes, const Spec* spec) {
   json all = json::array();
@@ -142,7 +147,7 @@ std::string json_results(const std::vector<FileOutcome>& outcomes, const Spec* s
     if (o.result) all.push_back(result_json(*o.result, spec));
     else all.push_back({{"file", o.file}, {"error", o.error}, {"verdict", "error"}});
   }
-  return (all.size() == 1 ? all[0] : all).dump(2);
+  return (all.size() == 1 ? all[0] : all).dump(2, ' ', false, kReplace);
 }
 
 void append_seconds(std::string& out, Tick ticks, Timescale ts) {
@@ -183,7 +188,7 @@ void JsonPulseWriter::flush() {
 
 void JsonPulseWriter::on_start(const std::string& signal, Timescale ts) {
   ts_ = ts;
-  fmt::print(out_, "{{\n  \"file\": {},\n  \"signal\": {},\n  \"pulses\": [", json(file_).dump(), json(signal).dump());
+  fmt::print(out_, "{{\n  \"file\": {},\n  \"signal\": {},\n  \"pulses\": [", json(file_).dump(-1, ' ', false, kReplace), json(signal).dump(-1, ' ', false, kReplace));
 }
 
 void JsonPulseWriter::on_pulse(const Pulse& p) {
@@ -222,7 +227,7 @@ void JsonPulseWriter::finish(const FileResult& r) {
   json j = result_json(r, nullptr);
   j.erase("file");
   j.erase("signal");
-  std::string rest = j.dump(2);  // "{\n  \"count\": …\n}"
+  std::string rest = j.dump(2, ' ', false, kReplace);  // "{\n  \"count\": …\n}"
   fmt::print(out_, "\n  ],\n{}", std::string_view(rest).substr(2));
   std::fputc('\n', out_);
 }

@@ -45,6 +45,14 @@ class Timer1Pin {
   std::uint32_t tcnt_ = 0;
   std::uint64_t base_ = 0;  // the cycle of tcnt_'s last tick
   int pin_ = -1;
+  std::uint64_t changes_ = 0;  // pin changes so far
+  // the last BOTTOM seen, to skip whole periods in which the pin cannot change
+  struct Bottom {
+    std::uint64_t cycle = 0, changes = 0;
+    int pin = -1;
+    std::uint32_t ocr = 0;
+    bool down = false, valid = false;
+  } bottom_;
 };
 
 }  // namespace servoscope

@@ -1,0 +1,61 @@
+// Every input that once broke servoscope (tests/regress/README.md), replayed
+// through the binary: a verdict or a located error, never a crash, a
+// sanitizer report, a hang or a silent wrong answer.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <chrono>
+
+#include "support.hpp"
+
+using namespace servoscope::test;
+
+namespace {
+
+struct Case {
+  const char* args;      // after the binary, run in tests/regress
+  int status;            // the exit status it must give
+  const char* expected;  // in stderr, or "" (then stdout must have it, when `in_out`)
+  bool in_out = false;
+};
+
+const Case kCases[] = {
+    {"check vcd-1.vcd --spec ../../specs/corridor-robot.toml --json /dev/null", 2,
+     "vcd-1.vcd:3:1: error: time stamp #12153815123042 at 1 ns is beyond 9223 s"},
+    {"check csv-1.csv --spec ../../specs/corridor-robot.toml", 1, "(epoch time?)", true},
+    {"check csv-exc-1.csv --spec ../../specs/corridor-robot.toml --json -", 1, "\"signal\": \"secon\xEF\xBF\xBD", true},
+    {"check timer_trace-1.txt --format timer-trace --spec ../../specs/corridor-robot.toml --json /dev/null", 1, ""},
+    {"check timer_trace-1b.txt --format timer-trace --spec ../../specs/corridor-robot.toml", 2,
+     "timer_trace-1b.txt:8:1: error: cycle 32768000130 at 100000 Hz is beyond 9223 s"},
+    {"check hand-timer-trace-top0-2p63.txt --format timer-trace --spec ../../specs/corridor-robot.toml", 2,
+     "hand-timer-trace-top0-2p63.txt:6:1: error: cycle 9223372036854775000 at 16000000 Hz is beyond 9223 s"},
+    {"check timer_trace-2.txt --format timer-trace --spec ../../specs/corridor-robot.toml --json /dev/null", 2,
+     "timer_trace-2.txt:5:1: error: cycle 660130 at 10 Hz is beyond 9223 s"},
+    {"para --sensors sensor_log-1.csv --spec sensor_log-1.spec.toml", 2,
+     "sensor_log-1.csv:2:9: error: distance 2666666666662250 in column 5 is beyond 10^9 cm"},
+    {"para --sensors sensor_log-1b.csv --spec sensor_log-1.spec.toml", 2, "sensor_log-1b.csv:2:9: error: distance"},
+    {"generate --spec ../../specs/corridor-robot.toml --schedule schedule-1.txt --to vcd -o /dev/null", 2,
+     "schedule-1.txt:1:9: error: the schedule runs past 9000 s here"},
+    {"spec spec-1.toml", 2, "spec-1.toml:1:1: error: a table header needs a name after '['"},
+    {"spec spec-2.toml", 2, "spec-2.toml:1:1: error: a non-ASCII character outside a string or comment"},
+    {"spec spec-3.toml", 2, "spec-3.toml:1:4: error: '}' closes a '['"},
+    {"spec hand-spec-nested-40000.toml", 2, "hand-spec-nested-40000.toml:4:67: error: a key with more than 32 dotted parts"},
+};
+
+}  // namespace
+
+TEST(Regress, EveryFindingEndsInAVerdictOrALocatedError) {
+  for (const Case& c : kCases) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto r = run_servoscope(c.args, source_path("tests/regress"));
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(r.status, c.status) << c.args << "\n" << r.err;
+    EXPECT_LT(s, 10.0) << c.args;
+    if (*c.expected) {
+      EXPECT_NE((c.in_out ? r.out : r.err).find(c.expected), std::string::npos) << c.args << "\n" << r.out << r.err;
+    }
+    EXPECT_EQ(r.err.find("runtime error"), std::string::npos) << c.args << "\n" << r.err;  // UBSan
+    EXPECT_EQ(r.err.find("AddressSanitizer"), std::string::npos) << c.args << "\n" << r.err;
+  }
+}
