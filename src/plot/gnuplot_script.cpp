@@ -1,7 +1,11 @@
 #include "gnuplot_script.hpp"
 
+#include "servoscope/base/text.hpp"
+
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include <cstdlib>
 
 #include <algorithm>
 #include <filesystem>
@@ -14,13 +18,31 @@ namespace fs = std::filesystem;
 
 // A gnuplot double-quoted string (enhanced text is off, so only \ and " matter).
 std::string q(std::string_view s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+  // single quotes: gnuplot expands neither backslashes nor `command` in
+  // them, so a file name with backquotes, $(…) or quotes is only text; a
+  // quote is doubled, and a line end (which would end the command) blanked
+  std::string out = "'";
+  for (char c : valid_utf8(s)) {
+    if (c == '\'') out += '\'';
+    out += c == '\n' || c == '\r' ? ' ' : c;
   }
+  return out + "'";
+}
+
+std::string qdata(std::string_view s) {
+  std::string out = "\"";
+  for (char c : valid_utf8(s)) out += c == '"' ? '\'' : c == '\n' || c == '\r' ? ' ' : c;
   return out + "\"";
 }
+
+namespace {
+// A word for /bin/sh: single-quoted, each ' as '\''.
+std::string shell_word(std::string_view s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+}  // namespace
 
 std::string terminal_for(const std::string& out, int w, int h) {
   const std::string ext = fs::path(out).extension().string();
@@ -63,14 +85,19 @@ std::string short_duration(double s) { return format_duration(s, s * 1e-4, 0); }
 
 void Script::run() {
   const std::string gnuplot = find_gnuplot();
-  const fs::path err = fs::temp_directory_path() / fmt::format("servoscope-gnuplot-{}.err", ::getpid());
+  // gnuplot's messages go to a private file: mkstemp's, not a predictable name
+  std::string tmpl = (fs::temp_directory_path() / "servoscope-gnuplot-XXXXXX").string();
+  const int fd = ::mkstemp(tmpl.data());
+  if (fd < 0) throw PlotError("cannot make a temporary file for gnuplot's messages");
+  ::close(fd);
+  const fs::path err = tmpl;
   std::error_code ec;
   fs::remove(out_, ec);
   {
     // gnuplot-iostream owns the pipe to the child; closing it waits for gnuplot.
     // "|| true": gnuplot's own messages (in err) say what failed; its exit
     // status would only make gnuplot-iostream print a line of its own.
-    Gnuplot gp(fmt::format("'{}' 2>'{}' || true", gnuplot, err.string()));
+    Gnuplot gp(fmt::format("{} 2>{} || true", shell_word(gnuplot), shell_word(err.string())));
     gp << cmd_.str() << "unset output\nexit\n";
     gp.flush();
   }

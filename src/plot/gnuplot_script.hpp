@@ -23,6 +23,9 @@ inline constexpr const char* kViolationColour = "#d62728";
 
 // A gnuplot double-quoted string (enhanced text is off, so only \ and " matter).
 std::string q(std::string_view s);
+// A string as a column of inline data ('-'): double-quoted, for data is not
+// a command (no substitution); a '"' becomes a ' and line ends blanks.
+std::string qdata(std::string_view s);
 // The gnuplot terminal for the output's extension (.svg, .png, .pdf).
 std::string terminal_for(const std::string& out, int w, int h);
 // Where a bin sits on the time axis: its one point, or its middle.

@@ -40,7 +40,7 @@ void lattice(const PlotContext& c, const std::string& out) {
   for (int st = 1; st <= 12; ++st)
     if (sn[st] > 0)
       labels.emplace_back(sx[st] / sn[st] / 1000.0, sy[st] / sn[st] / 1000.0,
-                          q(fmt::format("{} {}", st, para::state_symbol(st))));
+                          qdata(fmt::format("{} {}", st, para::state_symbol(st))));
   s.data(labels);
   plot += ", '-' using 1:2:3 with labels font ',11' tc rgb '#000000' notitle";
   if (!c.trajectory.empty()) {

@@ -96,7 +96,7 @@ void timeline(const PlotContext& c, const std::string& out) {
                         q(fmt::format("end-dwell: {}", res.violations.count(Rule::end_dwell))));
   if (!labels.empty()) {
     std::vector<std::tuple<double, double, std::string>> quoted;
-    for (auto& [t, y, name] : labels) quoted.emplace_back(t, y, q(name));
+    for (auto& [t, y, name] : labels) quoted.emplace_back(t, y, qdata(name));
     plot += fmt::format(", '-' using 1:2:3 with labels offset 0,1.1 font ',9' tc rgb '{}' notitle", kViolationColour);
     s.data(quoted);
   }

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 
+#include "servoscope/base/text.hpp"
 #include "servoscope/para/para.hpp"
 #include "servoscope/report/report.hpp"
 
@@ -57,7 +58,10 @@ std::string violation_line(const FileResult& r, const Violation& v) {
   return fmt::format("{}: violation: {} {} at {}{}", where, rule_name(v.rule), what, at, tail);
 }
 
-std::string xml_escape(std::string_view s) {
+std::string xml_escape(std::string_view raw) {
+  // well-formed UTF-8 XML whatever the bytes: markup escaped, control
+  // characters blanked, invalid UTF-8 as U+FFFD (base/text.hpp)
+  const std::string s = valid_utf8(raw);
   std::string out;
   out.reserve(s.size());
   for (char c : s) {
@@ -67,9 +71,7 @@ std::string xml_escape(std::string_view s) {
       case '>': out += "&gt;"; break;
       case '"': out += "&quot;"; break;
       case '\'': out += "&apos;"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') out += ' ';
-        else out += c;
+      default: out += static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t' ? ' ' : c;
     }
   }
   return out;

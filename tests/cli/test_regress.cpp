@@ -59,3 +59,26 @@ TEST(Regress, EveryFindingEndsInAVerdictOrALocatedError) {
     EXPECT_EQ(r.err.find("AddressSanitizer"), std::string::npos) << c.args << "\n" << r.err;
   }
 }
+
+// File names are other people's: quotes, spaces, backquotes, $(…), a line
+// end and bytes that are not UTF-8 plot correctly, run nothing, and give
+// well-formed UTF-8 XML (JUnit) and HTML.
+TEST(Regress, HostileFileNamesRunNothingAndGiveWellFormedReports) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not installed";
+  const auto dir = temp_dir() / "hostile";
+  std::filesystem::create_directories(dir);
+  const std::string name = "a`touch RAN1`$(touch RAN2) \"q'\n\xff\xc3(.vcd";
+  std::filesystem::copy_file(source_path("captures/simavr/sweep.vcd"), dir / name);
+  // the shell's glob hands the name over whole, line end and all
+  auto r = run_servoscope(fmt::format("check ./a*.vcd --spec '{}' --junit r.xml --html r.html --plot 'p`touch RAN3`.svg'",
+                                      source_path("specs/hobby-servo-180.toml")),
+                          dir.string());
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  for (const char* ran : {"RAN1", "RAN2", "RAN3"}) EXPECT_FALSE(std::filesystem::exists(dir / ran)) << ran;
+  EXPECT_TRUE(std::filesystem::exists(dir / "p`touch RAN3`.svg"));
+  const std::string check = fmt::format(
+      "cd '{}' && python3 -c \"import sys, xml.dom.minidom as m; m.parse('r.xml'); "
+      "open('r.html', encoding='utf-8', errors='strict').read(); m.parse('p\\`touch RAN3\\`.svg')\"",
+      dir.string());
+  EXPECT_EQ(std::system(check.c_str()), 0) << "JUnit, HTML or SVG is not well-formed UTF-8";
+}
