@@ -125,6 +125,10 @@ Schedule parse_schedule(std::string_view text, const std::string& name) {
   return out;
 }
 
+namespace {
+constexpr std::uintmax_t kMaxScheduleBytes = 16u << 20;  // about 10^6 segments
+}  // namespace
+
 Schedule load_schedule(const std::string& file_or_text) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file_or_text, ec)) {
@@ -133,6 +137,8 @@ Schedule load_schedule(const std::string& file_or_text) {
       throw InputError({file_or_text, 0, 0}, "no such schedule file, and not a schedule such as '1s angle=90'");
     return parse_schedule(file_or_text, "--schedule");
   }
+  if (std::filesystem::file_size(file_or_text, ec) > kMaxScheduleBytes)
+    throw InputError({file_or_text, 0, 0}, "a schedule file larger than 16 MiB: not a schedule");
   std::ifstream in(file_or_text, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();

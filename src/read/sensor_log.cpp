@@ -11,6 +11,9 @@
 #include "servoscope/para/para.hpp"
 
 namespace servoscope {
+namespace {
+constexpr std::size_t kMaxLogLine = 64u << 10;
+}  // namespace
 using csv::trim;
 
 CsvLog::CsvLog(const std::string& path) : path_(path), in_(path, std::ios::binary) {
@@ -36,7 +39,16 @@ CsvLog::CsvLog(const std::string& path) : path_(path), in_(path, std::ios::binar
 }
 
 bool CsvLog::read_line() {
-  while (std::getline(in_, text_)) {
+  // a bounded getline: a log row is short, a 2 GiB line is not a log
+  while (true) {
+    text_.clear();
+    int c;
+    while ((c = in_.get()) != std::char_traits<char>::eof() && c != '\n') {
+      if (text_.size() >= kMaxLogLine)
+        throw InputError({path_, line_ + 1, 0}, "a line longer than 64 KiB: not a sensor or state log");
+      text_.push_back(static_cast<char>(c));
+    }
+    if (c == std::char_traits<char>::eof() && text_.empty()) break;
     ++line_;
     std::string_view t = trim(text_);
     if (t.empty() || t[0] == '#') continue;

@@ -45,11 +45,27 @@ bool matches(const VarInfo& v, std::string_view q) {
 }
 
 // Distinct signals among the declarations matching q (first declaration each).
+// Whether signal v.signal was seen before: one flag a signal, so that a
+// capture of a million declarations is read in linear time.
+class SeenSignals {
+ public:
+  explicit SeenSignals(const CaptureHeader& h) : seen_(h.signal_count, false) {}
+  bool first(const VarInfo& v) {
+    if (v.signal >= seen_.size()) seen_.resize(v.signal + 1, false);
+    if (seen_[v.signal]) return false;
+    seen_[v.signal] = true;
+    return true;
+  }
+
+ private:
+  std::vector<bool> seen_;
+};
+
 std::vector<const VarInfo*> find(const CaptureHeader& h, std::string_view q) {
   std::vector<const VarInfo*> out;
+  SeenSignals seen(h);
   for (auto& v : h.vars)
-    if (matches(v, q) && std::none_of(out.begin(), out.end(), [&](auto* o) { return o->signal == v.signal; }))
-      out.push_back(&v);
+    if (matches(v, q) && seen.first(v)) out.push_back(&v);
   return out;
 }
 
@@ -69,10 +85,9 @@ SignalChoice choose(const CaptureHeader& h, const std::string& file, std::string
   if (query.empty() && h.first_is_default && !h.vars.empty()) return {{h.vars[0].signal, -1}, h.vars[0].path};
   if (query.empty()) {
     std::vector<const VarInfo*> bits;
+    SeenSignals seen(h);
     for (auto& v : h.vars)
-      if (v.width == 1 && !v.is_real &&
-          std::none_of(bits.begin(), bits.end(), [&](auto* o) { return o->signal == v.signal; }))
-        bits.push_back(&v);
+      if (v.width == 1 && !v.is_real && seen.first(v)) bits.push_back(&v);
     if (bits.size() == 1) return {{bits[0]->signal, -1}, bits[0]->path};
     if (bits.empty())
       throw InputError({file, 0, 0}, "no 1-bit signal in this capture; choose a bit with --signal NAME[N]:" +

@@ -11,6 +11,9 @@
 
 namespace servoscope {
 namespace {
+constexpr std::size_t kMaxLine = 4096;  // `cycle,register,value` rows are short
+}  // namespace
+namespace {
 
 using csv::trim;
 
@@ -35,6 +38,8 @@ class TimerTraceReader final : public Reader {
       auto nl = chunk.find('\n');
       if (nl == std::string_view::npos) {
         tail_.append(chunk);
+        if (tail_.size() > kMaxLine)
+          throw InputError({file_, line_ + 1, 0}, "a line longer than 4 KiB: not a timer trace");
         return;
       }
       if (tail_.empty()) {

@@ -82,3 +82,45 @@ TEST(Regress, HostileFileNamesRunNothingAndGiveWellFormedReports) {
       dir.string());
   EXPECT_EQ(std::system(check.c_str()), 0) << "JUnit, HTML or SVG is not well-formed UTF-8";
 }
+
+// A VCD that declares 200 000 one-bit signals: signal selection is linear
+// (one flag a signal), not quadratic as it was (10^5 took 5.7 s, 10^6 ten
+// minutes), and the error lists a few of them.
+TEST(Regress, AHugeHeaderIsReadInLinearTime) {
+  std::string v = "$timescale 1us $end\n";
+  for (int i = 0; i < 200000; ++i) v += fmt::format("$var wire 1 s{} sig{} $end\n", i, i);
+  v += "$enddefinitions $end\n#0\n0s0\n#10\n";
+  const std::string file = write_file("regress/wide.vcd", v);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = run_servoscope(fmt::format("check '{}' --spec specs/hobby-servo-180.toml", file));
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("200000 1-bit signals in this capture; choose one with --signal"), std::string::npos) << r.err.substr(0, 300);
+  EXPECT_LT(s, 30.0);  // about 0.3 s here; the quadratic selection took minutes
+  auto one = run_servoscope(fmt::format("measure '{}' --signal sig199999", file));
+  EXPECT_EQ(one.status, 0) << one.err;
+}
+
+// Lines and files past their limits are refused with their location, never
+// buffered whole (a 2 GiB line took 4 GB of memory and a minute before).
+TEST(Regress, OverlongLinesAndFilesAreRefusedEarly) {
+  const std::string spec = source_path("specs/corridor-robot.toml");
+  const std::string log = write_file("regress/long.csv", "time_s,s1,s2,s3,s4,s5,s6\n" + std::string(100000, '1') + "\n");
+  auto a = run_servoscope(fmt::format("para --sensors '{}' --spec '{}'", log, spec));
+  EXPECT_EQ(a.status, 2);
+  EXPECT_NE(a.err.find("long.csv:2: error: a line longer than 64 KiB"), std::string::npos) << a.err;
+  const std::string trace = write_file("regress/long.txt", "# servoscope timer-trace 1\n" + std::string(10000, '#'));
+  auto b = run_servoscope(fmt::format("measure '{}' --format timer-trace", trace));
+  EXPECT_EQ(b.status, 2);
+  EXPECT_NE(b.err.find("long.txt:2: error: a line longer than 4 KiB"), std::string::npos) << b.err;
+  const std::string sched = write_file("regress/huge-schedule.txt", "1s angle=90\n");
+  std::filesystem::resize_file(sched, 17u << 20);  // sparse: 17 MiB without writing them
+  auto c = run_servoscope(fmt::format("generate --spec '{}' --schedule '{}' --to vcd -o /dev/null", spec, sched));
+  EXPECT_EQ(c.status, 2);
+  EXPECT_NE(c.err.find("a schedule file larger than 16 MiB"), std::string::npos) << c.err;
+  const std::string big = write_file("regress/big.toml", "[pulse]\nmin_ms = 1\nmax_ms = 2\n");
+  std::filesystem::resize_file(big, 2u << 20);
+  auto d = run_servoscope(fmt::format("spec '{}'", big));
+  EXPECT_EQ(d.status, 2);
+  EXPECT_NE(d.err.find("a spec file larger than 1 MiB"), std::string::npos) << d.err;
+}

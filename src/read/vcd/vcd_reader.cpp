@@ -28,6 +28,8 @@ constexpr std::array<std::uint8_t, 256> make_bit_table() {
 constexpr auto kBit = make_bit_table();
 
 constexpr std::size_t kMaxLine = 64u << 20;  // longer lines are not a VCD
+constexpr std::size_t kMaxVars = 4u << 20;   // declarations: 4 Mi, about 1 GB of header at most
+constexpr std::size_t kMaxName = 4096;       // an identifier code or a name
 
 struct StringHash {
   using is_transparent = void;
@@ -425,6 +427,11 @@ class VcdReader final : public Reader {
 
   void declare_var() {
     if (args_.size() < 4) fail_cmd("$var needs a type, a size, an identifier code and a name");
+    // limits that keep the header's memory bounded (about 250 B a declaration)
+    if (header_.vars.size() >= kMaxVars)
+      fail_cmd(fmt::format("more than {} $var declarations: not a capture servoscope reads", kMaxVars));
+    if (args_[2].size() > kMaxName || args_[3].size() > kMaxName)
+      fail_cmd(fmt::format("an identifier or a name longer than {} bytes", kMaxName));
     VarInfo v;
     v.type = args_[0];
     unsigned width = 0;
