@@ -270,7 +270,7 @@ class VcdReader final : public Reader {
     const Tick now = static_cast<Tick>(v);
     // every instant must fit 64 bits of femtoseconds, so that no duration
     // the reports compute from it can wrap
-    if (now > INT64_MAX / header_.timescale.fs_per_tick)
+    if (now > max_tick_)
       fail(t, fmt::format("time stamp #{} at {} is beyond {} s, the longest capture servoscope times exactly", now,
                           header_.timescale.to_string(), INT64_MAX / 1'000'000'000'000'000));
     if (!have_time_) {
@@ -409,6 +409,7 @@ class VcdReader final : public Reader {
         auto ts = parse_timescale(std::string_view(s).substr(0, digits), std::string_view(s).substr(digits));
         if (!ts) fail_cmd(fmt::format("bad $timescale '{}': expected 1, 10 or 100 and s, ms, us, ns, ps or fs", printable(s)));
         header_.timescale = *ts;
+        max_tick_ = INT64_MAX / ts->fs_per_tick;
         break;
       }
       case Cmd::scope:
@@ -535,6 +536,7 @@ class VcdReader final : public Reader {
   std::vector<std::string> scopes_;
   CaptureHeader header_;
   bool unterminated_ = false;  // reading the last line, which had no newline
+  Tick max_tick_ = INT64_MAX / Timescale{}.fs_per_tick;  // the last instant 64 bits of femtoseconds hold, set with the timescale
   std::array<std::int32_t, 256> id1_;
   std::array<std::int32_t, 256> fast1_;
   std::unordered_map<std::string, std::int32_t, StringHash, std::equal_to<>> ids_;
