@@ -36,6 +36,33 @@ double otsu(const std::vector<std::uint64_t>& n, const std::vector<double>& sum)
   return best / total;
 }
 
+// The first window's amplitude histogram: 1000 bins over its finite range
+// (count and sum a bin); empty when the window holds one value or none.
+struct WindowHistogram {
+  static constexpr int kBins = 1000;
+  float lo = INFINITY, hi = -INFINITY;
+  std::vector<std::uint64_t> count;
+  std::vector<double> sum;
+  std::uint64_t total = 0;
+  template <class Buffer>
+  explicit WindowHistogram(const Buffer& buffer) {
+    for (auto& b : buffer)
+      if (std::isfinite(b.v)) lo = std::min(lo, b.v), hi = std::max(hi, b.v);
+    if (!(hi > lo) || !std::isfinite(hi - lo)) return;
+    count.assign(kBins, 0);
+    sum.assign(kBins, 0);
+    const double scale = (kBins - 1) / (static_cast<double>(hi) - lo);
+    for (auto& b : buffer) {
+      if (!std::isfinite(b.v)) continue;
+      const int k = std::clamp(static_cast<int>((b.v - lo) * scale), 0, kBins - 1);
+      ++count[static_cast<std::size_t>(k)];
+      sum[static_cast<std::size_t>(k)] += b.v;
+      ++total;
+    }
+  }
+  bool empty() const { return count.empty(); }
+};
+
 }  // namespace
 
 void AnalogEdges::decide_levels() {
@@ -47,25 +74,16 @@ void AnalogEdges::decide_levels() {
   } else if (!buffer_.empty()) {
     // the finite samples only (invalid ones are NaN); no index below is
     // computed from a value that was not checked
-    float lo = INFINITY, hi = -INFINITY;
-    for (auto& b : buffer_)
-      if (std::isfinite(b.v)) lo = std::min(lo, b.v), hi = std::max(hi, b.v);
-    if (!(hi > lo) || !std::isfinite(hi - lo)) {
+    // histogram, then the mode of each half, refined to the mean of its bin
+    const WindowHistogram w(buffer_);
+    if (w.empty()) {
       flat_ = true;
       return;
     }
-    // histogram, then the mode of each half, refined to the mean of its bin
-    constexpr int kBins = 1000;
-    std::vector<std::uint64_t> count(kBins, 0);
-    std::vector<double> sum(kBins, 0);
-    const double scale = (kBins - 1) / (static_cast<double>(hi) - lo);
-    for (auto& b : buffer_) {
-      if (!std::isfinite(b.v)) continue;
-      const int k = std::clamp(static_cast<int>((b.v - lo) * scale), 0, kBins - 1);
-      ++count[static_cast<std::size_t>(k)];
-      sum[static_cast<std::size_t>(k)] += b.v;
-      ++surveyed;
-    }
+    constexpr int kBins = WindowHistogram::kBins;
+    const auto& count = w.count;
+    const auto& sum = w.sum;
+    surveyed = w.total;
     separability_ = otsu(count, sum);
     auto mode = [&](int from, int to) {
       int best = from;
@@ -208,23 +226,9 @@ void AnalogEdges::sample_any(Tick t, double v, std::uint32_t line) {
 // The first window is full: its levels stand when it shows two clear modes;
 // else the survey goes on over the whole record.
 void AnalogEdges::first_window_full() {
-  std::vector<std::uint64_t> count;
-  float lo = INFINITY, hi = -INFINITY;
-  for (auto& b : buffer_)
-    if (std::isfinite(b.v)) lo = std::min(lo, b.v), hi = std::max(hi, b.v);
-  if (hi > lo && std::isfinite(hi - lo)) {
-    constexpr int kBins = Survey::kBins;
-    count.assign(kBins, 0);
-    std::vector<double> sum(kBins, 0);
-    const double scale = (kBins - 1) / (static_cast<double>(hi) - lo);
-    for (auto& b : buffer_) {
-      if (!std::isfinite(b.v)) continue;
-      const int k = std::clamp(static_cast<int>((b.v - lo) * scale), 0, kBins - 1);
-      ++count[static_cast<std::size_t>(k)];
-      sum[static_cast<std::size_t>(k)] += b.v;
-    }
-    if (otsu(count, sum) >= kBimodal) return decide_levels();
-  }
+  const WindowHistogram w(buffer_);
+  if (!w.empty() && otsu(w.count, w.sum) >= kBimodal) return decide_levels();
+  const float lo = w.lo, hi = w.hi;
   surveying_ = true;
   survey_.emplace();
   bool any = false;

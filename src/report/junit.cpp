@@ -41,6 +41,12 @@ void testcase(std::ostream& out, const FileResult& r, const std::string& name, b
 // The rules judged per state.
 constexpr Rule kStateRules[] = {Rule::pulse_width, Rule::state_width, Rule::state_latency, Rule::end_dwell};
 
+// A state has testcases when the spec names it or a pulse was counted in it.
+bool state_listed(const FileResult& r, const Spec& spec, int s) {
+  const auto i = static_cast<std::size_t>(s);
+  return spec.state(s) || r.state_widths[i].count() || r.state_settling[i].count();
+}
+
 }  // namespace
 
 void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& spec) {
@@ -59,9 +65,7 @@ void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, co
     if (!r.doubts.empty()) ++c.tests, ++c.failures;  // the evidence testcase
     if (!r.state_source.empty())
       for (int s = 0; s <= 12; ++s) {
-        if (!spec.state(s) && r.state_widths[static_cast<std::size_t>(s)].count() == 0 &&
-            r.state_settling[static_cast<std::size_t>(s)].count() == 0)
-          continue;
+        if (!state_listed(r, spec, s)) continue;
         for (Rule rule : kStateRules) {
           if (!r.checked[static_cast<std::size_t>(rule)]) continue;
           ++c.tests;
@@ -117,9 +121,7 @@ void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, co
     }
     if (!r.state_source.empty())
       for (int s = 0; s <= 12; ++s) {
-        if (!spec.state(s) && r.state_widths[static_cast<std::size_t>(s)].count() == 0 &&
-            r.state_settling[static_cast<std::size_t>(s)].count() == 0)
-          continue;
+        if (!state_listed(r, spec, s)) continue;
         for (Rule rule : kStateRules) {
           if (!r.checked[static_cast<std::size_t>(rule)]) continue;
           testcase(out, r, fmt::format("state {} {}: {}", s, para::state_symbol(s), rule_name(rule)), true,
