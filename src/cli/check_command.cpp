@@ -175,11 +175,15 @@ Run setup_check(CLI::App& app) {
   t->add_option("--clock", o->clock, "The MCU clock, which a VCD does not record.")->capture_default_str();
   t->add_flag("--no-registers", o->no_registers, "Do not compare the pin with the width the registers give.");
   app.footer(
-      "Rules: pulse-width, period, frame-gap, end-dwell; with states also state-width, state-latency, para-state\n"
+      "Rules: signal (no pulses never passes), pulse-width, period, frame-gap, end-dwell; with states also\n"
+      "state-width, state-latency, para-state; with Timer1 registers traced, register-mismatch\n"
       "(see specs/README.md).\n"
       "Examples:\n  servoscope check captures/simavr/sweep.vcd --spec specs/hobby-servo-180.toml --junit servo.xml\n"
       "  servoscope check F0000CH1.CSV --spec specs/hobby-servo-180.toml --plot tds.svg --html report.html\n"
-      "Exit status: 0 every file passes, 1 a violation was found, 2 a file or the spec could not be read.");
+      "A verdict on unsound figures (no two clear levels, slow edges, a coarse time column, a state signal\n"
+      "above 12) is UNCERTAIN, never PASS.\n"
+      "Exit status: 0 every file passes on sound evidence, 1 a violation was found or a verdict is uncertain,\n"
+      "2 a file or the spec could not be read (the reports are still written, with the error).");
   return [o] { return run(*o); };
 }
 

@@ -20,7 +20,8 @@ int main(int argc, char** argv) {
       "  servoscope signals capture.vcd                      what the capture holds\n"
       "  servoscope generate --spec SPEC --schedule '1s angle=90; 1s angle=180' --to tek-tds -o F0000CH1.CSV\n"
       "\n"
-      "Exit status: 0 all checks pass, 1 a violation was found, 2 bad input or usage.",
+      "Exit status: 0 all checks pass, on sound evidence; 1 a violation was found, or the evidence cannot carry\n"
+      "a verdict (UNCERTAIN); 2 bad input or usage.",
       "servoscope"};
   // gnuplot runs behind a pipe: a gnuplot that dies must give an error, not a SIGPIPE.
   std::signal(SIGPIPE, SIG_IGN);

@@ -91,7 +91,9 @@ TEST_F(Cli, HelpTeachesAndExits0) {
   auto c = run("check --help");
   EXPECT_EQ(c.status, 0);
   EXPECT_NE(c.out.find("--junit"), std::string::npos);
-  EXPECT_NE(c.out.find("Rules: pulse-width, period, frame-gap, end-dwell"), std::string::npos);
+  EXPECT_NE(c.out.find("Rules: signal (no pulses never passes), pulse-width, period, frame-gap, end-dwell"),
+            std::string::npos);
+  EXPECT_NE(c.out.find("UNCERTAIN, never PASS"), std::string::npos);
 }
 
 TEST_F(Cli, MeasureSweepGolden) {
