@@ -18,7 +18,9 @@ void timeline(const PlotContext& c, const std::string& out) {
   auto& g = s.cmd();
   const auto [ylo, yhi] = width_range(rec, spec);
   g << "set title " << q(fmt::format("{} — {}: {} pulses, {}", fs::path(res.file).filename().string(), res.signal,
-                                     res.pulses(), res.passed() ? "pass" : fmt::format("FAIL ({} violations)", res.violations.total())))
+                                     res.pulses(), res.verdict() == "pass"        ? std::string("pass")
+                                     : res.verdict() == "uncertain" ? std::string("UNCERTAIN")
+                                                                    : fmt::format("FAIL ({} violations)", res.violations.total())))
     << "\n";
   g << "set xlabel 'time (s)'\nset ylabel 'pulse width (ms)'\nset grid lc rgb '#dddddd'\n" << time_range(res);
   g << fmt::format("set yrange [{}:{}]\nset ytics nomirror\n", ylo, yhi);

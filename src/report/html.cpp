@@ -66,27 +66,31 @@ figcaption { font-size: 0.9em; color: #555; }
 void write_html_report(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& spec,
                        const std::vector<std::vector<HtmlFigure>>& figures, const std::vector<HtmlFigure>& shared,
                        std::size_t max_violations) {
-  std::size_t failed = 0, errors = 0;
+  std::size_t failed = 0, errors = 0, uncertain = 0;
   std::array<std::uint64_t, kRuleCount> totals{};
   for (const auto& o : outcomes) {
     if (!o.result) {
       ++errors;
       continue;
     }
-    if (!o.result->passed()) ++failed;
+    if (o.result->verdict() == "fail") ++failed;
+    if (o.result->verdict() == "uncertain") ++uncertain;
     for (std::size_t i = 0; i < kRuleCount; ++i) totals[i] += o.result->violations.count(static_cast<Rule>(i));
   }
   std::string counts;
   for (std::size_t i = 0; i < kRuleCount; ++i)
     if (totals[i]) counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", rule_name(static_cast<Rule>(i)), totals[i]);
-  const bool pass = failed == 0 && errors == 0;
-  out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>servoscope report: "
-      << (pass ? "PASS" : "FAIL") << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n";
+  const bool pass = failed == 0 && errors == 0 && uncertain == 0;
+  // a failure outranks doubt, doubt outranks a pass
+  const char* word = pass ? "PASS" : failed || errors ? "FAIL" : "UNCERTAIN";
+  out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>servoscope report: " << word
+      << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n";
   out << "<h1>servoscope report</h1>\n";
-  out << fmt::format("<div class=\"verdict {}\" id=\"verdict\">{} — {} file{}: {} passed, {} failed{}{}</div>\n",
-                     pass ? "pass" : "fail", pass ? "PASS" : "FAIL", outcomes.size(), outcomes.size() == 1 ? "" : "s",
-                     outcomes.size() - failed - errors, failed, errors ? fmt::format(", {} unreadable", errors) : "",
-                     counts.empty() ? "" : esc(fmt::format(" ({})", counts)));
+  out << fmt::format("<div class=\"verdict {}\" id=\"verdict\">{} — {} file{}: {} passed, {} failed{}{}{}</div>\n",
+                     pass ? "pass" : "fail", word, outcomes.size(), outcomes.size() == 1 ? "" : "s",
+                     outcomes.size() - failed - errors - uncertain, failed,
+                     uncertain ? fmt::format(", {} uncertain", uncertain) : "",
+                     errors ? fmt::format(", {} unreadable", errors) : "", counts.empty() ? "" : esc(fmt::format(" ({})", counts)));
   std::ostringstream spec_text;
   write_spec_text(spec_text, spec);
   out << "<pre>" << esc(spec_text.str()) << "</pre>\n";

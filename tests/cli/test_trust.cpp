@@ -353,3 +353,17 @@ TEST(Trust, TruncationZeroWidthsAndClosedPipesAreHandledAsATool) {
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   EXPECT_EQ(read_file(err), "");  // no "Broken pipe" message
 }
+
+// A record with more than 1 % of its rows empty is not a sound record: the
+// verdict is uncertain, never PASS, whatever the widths say.
+TEST(Trust, ARecordFullOfHolesIsUncertain) {
+  std::string s = "time,ch1\n";
+  for (int i = 0; i < 8000; ++i)
+    s += i % 20 == 7 ? fmt::format("{:.6f},\n", i * 10e-6) : fmt::format("{:.6f},{}\n", i * 10e-6, servo_volts(i));
+  const std::string file = write_file("trust/holes.csv", s);
+  auto r = run_servoscope(fmt::format("check '{}' --spec specs/hobby-servo-180.toml --json -", file));
+  EXPECT_EQ(r.status, 1) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["verdict"], "uncertain") << j.dump();
+  EXPECT_EQ(j["uncertain"][0]["figure"], "rows");
+}

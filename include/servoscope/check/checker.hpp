@@ -49,7 +49,7 @@ struct Violation {
   char relation = '>';   // measured `relation` limit
   std::uint32_t line = 0;  // source line of `at`
   int state = -1;          // Para-analyzer state in force at `at`; -1 unknown
-  int expected = -1;       // para-state: the state the Para-analyzer gives
+  int expected = -1;       // para-state: the state the Para-analyzer gives; signal: the pulses found
 };
 
 // Every violation counted; the first `cap` of each rule kept, in the order

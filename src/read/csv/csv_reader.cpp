@@ -66,6 +66,13 @@ class CsvReader final : public Reader {
     if (skipped_ > 1)
       warnings_.add(first_skipped_, fmt::format("empty values: {} rows skipped, the first here{}", skipped_,
                                                 L_.uniform ? " (each keeps its place in the header's timing)" : ""));
+    // More than 1 % of the record missing: an edge inside a hole is timed
+    // across it, so the widths are not the instrument's.
+    if (skipped_ * 100 > rows_ + skipped_)
+      sink_.on_doubt("rows",
+                     fmt::format("{} of {} rows have no value: an edge that falls in a hole is interpolated across it",
+                                 skipped_, rows_ + skipped_),
+                     first_skipped_.line);
     for (const Chan& c : chans_)
       if (c.invalid)
         warnings_.add({file_, c.first_invalid, static_cast<std::uint32_t>(0)},
