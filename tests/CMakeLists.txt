@@ -36,6 +36,7 @@ set_tests_properties(simavr.captures_reproduce_and_pass simavr.firmware_faults_a
                      PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 servoscope_test(para test_para)
 servoscope_test(check test_states)
+servoscope_test(check test_sources)
 servoscope_test(read test_csv_reader)
 servoscope_test(avr test_timer1)
 servoscope_test(avr test_timer1_pin)

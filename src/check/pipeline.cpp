@@ -223,7 +223,8 @@ FileResult analyse(const std::string& file, const AnalysisOptions& options) {
   r.file = file;
   r.violations = ViolationLog(options.max_violations);
   Pipeline p(file, options, r);
-  r.format = read_capture(file, options.format, p, r.warnings, options.analog);
+  r.format = options.source ? read_capture(*options.source, file, options.format, p, r.warnings, options.analog)
+                            : read_capture(file, options.format, p, r.warnings, options.analog);
   return r;
 }
 

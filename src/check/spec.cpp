@@ -91,7 +91,6 @@ class SpecReader {
 }  // namespace
 
 Spec load_spec(const std::string& path) {
-  toml::table root;
   std::string text;
   {
     std::ifstream in(path, std::ios::binary);
@@ -103,6 +102,12 @@ Spec load_spec(const std::string& path) {
     in.seekg(0);
     text.assign(std::istreambuf_iterator<char>(in), {});
   }
+  return parse_spec(text, path);
+}
+
+Spec parse_spec(const std::string& text, const std::string& path) {
+  if (text.size() > kMaxSpecBytes) throw InputError({path, 0, 0}, "a spec file larger than 1 MiB: not a spec");
+  toml::table root;
   guard_toml(path, text);
   try {
     root = toml::parse(text, path);

@@ -124,7 +124,7 @@ void AnalogEdges::set_references(std::uint64_t surveyed, bool late) {
 
 // ---- the survey: levels from every sample until two clear modes appear ----
 
-void AnalogEdges::Survey::start(double from, double to) {
+void AmplitudeSurvey::start(double from, double to) {
   n.assign(kBins, 0);
   sum.assign(kBins, 0);
   lo = from;
@@ -133,7 +133,7 @@ void AnalogEdges::Survey::start(double from, double to) {
   vmax = from;
 }
 
-void AnalogEdges::Survey::add(double v) {
+void AmplitudeSurvey::add(double v) {
   // widen (bins merge in pairs) until v fits: to the right, or to the left
   // with the old range becoming the upper half
   for (int guard = 0; guard < 2100 && !(v >= lo && v < lo + kBins * width); ++guard) {
@@ -158,9 +158,9 @@ void AnalogEdges::Survey::add(double v) {
   vmax = std::max(vmax, v);
 }
 
-double AnalogEdges::Survey::separability() const { return otsu(n, sum); }
+double AmplitudeSurvey::separability() const { return otsu(n, sum); }
 
-std::pair<double, double> AnalogEdges::Survey::modes() const {
+std::pair<double, double> AmplitudeSurvey::modes() const {
   // the fullest bin of each half of [vmin, vmax], refined to its mean
   const double cut = (vmin + vmax) / 2;
   int lo_best = -1, hi_best = -1;

@@ -1,8 +1,9 @@
-// Reading a capture file: one pass, fixed-size chunks, never the whole file.
+// Reading a capture: one pass, fixed-size chunks, never the whole file.
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fmt/format.h>
@@ -15,49 +16,94 @@ namespace servoscope {
 namespace {
 
 constexpr std::size_t kChunk = 1u << 20;
-
-struct Fd {
-  int fd = -1;
-  ~Fd() {
-    if (fd >= 0) ::close(fd);
-  }
-};
+// What format detection looks at: the header of every format fits in it
+// (a VCD's first `$` or a CSV's header rows), and pipes may deliver less.
+constexpr std::size_t kDetectHead = 64u << 10;
 
 [[noreturn]] void os_error(const std::string& file, const char* what) {
   throw InputError({file, 0, 0}, fmt::format("{}: {}", what, std::strerror(errno)));
 }
 
-std::size_t read_some(int fd, char* buf, std::size_t n, const std::string& file) {
-  while (true) {
-    ssize_t r = ::read(fd, buf, n);
-    if (r >= 0) return static_cast<std::size_t>(r);
-    if (errno != EINTR) os_error(file, "cannot read");
+class FileSource : public ByteSource {
+ public:
+  explicit FileSource(const std::string& file) : file_(file), buf_(kChunk) {
+    fd_ = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) os_error(file, "cannot open");
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0) os_error(file, "cannot stat");
+    if (S_ISDIR(st.st_mode)) {
+      ::close(fd_);
+      throw InputError({file, 0, 0}, "is a directory, not a capture file");
+    }
+    ::posix_fadvise(fd_, 0, 0, POSIX_FADV_SEQUENTIAL);
   }
-}
+  ~FileSource() override { ::close(fd_); }
+  FileSource(const FileSource&) = delete;
+  FileSource& operator=(const FileSource&) = delete;
+
+  std::string_view next() override {
+    while (true) {
+      ssize_t r = ::read(fd_, buf_.data(), buf_.size());
+      if (r >= 0) return {buf_.data(), static_cast<std::size_t>(r)};
+      if (errno != EINTR) os_error(file_, "cannot read");
+    }
+  }
+
+ private:
+  std::string file_;
+  std::vector<char> buf_;
+  int fd_ = -1;
+};
 
 }  // namespace
 
-std::string read_capture(const std::string& file, std::string_view format, CaptureSink& sink, Warnings& warnings,
-                         const AnalogOptions& analog) {
-  Fd f;
-  f.fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
-  if (f.fd < 0) os_error(file, "cannot open");
-  struct stat st {};
-  if (::fstat(f.fd, &st) != 0) os_error(file, "cannot stat");
-  if (S_ISDIR(st.st_mode)) throw InputError({file, 0, 0}, "is a directory, not a capture file");
-  ::posix_fadvise(f.fd, 0, 0, POSIX_FADV_SEQUENTIAL);
+std::unique_ptr<ByteSource> open_file_source(const std::string& file) { return std::make_unique<FileSource>(file); }
 
-  std::vector<char> buf(kChunk);
-  std::size_t n = read_some(f.fd, buf.data(), buf.size(), file);
-  std::string fmt_id = format.empty() ? detect_format(file, std::string_view(buf.data(), n)) : std::string(format);
+std::string_view MemorySource::next() {
+  std::size_t n = bytes_.size();
+  if (chunk_size_) n = std::min(n, std::max<std::size_t>(1, chunk_size_()));
+  std::string_view chunk = bytes_.substr(0, n);
+  bytes_.remove_prefix(n);
+  return chunk;
+}
+
+std::string read_capture(ByteSource& source, const std::string& file, std::string_view format, CaptureSink& sink,
+                         Warnings& warnings, const AnalogOptions& analog) {
+  std::string_view chunk = source.next();
+  std::string head;  // only when the first chunk is too short to detect from
+  if (format.empty() && !chunk.empty() && chunk.size() < kDetectHead) {
+    head.assign(chunk);
+    while (head.size() < kDetectHead) {
+      chunk = source.next();
+      if (chunk.empty()) break;
+      head.append(chunk);
+    }
+  }
+  const std::string_view first = head.empty() ? chunk : std::string_view(head);
+  std::string fmt_id = format.empty() ? detect_format(file, first) : std::string(format);
   auto reader = make_reader(fmt_id, file, sink, warnings, analog);
-  while (n > 0) {
-    reader->feed(std::string_view(buf.data(), n));
+  if (!head.empty()) {
+    reader->feed(head);
     if (reader->done()) return fmt_id;
-    n = read_some(f.fd, buf.data(), buf.size(), file);
+    if (chunk.empty()) {  // the head was all there is
+      reader->finish();
+      return fmt_id;
+    }
+    chunk = source.next();
+  }
+  while (!chunk.empty()) {
+    reader->feed(chunk);
+    if (reader->done()) return fmt_id;
+    chunk = source.next();
   }
   reader->finish();
   return fmt_id;
+}
+
+std::string read_capture(const std::string& file, std::string_view format, CaptureSink& sink, Warnings& warnings,
+                         const AnalogOptions& analog) {
+  auto source = open_file_source(file);
+  return read_capture(*source, file, format, sink, warnings, analog);
 }
 
 }  // namespace servoscope

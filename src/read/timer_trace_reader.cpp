@@ -29,8 +29,9 @@ bool integer(std::string_view s, std::uint64_t& v) {
 
 class TimerTraceReader final : public Reader {
  public:
-  TimerTraceReader(std::string file, CaptureSink& sink, Warnings& w)
-      : file_(std::move(file)), sink_(sink), warnings_(w),
+  // (no warnings of its own: every oddity of a trace is an error or a doubt)
+  TimerTraceReader(std::string file, CaptureSink& sink, Warnings&)
+      : file_(std::move(file)), sink_(sink),
         pin_([this](std::uint64_t cycle, int level) { edge(cycle, level); }) {}
 
   void feed(std::string_view chunk) override {
@@ -168,7 +169,6 @@ class TimerTraceReader final : public Reader {
 
   std::string file_;
   CaptureSink& sink_;
-  Warnings& warnings_;
   Timer1Pin pin_;
   std::string tail_;
   std::uint32_t line_ = 0, write_line_ = 0;

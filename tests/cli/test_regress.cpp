@@ -23,7 +23,13 @@ struct Case {
 const Case kCases[] = {
     {"check vcd-1.vcd --spec ../../specs/corridor-robot.toml --json /dev/null", 2,
      "vcd-1.vcd:3:1: error: time stamp #12153815123042 at 1 ns is beyond 9223 s"},
+    {"measure vcd-fast-time-limit.vcd", 2,
+     "vcd-fast-time-limit.vcd:6:1: error: time stamp #180077930003156 at 10 ns is beyond 9223 s"},
     {"check csv-1.csv --spec ../../specs/corridor-robot.toml", 1, "(epoch time?)", true},
+    {"measure csv-tek-trigger-1e300.csv", 2, "csv-tek-trigger-1e300.csv: error: the header puts the record's start more"},
+    {"measure csv-interval-huge.csv", 2, "csv-interval-huge.csv: error: the header gives a sample interval of more than 1000 s"},
+    {"measure csv-siglent-last-time-1e300.csv", 0,
+     "csv-siglent-last-time-1e300.csv:7: warning: the time column says 1e+300 s where the header's sample interval", true},
     {"check csv-exc-1.csv --spec ../../specs/corridor-robot.toml --json -", 1, "\"signal\": \"secon\xEF\xBF\xBD", true},
     {"check timer_trace-1.txt --format timer-trace --spec ../../specs/corridor-robot.toml --json /dev/null", 1, ""},
     {"check timer_trace-1b.txt --format timer-trace --spec ../../specs/corridor-robot.toml", 2,

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "servoscope/read/analog_edges.hpp"
+#include "servoscope/read/byte_source.hpp"
 #include "servoscope/check/checker.hpp"
 #include "servoscope/base/diagnostic.hpp"
 #include "servoscope/measure/pulse.hpp"
@@ -38,6 +39,7 @@ struct AnalysisOptions {
   std::size_t max_violations = 1000;   // kept in full; all are counted
   PulseListener* listener = nullptr;
   TapWindow tap;                       // sees an analog signal's samples (a zoom plot's second pass)
+  ByteSource* source = nullptr;        // read from here, not from the file (which then only names it)
 
   // Where the Para-analyzer state comes from (at most one of the first three;
   // sensors may also come with a state signal or log, to check para-state):

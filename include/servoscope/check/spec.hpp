@@ -66,5 +66,7 @@ struct Spec {
 
 // Throws InputError located at the offending line of the spec file.
 Spec load_spec(const std::string& path);
+// The same from the spec's text; `path` names it in messages.
+Spec parse_spec(const std::string& text, const std::string& path);
 
 }  // namespace servoscope

@@ -48,6 +48,22 @@ struct EdgeMetrics {
   double overshoot = 0;   // beyond the level the edge went to, fraction of the amplitude
 };
 
+// The amplitude histogram of every sample while no two clear modes appeared
+// (at namespace scope: an optional of a nested class with member initialisers
+// is not constructible inside its enclosing class, for clang).
+struct AmplitudeSurvey {
+  static constexpr int kBins = 1000;
+  double lo = 0, width = 0;  // bin k holds [lo + k·width, lo + (k+1)·width)
+  std::vector<std::uint64_t> n;
+  std::vector<double> sum;
+  std::uint64_t total = 0;
+  double vmin = 0, vmax = 0;
+  void start(double lo, double hi);
+  void add(double v);
+  double separability() const;
+  std::pair<double, double> modes() const;  // of the lower and upper half of [vmin, vmax]
+};
+
 class AnalogEdges {
  public:
   static constexpr std::size_t kLevelSamples = 1u << 18;
@@ -93,19 +109,7 @@ class AnalogEdges {
   void deliver(Tick t, int level, std::uint32_t line);
   static Tick cross(Tick t0, double v0, Tick t1, double v1, double ref);
 
-  // The amplitude histogram of every sample while no two clear modes appeared.
-  struct Survey {
-    static constexpr int kBins = 1000;
-    double lo = 0, width = 0;  // bin k holds [lo + k·width, lo + (k+1)·width)
-    std::vector<std::uint64_t> n;
-    std::vector<double> sum;
-    std::uint64_t total = 0;
-    double vmin = 0, vmax = 0;
-    void start(double lo, double hi);
-    void add(double v);
-    double separability() const;
-    std::pair<double, double> modes() const;  // of the lower and upper half of [vmin, vmax]
-  };
+  using Survey = AmplitudeSurvey;
   void survey(Tick t, double v, std::uint32_t line);
   void decide_from_survey(bool bimodal);
   void replay_ring();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "servoscope/read/analog_edges.hpp"
+#include "servoscope/read/byte_source.hpp"
 #include "servoscope/read/capture.hpp"
 #include "servoscope/base/diagnostic.hpp"
 
@@ -33,5 +34,11 @@ std::unique_ptr<Reader> make_reader(std::string_view format, const std::string& 
 // returns the format used. Throws InputError for unreadable files.
 std::string read_capture(const std::string& file, std::string_view format, CaptureSink& sink, Warnings& warnings,
                          const AnalogOptions& analog = {});
+
+// The same from `source`; `file` names the input in messages. Detection sees
+// at least the first 64 KiB (or all of a shorter input), however small the
+// source's chunks.
+std::string read_capture(ByteSource& source, const std::string& file, std::string_view format, CaptureSink& sink,
+                         Warnings& warnings, const AnalogOptions& analog = {});
 
 }  // namespace servoscope

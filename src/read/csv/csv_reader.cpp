@@ -205,7 +205,20 @@ class CsvReader final : public Reader {
     values_.resize(chans_.size());
     time_exp10_ = std::round(std::log10(L_.time_scale));
     time_exp10_ok_ = std::fabs(std::pow(10.0, time_exp10_) / L_.time_scale - 1) < 1e-12;
-    if (L_.uniform) sink_.on_resolution(L_.dt);
+    if (L_.uniform) {
+      // a header-timed record's interval and start as a capture can have
+      // them: beyond, the header is damaged and t0 + n·dt would leave 64 bits
+      if (!(L_.dt > 0) || L_.dt > kMaxInterval)
+        fail(0, 0, fmt::format("the header gives a sample interval {}: not one of a capture (0 < interval ≤ 1000 s)",
+                               L_.dt > 0 ? "of more than 1000 s" : "of 0 s or less"));
+      if (L_.t0 <= -kMaxAbsoluteFs || L_.t0 >= kMaxAbsoluteFs)
+        fail(0, 0, L_.t0 == INT64_MAX || L_.t0 == -INT64_MAX
+                       ? std::string("the header puts the record's start more than 9200 s from its trigger: beyond the "
+                                     "longest capture servoscope times exactly")
+                       : fmt::format("the header puts the record's start at {} s: beyond ±9200 s, the longest capture "
+                                     "servoscope times exactly", seconds_from_femtos(L_.t0)));
+      sink_.on_resolution(L_.dt);
+    }
     // the hot path: one analog channel right after a time column in units of 10^k s
     fast_ = !L_.digital && !L_.uniform && L_.has_time_col && L_.time_col == 0 && !L_.decimal_comma && chans_.size() == 1 &&
             chans_[0].col == 1 && chans_[0].edges && time_exp10_ok_;
@@ -262,8 +275,8 @@ class CsvReader final : public Reader {
     }
     Tick t = 0;
     if (L_.uniform) {
-      if (L_.t0_from_first_row && rows_ == 0) L_.t0 = time_field(line) - static_cast<Femtos>(holes_) * L_.dt;
-      const Femtos fs = L_.t0 + static_cast<Femtos>(rows_ + holes_) * L_.dt;
+      if (L_.t0_from_first_row && rows_ == 0) L_.t0 = sample_time(time_field(line), -static_cast<Femtos>(holes_), line);
+      const Femtos fs = sample_time(L_.t0, static_cast<Femtos>(rows_ + holes_), line);
       t = fs >= 0 ? fs / kFsPerTick : -((-fs + kFsPerTick - 1) / kFsPerTick);
       if (L_.has_time_col) {
         last_time_text_.assign(fields_[L_.time_col]);
@@ -305,6 +318,16 @@ class CsvReader final : public Reader {
   void skip_row(std::uint32_t line, std::size_t col) {
     if (skipped_++ == 0) first_skipped_ = {file_, line, static_cast<std::uint32_t>(col)};
     if (L_.uniform) ++holes_;
+  }
+
+  // from + n sample intervals, refused beyond ±9200 s rather than wrapped
+  Femtos sample_time(Femtos from, Femtos n, std::uint32_t line) const {
+    Femtos fs = 0;
+    if (__builtin_mul_overflow(n, L_.dt, &fs) || __builtin_add_overflow(fs, from, &fs) || fs <= -kMaxAbsoluteFs ||
+        fs >= kMaxAbsoluteFs)
+      fail(line, 0, fmt::format("sample {} of the record, at the header's interval of {} s, is beyond ±9200 s", n,
+                                seconds_from_femtos(L_.dt)));
+    return fs;
   }
 
   Femtos time_field(std::uint32_t line) {
@@ -354,8 +377,9 @@ class CsvReader final : public Reader {
     if (!L_.uniform || !L_.has_time_col || last_time_text_.empty()) return;
     double v = 0;
     if (!parse_number(last_time_text_, L_.decimal_comma, v)) return;
-    const Femtos data = femtos_from_seconds(v * L_.time_scale);
-    if (std::llabs(data - last_rebuilt_) > L_.dt)
+    // in seconds, not femtoseconds: the column may say anything, 1e300 too
+    const double data = v * L_.time_scale;
+    if (!(std::fabs(data - seconds_from_femtos(last_rebuilt_)) <= seconds_from_femtos(L_.dt)))
       warnings_.add({file_, last_time_line_, 0},
                     fmt::format("the time column says {:.9g} s where the header's sample interval gives {:.9g} s; "
                                 "the header's timing is used",
@@ -381,6 +405,7 @@ class CsvReader final : public Reader {
   bool offset_ = false;                     // times counted from the first stamp (epoch-scale stamps)
   Decimal origin_;
   static constexpr Femtos kMaxAbsoluteFs = 9'200'000'000'000'000'000;  // ±9200 s: beyond, stamps are offsets
+  static constexpr Femtos kMaxInterval = 1'000'000'000'000'000'000;     // 1000 s between samples
   std::uint64_t repeats_ = 0;               // rows whose time equals the row before (a coarse time column)
   std::uint32_t first_repeat_ = 0;                 // skipped rows of a header-timed record
   std::uint64_t skipped_ = 0;               // rows skipped for an empty value

@@ -36,7 +36,10 @@ bool starts_with_ci(std::string_view s, std::string_view prefix);
 // Seconds per unit of a time (base 's') or volts per unit of a value (base
 // 'v'): "(ms)", "us", "µs" (U+00B5 or U+03BC), "(mV)"…; 0 when unknown.
 double unit_scale(std::string_view u, char base);
-double rate_of(std::string_view s);  // "1 MHz", "250 kHz", "24000000" → Hz
+double rate_of(std::string_view s);
+// `samples` sample intervals of `dt`, rounded; saturated at ±INT64_MAX
+// beyond 64 bits (the reader then refuses the record's start as too far).
+Femtos samples_to_femtos(double samples, Femtos dt);  // "1 MHz", "250 kHz", "24000000" → Hz
 
 // ---- the dialects, one file each ----
 Layout parse_tek_tds(const std::string& file, const std::vector<HeadLine>& head);

@@ -1,6 +1,7 @@
 // The pieces every CSV dialect's header is made of: fields, numbers, units,
 // time column names, sample rates.
 #include <cctype>
+#include <cmath>
 #include <string>
 
 #include "dialect.hpp"
@@ -114,6 +115,12 @@ double rate_of(std::string_view s) {
   if (u.starts_with("MHz")) return v * 1e6;
   if (u.starts_with("kHz")) return v * 1e3;
   return v;
+}
+
+Femtos samples_to_femtos(double samples, Femtos dt) {
+  const double fs = samples * static_cast<double>(dt);
+  if (!(std::fabs(fs) < 9.2e18)) return std::isnan(fs) ? 0 : fs < 0 ? -INT64_MAX : INT64_MAX;
+  return static_cast<Femtos>(std::llround(fs));
 }
 
 }  // namespace servoscope::csv

@@ -32,7 +32,7 @@ Layout parse_tek_mdo(const std::string& file, const std::vector<HeadLine>& head)
       if (interval > 0) {
         L.uniform = true;
         L.dt = femtos_from_seconds(interval);
-        if (has_zero) L.t0 = -static_cast<Femtos>(std::llround(zero * static_cast<double>(L.dt)));
+        if (has_zero) L.t0 = samples_to_femtos(-zero, L.dt);
         else L.t0_from_first_row = true;
       }
       return L;

@@ -34,7 +34,7 @@ Layout parse_tek_tds(const std::string& file, const std::vector<HeadLine>& head)
     fail(file, 1, "this is an FFT/MATH export (Horizontal Units Hz), not a time record: save the channel's waveform instead");
   if (!(interval > 0)) fail(file, 2, "Tektronix header without a Sample Interval");
   L.dt = femtos_from_seconds(interval);
-  L.t0 = -static_cast<Femtos>(std::llround(trigger * static_cast<double>(L.dt)));
+  L.t0 = samples_to_femtos(-trigger, L.dt);
   L.channels.push_back({sources[0].empty() ? "CH1" : sources[0], 4, 1.0});
   if (two) L.channels.push_back({sources[1].empty() ? "CH2" : sources[1], 10, 1.0});
   L.first_data = 0;  // data start on the first row, beside the header

@@ -173,7 +173,7 @@ class VcdReader final : public Reader {
         for (unsigned d; (d = static_cast<unsigned>(*q) - '0') < 10; ++q) v = v * 10 + d;
         if (q == p + 1 || q - p > 18 || static_cast<unsigned char>(*q) > ' ') return p;
         const Tick now = static_cast<Tick>(v);
-        if (!have_time_ || now < time_) return p;
+        if (!have_time_ || now < time_ || now > max_tick_) return p;
         time_ = now;
         p = q;
       } else if (c == '0' || c == '1') {

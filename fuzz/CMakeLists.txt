@@ -1,0 +1,48 @@
+# One libFuzzer harness per input path (README: Fuzzing). With
+# SERVOSCOPE_FUZZ (clang) they are fuzzers, run by scripts/fuzz; in every
+# other build they get a plain main() that replays their seeds, their
+# committed corpus and the regression inputs once, as ctest cases (so the
+# ASan+UBSan build of scripts/test replays them too).
+#
+# fuzz/seeds/TARGET holds the hand-made seeds, readable; fuzz/corpus/TARGET.tar.xz
+# what the campaigns grew from them (scripts/fuzz merges and repacks it), unpacked
+# here into the build tree.
+set(SERVOSCOPE_FUZZ_TARGETS vcd csv timer_trace logs spec schedule)
+
+add_library(servoscope_fuzz_support STATIC harness.cpp capture_harness.cpp)
+target_link_libraries(servoscope_fuzz_support PUBLIC servoscope_core)
+target_compile_definitions(servoscope_fuzz_support PRIVATE SERVOSCOPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The regression inputs (tests/regress) each harness replays, by file name.
+set(regress_vcd "vcd-*")
+set(regress_csv "csv-*")
+set(regress_timer_trace "*timer_trace-*;*timer-trace-*")
+set(regress_logs "sensor_log-*.csv;logs-*")
+set(regress_spec "spec-*;hand-spec-*")
+set(regress_schedule "schedule-*")
+
+foreach(t IN LISTS SERVOSCOPE_FUZZ_TARGETS)
+  add_executable(fuzz-${t} fuzz_${t}.cpp)
+  target_link_libraries(fuzz-${t} PRIVATE servoscope_fuzz_support)
+  if(SERVOSCOPE_FUZZ)
+    target_link_options(fuzz-${t} PRIVATE -fsanitize=fuzzer)
+  else()
+    target_sources(fuzz-${t} PRIVATE replay_main.cpp)
+    set(inputs "")
+    foreach(pattern IN LISTS regress_${t})
+      file(GLOB found CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/regress/${pattern})
+      list(APPEND inputs ${found})
+    endforeach()
+    set(archive ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t}.tar.xz)
+    set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus/${t})
+    file(REMOVE_RECURSE ${corpus})
+    file(MAKE_DIRECTORY ${corpus})
+    file(ARCHIVE_EXTRACT INPUT ${archive} DESTINATION ${corpus})
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${archive})
+    if(SERVOSCOPE_TESTS)
+      add_test(NAME Fuzz.replay.${t}
+               COMMAND fuzz-${t} ${CMAKE_CURRENT_SOURCE_DIR}/seeds/${t} ${corpus} ${inputs})
+      set_tests_properties(Fuzz.replay.${t} PROPERTIES TIMEOUT 300 LABELS fuzz)
+    endif()
+  endif()
+endforeach()

@@ -1,0 +1,54 @@
+#include "capture_harness.hpp"
+
+#include <sstream>
+
+#include "harness.hpp"
+#include "servoscope/check/analysis.hpp"
+#include "servoscope/check/spec.hpp"
+#include "servoscope/report/report.hpp"
+
+namespace fuzz {
+
+using namespace servoscope;
+
+void check_capture(std::string_view input, std::string_view format) {
+  static const Spec spec = load_spec(source_path("specs/corridor-robot.toml"));
+  Chunks chunks(input);
+  MemorySource source(input, chunks.whole() ? std::function<std::size_t()>{} : [&chunks] { return chunks(); });
+  AnalysisOptions o;
+  o.format = std::string(format);
+  o.source = &source;
+  o.spec = chunks.draw() % 4 ? &spec : nullptr;  // measure alone, a time in four
+  o.infer_states = o.spec && chunks.draw() % 2;
+  o.polarity = chunks.draw() % 8 ? Polarity::high : Polarity::low;
+  o.max_violations = 20;
+
+  std::vector<FileOutcome> outcomes(1);
+  outcomes[0].file = "fuzz-input";
+  try {
+    outcomes[0].result = analyse("fuzz-input", o);
+  } catch (const InputError& e) {
+    outcomes[0].error = e.what();  // the reports still carry the error, as the CLI's do
+  }
+  write_reports(outcomes, o.spec, chunks.draw());
+}
+
+void write_reports(const std::vector<servoscope::FileOutcome>& outcomes, const servoscope::Spec* spec,
+                   std::uint64_t choice) {
+  static std::ostringstream text;  // reused: the reports are written, not kept
+  text.str("");
+  // one format per input, chosen by the input: every format meets every kind
+  // of result over a campaign, at a third of the cost per execution
+  switch (choice % 3) {
+    case 0:
+      if (outcomes[0].result && !spec) write_measure_text(text, *outcomes[0].result);
+      if (spec) write_check_text(text, outcomes, *spec, 5);
+      break;
+    case 1: text << json_results(outcomes, spec); break;
+    default:
+      if (spec) write_junit(text, outcomes, *spec);
+      else text << json_results(outcomes, spec);
+  }
+}
+
+}  // namespace fuzz

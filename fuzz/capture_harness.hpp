@@ -1,0 +1,21 @@
+// The capture harnesses' common path: `servoscope check` on one capture held
+// in memory, fed to the reader in the input's own chunk sizes, then every
+// report format written (text, JSON, JUnit), as the CLI writes them.
+#pragma once
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "servoscope/report/report.hpp"
+
+namespace fuzz {
+
+// `format`: a --format id, or "" to detect it as the CLI does.
+void check_capture(std::string_view input, std::string_view format);
+
+// One of the report formats for `outcomes` (text, JSON, JUnit), chosen by
+// `choice`; without a spec, the measure report.
+void write_reports(const std::vector<servoscope::FileOutcome>& outcomes, const servoscope::Spec* spec,
+                   std::uint64_t choice);
+
+}  // namespace fuzz

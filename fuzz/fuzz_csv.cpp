@@ -1,0 +1,20 @@
+// libFuzzer harness: scope and logic-analyser CSV — dialect detection, the
+// dialect's header parser, the rows and, for analog channels, the level
+// estimation and edge finding — through check.
+#include <string>
+
+#include "capture_harness.hpp"
+#include "harness.hpp"
+#include "servoscope/read/formats.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view input = fuzz::text(data, size);
+  // inputs the detection sends to another reader belong to another harness
+  bool csv = true;
+  fuzz::accept_input_errors([&] {
+    const std::string f = servoscope::detect_format("fuzz-input", input.substr(0, 64u << 10));
+    csv = f != "vcd" && f != "timer-trace";
+  });
+  if (csv) fuzz::check_capture(input, "");
+  return 0;
+}
