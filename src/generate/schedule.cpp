@@ -104,6 +104,9 @@ Schedule parse_schedule(std::string_view text, const std::string& name) {
     // a CSV header row naming the columns
     if (out.empty() && (piece.starts_with("duration") || piece.starts_with("time"))) return;
     Location at{name, line, static_cast<std::uint32_t>(b - line_start + lead + 1)};
+    if (out.size() >= kMaxSegments)
+      throw InputError(at, fmt::format("more than {} segments: not a schedule servoscope draws (join repeated ones)",
+                                       kMaxSegments));
     out.push_back(SegmentParser(piece, at).parse());
   };
   std::size_t seg_start = 0;
@@ -158,10 +161,14 @@ Schedule schedule_from_sensors(const std::string& path, const Spec& spec) {
     s.state = para::state_of(r.mu, r.lambda, spec.control, spec.chain);
     s.kind = s.state == 0 ? Segment::Kind::off : Segment::Kind::state;
     // Merge rows that command the same thing into one segment.
-    if (!out.empty() && out.back().kind == s.kind && out.back().state == s.state)
+    if (!out.empty() && out.back().kind == s.kind && out.back().state == s.state) {
       out.back().duration += duration;  // bounded: plan_pulses checks the total
-    else
+    } else {
+      if (out.size() >= kMaxSegments)
+        throw InputError(s.at, fmt::format("more than {} changes of state: not a schedule servoscope draws "
+                                           "(thin the log)", kMaxSegments));
       out.push_back(s);
+    }
   };
   while (log.next(row)) {
     if (have && row.time > prev.time) push(prev, row.time - prev.time);

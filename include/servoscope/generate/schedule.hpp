@@ -30,6 +30,10 @@ struct Segment {
 
 using Schedule = std::vector<Segment>;
 
+// A schedule holds at most this many segments (about 100 MB): more is an
+// error at the first one too many, not memory exhausted.
+inline constexpr std::size_t kMaxSegments = 1u << 20;
+
 // Parses schedule text; `name` locates errors (a file name, or "--schedule").
 // Throws InputError at the offending line and column.
 Schedule parse_schedule(std::string_view text, const std::string& name);

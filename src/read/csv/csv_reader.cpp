@@ -12,6 +12,7 @@ namespace {
 
 constexpr std::size_t kHeadLines = 64;     // a header is read from at most this many lines
 constexpr std::size_t kMaxLine = 1u << 20;
+constexpr std::size_t kMaxChannels = 4096;  // instruments have 1 to 64; a data logger a few hundred
 constexpr Femtos kFsPerTick = 1000;        // CSV times are picoseconds
 
 class CsvReader final : public Reader {
@@ -167,6 +168,9 @@ class CsvReader final : public Reader {
     for (std::size_t i = 0; i < head_text_.size(); ++i)
       head.push_back({head_text_[i], static_cast<std::uint32_t>(i + 1)});
     L_ = csv::parse_header(dialect_, file_, head);
+    if (L_.channels.size() > kMaxChannels)
+      fail(static_cast<std::uint32_t>(std::max<std::size_t>(1, L_.first_data)), 0,
+           fmt::format("{} channels: more than {}, not a capture servoscope reads", L_.channels.size(), kMaxChannels));
 
     CaptureHeader h;
     h.format = L_.dialect;
