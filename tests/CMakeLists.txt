@@ -34,7 +34,10 @@ add_test(NAME simavr.captures_reproduce_and_pass
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/simavr_capture.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
 add_test(NAME simavr.firmware_faults_are_caught
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/simavr_faults.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
+add_test(NAME simavr.firmware_styles_judged_for_the_right_reason
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/simavr_styles.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
 set_tests_properties(simavr.captures_reproduce_and_pass simavr.firmware_faults_are_caught
+                     simavr.firmware_styles_judged_for_the_right_reason
                      PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 servoscope_test(para test_para)
 servoscope_test(check test_states)

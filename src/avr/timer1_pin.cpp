@@ -27,6 +27,12 @@ bool Timer1Pin::phase_correct() const {
 
 void Timer1Pin::set_pin(std::uint64_t cycle, int level) {
   if (level == pin_) return;
+  if (changes_ >= kMaxChanges) {
+    exhausted_ = true;
+    exhausted_at_ = cycle;
+    running_ = false;
+    return;
+  }
   pin_ = level;
   ++changes_;
   out_(cycle, level);
@@ -110,6 +116,7 @@ void Timer1Pin::run_until(std::uint64_t until) {
 }
 
 void Timer1Pin::write(std::uint64_t cycle, T1Reg r, std::uint8_t v) {
+  if (exhausted_) return;
   run_until(cycle);
   sync(cycle);
   const bool was = running_;

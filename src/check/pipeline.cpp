@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <memory>
 #include <optional>
 
@@ -15,6 +16,25 @@
 
 namespace servoscope {
 namespace {
+
+bool iequals(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+// The AVR timers' compare outputs: OC0A, OC1B, OC2, OC3C…
+bool is_compare_output(std::string_view pin) {
+  return pin.size() >= 3 && pin.size() <= 4 && (pin[0] == 'O' || pin[0] == 'o') && (pin[1] == 'C' || pin[1] == 'c') &&
+         std::isdigit(static_cast<unsigned char>(pin[2])) &&
+         (pin.size() == 3 || std::string_view("ABCabc").find(pin[3]) != std::string_view::npos);
+}
+
+std::string signal_name(const CaptureHeader& h, std::uint32_t signal) {
+  for (const auto& v : h.vars)
+    if (v.signal == signal) return v.name;
+  return {};
+}
 
 class Pipeline final : public CaptureSink, public PulseSink {
  public:
@@ -52,6 +72,19 @@ class Pipeline final : public CaptureSink, public PulseSink {
     }
     reg_first_ = probes.size();
     if (opt_.registers && opt_.spec) reg_of_ = timer1_register_signals(h);
+    if (!reg_of_.empty()) {
+      // the registers describe OC1A only: any other pin is not judged by them, and said so
+      const std::string pin = opt_.register_pin.empty() ? signal_name(h, c.probe.signal) : opt_.register_pin;
+      if (!iequals(pin, "OC1A")) {
+        r_.not_judged[static_cast<std::size_t>(Rule::register_mismatch)] =
+            is_compare_output(pin)
+                ? fmt::format("{} is not OC1A: servoscope's register model draws Timer1's OC1A only", pin)
+                : fmt::format("the signal '{}' is not named OC1A, the pin the Timer1 registers drive; if it is "
+                              "OC1A, give --register-pin OC1A",
+                              pin);
+        reg_of_.clear();
+      }
+    }
     for (auto& [signal, reg] : reg_of_) probes.push_back({signal, -1});
     if (opt_.spec) {
       checker_.emplace(*opt_.spec, h.timescale, r_.violations);
@@ -110,7 +143,30 @@ class Pipeline final : public CaptureSink, public PulseSink {
     detector_.finish();
     if (checker_) checker_->end(end);
     if (states_) states_->end(end);
-    if (registers_) r_.register_artefacts = registers_->artefacts();
+    if (registers_) {
+      registers_->finish(end);
+      r_.register_artefacts = registers_->artefacts();
+      if (registers_->judged() == 0 && registers_->disconnected() > 0) {
+        r_.checked[static_cast<std::size_t>(Rule::register_mismatch)] = false;
+        r_.not_judged[static_cast<std::size_t>(Rule::register_mismatch)] = fmt::format(
+            "COM1A is 00 ({}): OC1A is disconnected, so the pin is a port bit that software drives and the Timer1 "
+            "registers say nothing of it",
+            registers_->tccr1a_written() ? "as TCCR1A was written" : "TCCR1A never written, its reset value");
+      } else if (registers_->exhausted()) {
+        const std::string why = fmt::format(
+            "past {} s the Timer1 registers toggle OC1A more than {} times: no servo signal, and more than servoscope "
+            "models", format_instant(ts_.seconds(registers_->exhausted_at()), ts_.tick_seconds()), Timer1Pin::kMaxChanges);
+        if (registers_->judged() == 0) {
+          r_.checked[static_cast<std::size_t>(Rule::register_mismatch)] = false;
+          r_.not_judged[static_cast<std::size_t>(Rule::register_mismatch)] = why;
+        } else {
+          r_.warnings.add({file_, 0, 0}, "register-mismatch judged only in part: " + why);
+        }
+      } else if (registers_->disconnected() > 0) {
+        r_.warnings.add({file_, 0, 0}, fmt::format("{} pulses while COM1A was 00 (OC1A disconnected) were not compared "
+                                                   "with the Timer1 registers", registers_->disconnected()));
+      }
+    }
     if (states_) {
       r_.state_widths = states_->widths();
       r_.state_settling = states_->settling();

@@ -34,32 +34,65 @@ void RegisterCheck::write(Tick t, T1Reg r, std::uint8_t v) {
   const bool running = regs_.prescaler() != 0;
   regs_.write(r, v);
   if (r == T1Reg::tccr1b && running && regs_.prescaler() == 0) restarts_.push_back(t);
+  if (r == T1Reg::tccr1a) tccr1a_written_ = true;
   pin_.write(cycle_of(t), r, v);
 }
 
+void RegisterCheck::missing(const Expected& e) {
+  if (e.seen) return;
+  // in a frame of the work-around's restart, simavr's artefact, not the firmware's
+  while (!restarts_.empty() && restarts_.front() < e.rise) restarts_.pop_front();
+  if (!restarts_.empty() && restarts_.front() <= e.fall) {
+    ++artefacts_;
+    return;
+  }
+  Femtos w = 0;
+  if (__builtin_mul_overflow(e.fall - e.rise, ts_.fs_per_tick, &w)) w = INT64_MAX / 2;
+  log_.add({Rule::register_mismatch, e.rise, 0, w, '!', 0, -1});
+}
+
 void RegisterCheck::on_pulse(const Pulse& p, int state) {
+  if (pin_.exhausted()) return;
+  if (regs_.com1a() == 0) {
+    ++disconnected_;  // OC1A disconnected: the registers say nothing of this pin
+    return;
+  }
+  ++judged_;
   const int n = std::max(regs_.prescaler(), 1);
   const Femtos tolerance = static_cast<Femtos>(n * fs_per_cycle_) + ts_.fs_per_tick;
   const Tick tol = ts_.ceil_ticks(tolerance);
   // the capture has been read up to the next rise: the registers are known that far
   pin_.run_until(cycle_of(p.period >= 0 ? p.rise + p.period : p.fall + tol));
   // the rebuilt pulse nearest to this one (the two drift apart by the
-  // simulator's artefacts, never by a frame)
-  while (expected_.size() >= 2 && std::llabs(expected_[1].rise - p.rise) <= std::llabs(expected_[0].rise - p.rise))
+  // simulator's artefacts, never by a frame); those passed over never
+  // reached the pin
+  const Tick near = ts_.ceil_ticks(femtos_from_seconds(1e-3));
+  while (expected_.size() >= 2 && std::llabs(expected_[1].rise - p.rise) <= std::llabs(expected_[0].rise - p.rise)) {
+    if (expected_[0].rise < p.rise - near) missing(expected_[0]);
     expected_.pop_front();
+  }
   while (!restarts_.empty() && restarts_.front() < p.rise - tol) restarts_.pop_front();
   const bool restarted = !restarts_.empty() && restarts_.front() <= p.fall;
-  const Tick near = ts_.ceil_ticks(femtos_from_seconds(1e-3));
   Femtos expected_width = 0;
   bool mismatch = true;
   if (!expected_.empty() && std::llabs(expected_.front().rise - p.rise) <= near) {
     const Tick w = expected_.front().fall - expected_.front().rise;
     if (__builtin_mul_overflow(w, ts_.fs_per_tick, &expected_width)) expected_width = INT64_MAX / 2;
     mismatch = std::llabs(p.width() - w) > tol;
+    expected_.front().seen = true;
   }
   if (!mismatch) return;
   if (restarted) ++artefacts_;
   else log_.add({Rule::register_mismatch, p.rise, p.width(), expected_width, '~', p.line, state});
+}
+
+void RegisterCheck::finish(Tick end) {
+  if (regs_.com1a() == 0 && judged_ == 0) return;  // never connected: nothing to say of this pin
+  pin_.run_until(cycle_of(end));
+  const Tick until = pin_.exhausted() ? tick_of(pin_.exhausted_at()) : end;
+  for (const Expected& e : expected_)
+    if (e.fall <= until) missing(e);
+  expected_.clear();
 }
 
 }  // namespace servoscope

@@ -35,6 +35,7 @@ struct CheckOptions {
   bool infer_states = false;
   std::string clock = "16MHz";
   bool no_registers = false;
+  std::string register_pin;
   std::string plot, plot_kind = "timeline", html;
 };
 
@@ -86,6 +87,7 @@ int run(const CheckOptions& o) {
   a.infer_states = o.infer_states;
   a.clock_hz = parse_clock(o.clock, "--clock");
   a.registers = !o.no_registers;
+  a.register_pin = o.register_pin;
 
   std::vector<std::unique_ptr<PlotRecorder>> recorders;
   if (!o.plot.empty() || !o.html.empty())
@@ -174,6 +176,9 @@ Run setup_check(CLI::App& app) {
   auto* t = app.add_option_group("registers", "Timer1 register traces in a simavr VCD (OCR1AL/H, ICR1L/H, TCCR1A/B):");
   t->add_option("--clock", o->clock, "The MCU clock, which a VCD does not record.")->capture_default_str();
   t->add_flag("--no-registers", o->no_registers, "Do not compare the pin with the width the registers give.");
+  t->add_option("--register-pin", o->register_pin,
+                "Which compare output the checked signal is (OC1A), when its name does not say: only OC1A is\n"
+                "compared with the registers; any other pin, or OC1A while COM1A = 00, is reported not judged.");
   app.footer(
       "Rules: signal (no pulses never passes), pulse-width, period, frame-gap, end-dwell; with states also\n"
       "state-width, state-latency, para-state; with Timer1 registers traced, register-mismatch\n"

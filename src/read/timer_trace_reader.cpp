@@ -59,6 +59,7 @@ class TimerTraceReader final : public Reader {
     if (!tail_.empty()) line(tail_);
     if (!body_) throw InputError({file_, line_, 0}, "timer trace without its `cycle,register,value` header row");
     pin_.run_until(last_);
+    check_budget();
     sink_.on_end(0, static_cast<Tick>(last_));
   }
 
@@ -75,8 +76,24 @@ class TimerTraceReader final : public Reader {
                      Value{static_cast<std::uint64_t>(level), true}, write_line_);
   }
 
+  // The pin model stops past its budget of changes: a trace that needs more
+  // is refused where the model got to, not rebuilt for hours.
+  void check_budget() const {
+    if (!pin_.exhausted()) return;
+    throw InputError({file_, line_, 0},
+                     fmt::format("the registers toggle the pin more than {} times by cycle {} ({:.6f} s): no servo "
+                                 "signal, and more than servoscope rebuilds",
+                                 Timer1Pin::kMaxChanges, pin_.exhausted_at(),
+                                 static_cast<double>(pin_.exhausted_at()) / static_cast<double>(clock_)));
+  }
+
   void line(std::string_view raw) {
     ++line_;
+    process(raw);
+    check_budget();
+  }
+
+  void process(std::string_view raw) {
     std::string_view t = trim(raw);
     if (t.empty()) return;
     if (!body_) return header(t);

@@ -43,6 +43,10 @@ std::string violation_line(const FileResult& r, const Violation& v) {
                              r.signal.empty() ? "the signal" : r.signal, measured, r.file)
                : fmt::format("{} holds {} complete pulse{} in the {} captured, the spec asks at least {}", r.signal,
                              v.expected, v.expected == 1 ? "" : "s", measured, v.limit);
+  else if (v.rule == Rule::register_mismatch && v.relation == '!')
+    what = fmt::format("no pulse on the pin where the Timer1 registers give {} (the simulator did not draw it, or "
+                       "the firmware drives another pin)",
+                       format_duration(seconds_from_femtos(v.limit), res));
   else if (v.rule == Rule::register_mismatch)
     what = fmt::format("{} on the pin where the Timer1 registers give {}", measured,
                        format_duration(seconds_from_femtos(v.limit), res));

@@ -118,6 +118,11 @@ void write_html_report(std::ostream& out, const std::vector<FileOutcome>& outcom
     out << "<table><tr><th class=\"l\">rule</th><th class=\"l\">verdict</th><th>violations</th></tr>\n";
     for (std::size_t i = 0; i < kRuleCount; ++i) {
       const Rule rule = static_cast<Rule>(i);
+      if (!r.not_judged[i].empty()) {
+        out << fmt::format("<tr><td class=\"l\">{}</td><td class=\"l\">not judged: {}</td><td></td></tr>\n", rule_name(rule),
+                           esc(r.not_judged[i]));
+        continue;
+      }
       if (!r.checked[i]) continue;
       const auto n = r.violations.count(rule);
       out << fmt::format("<tr><td class=\"l\">{}</td><td class=\"l {}\">{}</td><td>{}</td></tr>\n", rule_name(rule),

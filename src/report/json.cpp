@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "servoscope/base/text.hpp"
 #include "servoscope/para/para.hpp"
 #include "servoscope/report/report.hpp"
 
@@ -107,6 +108,10 @@ json result_json(const FileResult& r, const Spec* spec) {
       ++k;
     }
   }
+  json not_judged = json::object();
+  for (std::size_t i = 0; i < kRuleCount; ++i)
+    if (!r.not_judged[i].empty()) not_judged[std::string(rule_name(static_cast<Rule>(i)))] = valid_utf8(r.not_judged[i]);
+  if (!not_judged.empty()) j["not_judged"] = not_judged;
   j["rules"] = rules;
   j["violations"] = list;
   j["violation_counts"] = counts;

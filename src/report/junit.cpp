@@ -14,11 +14,17 @@ constexpr std::size_t kFirst = 10;  // violations quoted in a failure
 
 
 // One testcase: passed, skipped, or failed with the first violations quoted.
+// A file's suite and classname: the file and the signal, so that runs on
+// several pins of one capture stay apart in a CI's test history.
+std::string suite_name(const FileResult& r) { return r.signal.empty() ? r.file : r.file + ":" + r.signal; }
+
 void testcase(std::ostream& out, const FileResult& r, const std::string& name, bool checked, std::uint64_t n,
-              const std::function<bool(const Violation&)>& mine, std::string_view type) {
-  out << fmt::format("    <testcase classname=\"{}\" name=\"{}\" file=\"{}\"", xml_escape(r.file), xml_escape(name), xml_escape(r.file));
+              const std::function<bool(const Violation&)>& mine, std::string_view type, std::string_view not_judged = {}) {
+  out << fmt::format("    <testcase classname=\"{}\" name=\"{}\" file=\"{}\"", xml_escape(suite_name(r)), xml_escape(name),
+                     xml_escape(r.file));
   if (!checked) {
-    out << ">\n      <skipped message=\"rule not in the spec\"/>\n    </testcase>\n";
+    out << fmt::format(">\n      <skipped message=\"{}\"/>\n    </testcase>\n",
+                       not_judged.empty() ? std::string("rule not in the spec") : xml_escape("not judged: " + std::string(not_judged)));
     return;
   }
   if (n == 0) {
@@ -57,7 +63,7 @@ void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, co
     Counts c;
     for (std::size_t i = 0; i < kRuleCount; ++i) {
       const Rule rule = static_cast<Rule>(i);
-      if (is_optional_rule(rule) && !r.checked[i]) continue;
+      if (is_optional_rule(rule) && !r.checked[i] && r.not_judged[i].empty()) continue;
       ++c.tests;
       if (!r.checked[i]) ++c.skipped;
       else if (r.violations.count(rule)) ++c.failures;
@@ -100,15 +106,15 @@ void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, co
     const FileResult& r = *o.result;
     const Counts c = count(r);
     out << fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"0\" skipped=\"{}\">\n",
-                       xml_escape(r.file), c.tests, c.failures, c.skipped);
+                       xml_escape(suite_name(r)), c.tests, c.failures, c.skipped);
     out << fmt::format("    <properties><property name=\"spec\" value=\"{}\"/><property name=\"signal\" value=\"{}\"/>"
                        "<property name=\"pulses\" value=\"{}\"/></properties>\n",
                        xml_escape(spec.path), xml_escape(r.signal), r.pulses());
     for (std::size_t i = 0; i < kRuleCount; ++i) {
       const Rule rule = static_cast<Rule>(i);
-      if (is_optional_rule(rule) && !r.checked[i]) continue;
+      if (is_optional_rule(rule) && !r.checked[i] && r.not_judged[i].empty()) continue;
       testcase(out, r, std::string(rule_name(rule)), r.checked[i], r.violations.count(rule),
-               [rule](const Violation& v) { return v.rule == rule; }, rule_name(rule));
+               [rule](const Violation& v) { return v.rule == rule; }, rule_name(rule), r.not_judged[i]);
     }
     if (!r.doubts.empty()) {
       // the figures behind the verdict are not sound: no pass without saying so
@@ -116,7 +122,7 @@ void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, co
       for (auto& d : r.doubts) body += fmt::format("{}: {}\n", d.figure, d.reason);
       out << fmt::format("    <testcase classname=\"{}\" name=\"evidence\" file=\"{}\">\n      <failure type=\"uncertain\" "
                          "message=\"{}: {}\">{}</failure>\n    </testcase>\n",
-                         xml_escape(r.file), xml_escape(r.file), xml_escape(r.doubts[0].figure), xml_escape(r.doubts[0].reason),
+                         xml_escape(suite_name(r)), xml_escape(r.file), xml_escape(r.doubts[0].figure), xml_escape(r.doubts[0].reason),
                          xml_escape(body));
     }
     if (!r.state_source.empty())

@@ -143,6 +143,10 @@ void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcome
     out << stats_row(r, "width", r.width) << stats_row(r, "period", r.period) << resolution_notes(r, spec);
     for (std::size_t i = 0; i < kRuleCount; ++i) {
       const Rule rule = static_cast<Rule>(i);
+      if (!r.not_judged[i].empty()) {
+        out << fmt::format("  {:<18}not judged: {}\n", rule_name(rule), r.not_judged[i]);
+        continue;
+      }
       if (is_optional_rule(rule) && !r.checked[i]) continue;
       std::string verdict = !r.checked[i] ? "not in spec"
                             : r.violations.count(rule) == 0

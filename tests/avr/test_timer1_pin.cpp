@@ -117,3 +117,31 @@ TEST(Timer1Pin, CtcTogglesAndGlitchesWhenOcrDropsBelowTheCount) {
   ASSERT_GE(g.edges.size(), 2u);
   EXPECT_EQ(g.edges[1].first, 1000 + 65536 + 100u);
 }
+
+// Registers that toggle the pin every few cycles: the model stops after
+// kMaxChanges pin changes, where it got to, instead of running for hours.
+TEST(Timer1Pin, StopsAfterItsBudgetOfChanges) {
+  PinRun r;
+  r.pin.write16(0, true, 10);  // TOP = 10: an 11-cycle period at prescaler 1
+  r.pin.write16(0, false, 5);
+  r.pin.write(0, T1Reg::tccr1a, 0x82);
+  r.pin.write(0, T1Reg::tccr1b, 0x19);  // mode 14, CS10
+  r.pin.run_until(64'000'000);          // 4 s at 16 MHz: 11.6 M changes asked
+  EXPECT_TRUE(r.pin.exhausted());
+  EXPECT_EQ(r.edges.size(), Timer1Pin::kMaxChanges);
+  // the last change is where the budget ran out, about 4 Mi × 5.5 cycles in
+  EXPECT_NEAR(static_cast<double>(r.pin.exhausted_at()), Timer1Pin::kMaxChanges * 5.5, 11.0);
+  r.pin.write(70'000'000, T1Reg::tccr1b, 0x1a);  // later writes are ignored
+  r.pin.run_until(80'000'000);
+  EXPECT_EQ(r.edges.size(), Timer1Pin::kMaxChanges);
+}
+
+// A servo frame for the longest capture (9223 s, 461 k frames) stays well
+// inside the budget.
+TEST(Timer1Pin, AServoFrameNeverReachesTheBudget) {
+  PinRun r;
+  servo_mode14(r, 2999);
+  r.pin.run_until(9223ull * 16'000'000);
+  EXPECT_FALSE(r.pin.exhausted());
+  EXPECT_EQ(r.widths().size(), 461150u);
+}

@@ -266,7 +266,7 @@ TEST_F(Cli, BadInputExits2WithLocationAndReportsIt) {
   const std::string xml = file("out.xml");
   EXPECT_NE(xml.find("errors=\"1\""), std::string::npos) << xml;
   EXPECT_NE(xml.find("<error type=\"input\" message=\"back.vcd:5:1: error: time goes backwards"), std::string::npos) << xml;
-  EXPECT_NE(xml.find("<testcase classname=\"sweep.vcd\" name=\"pulse-width\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<testcase classname=\"sweep.vcd:logic.OC1A\" name=\"pulse-width\""), std::string::npos) << xml;
   for (auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos);
 }
 

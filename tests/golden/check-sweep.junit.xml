@@ -1,11 +1,11 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <testsuites name="servoscope" tests="5" failures="0" errors="0">
-  <testsuite name="sweep.vcd" tests="5" failures="0" errors="0" skipped="0">
+  <testsuite name="sweep.vcd:logic.OC1A" tests="5" failures="0" errors="0" skipped="0">
     <properties><property name="spec" value="hobby.toml"/><property name="signal" value="logic.OC1A"/><property name="pulses" value="170"/></properties>
-    <testcase classname="sweep.vcd" name="signal" file="sweep.vcd"/>
-    <testcase classname="sweep.vcd" name="pulse-width" file="sweep.vcd"/>
-    <testcase classname="sweep.vcd" name="period" file="sweep.vcd"/>
-    <testcase classname="sweep.vcd" name="frame-gap" file="sweep.vcd"/>
-    <testcase classname="sweep.vcd" name="end-dwell" file="sweep.vcd"/>
+    <testcase classname="sweep.vcd:logic.OC1A" name="signal" file="sweep.vcd"/>
+    <testcase classname="sweep.vcd:logic.OC1A" name="pulse-width" file="sweep.vcd"/>
+    <testcase classname="sweep.vcd:logic.OC1A" name="period" file="sweep.vcd"/>
+    <testcase classname="sweep.vcd:logic.OC1A" name="frame-gap" file="sweep.vcd"/>
+    <testcase classname="sweep.vcd:logic.OC1A" name="end-dwell" file="sweep.vcd"/>
   </testsuite>
 </testsuites>

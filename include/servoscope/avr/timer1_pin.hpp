@@ -22,6 +22,10 @@ namespace servoscope {
 
 class Timer1Pin {
  public:
+  // The model stops after this many pin changes (2 Mi pulses: 11 h of 20 ms
+  // frames, past the 9223 s a capture may span): registers that toggle the
+  // pin every few cycles over a long trace would otherwise take hours.
+  static constexpr std::uint64_t kMaxChanges = 4u << 20;
   using Edge = std::function<void(std::uint64_t cycle, int level)>;
   explicit Timer1Pin(Edge out) : out_(std::move(out)) {}
   // 8-bit register writes in time order (16-bit ones as two, high byte first).
@@ -30,6 +34,9 @@ class Timer1Pin {
   void run_until(std::uint64_t cycle);
   // The pin's level out of reset (low), before any write.
   void reset(std::uint64_t cycle) { set_pin(cycle, 0); }
+  // kMaxChanges were reached at cycle exhausted_at(): the model has stopped.
+  bool exhausted() const { return exhausted_; }
+  std::uint64_t exhausted_at() const { return exhausted_at_; }
 
  private:
   void sync(std::uint64_t cycle);  // bring tcnt_ to `cycle` without passing an event
@@ -46,6 +53,8 @@ class Timer1Pin {
   std::uint64_t base_ = 0;  // the cycle of tcnt_'s last tick
   int pin_ = -1;
   std::uint64_t changes_ = 0;  // pin changes so far
+  bool exhausted_ = false;
+  std::uint64_t exhausted_at_ = 0;
   // the last BOTTOM seen, to skip whole periods in which the pin cannot change
   struct Bottom {
     std::uint64_t cycle = 0, changes = 0;

@@ -54,6 +54,7 @@ struct AnalysisOptions {
   // each pulse is compared with the width the registers give.
   bool registers = true;
   double clock_hz = 16e6;    // the MCU clock; VCDs do not say it
+  std::string register_pin;  // which compare output the signal is ("OC1A"); "" = the signal's name says
 };
 
 struct FileResult {
@@ -62,7 +63,10 @@ struct FileResult {
   Tick start = 0, end = 0;
   DurationStats width, period;
   ViolationLog violations;
-  std::array<bool, kRuleCount> checked{};  // rules the spec enables
+  std::array<bool, kRuleCount> checked{};  // rules the spec enables (and the capture lets judge)
+  // Why a rule that applies was not judged ("" = it was, or does not apply):
+  // said in every report, never a silent pass.
+  std::array<std::string, kRuleCount> not_judged;
   Warnings warnings;
 
   Femtos resolution = 0;     // time resolution: the tick, or a scope's sample interval

@@ -1,9 +1,13 @@
 // The register-mismatch rule: the OC1A waveform the real chip makes from the
 // Timer1 registers a capture traces (simavr's OCR1AL/H, ICR1L/H, TCCR1A/B),
-// rebuilt with Timer1Pin, against the pin the capture shows. A pulse fails
-// when its width differs from the rebuilt pulse nearest to it by more than
-// one timer tick plus the capture's own tick, or when the registers make no
-// pulse near it. Pulses in frames where the firmware stopped and restarted
+// rebuilt with Timer1Pin, against the pin the capture shows — when that pin
+// is OC1A (the pipeline decides). A pulse fails when its width differs from
+// the rebuilt pulse nearest to it by more than one timer tick plus the
+// capture's own tick, or when the registers make no pulse near it; a
+// rebuilt pulse with no pulse on the pin near it fails too (relation '!'),
+// so a pin the simulator never drew does not pass. Pulses while COM1A is 00
+// are not judged: OC1A is then disconnected and the pin a port bit that
+// software drives. Pulses in frames where the firmware stopped and restarted
 // the clock (its work-around for simavr 1.6's mode-14 bug, which makes simavr
 // apply the new width one frame early and a few µs long) are counted as
 // simulator artefacts, not judged.
@@ -24,7 +28,15 @@ class RegisterCheck {
   RegisterCheck(Timescale ts, double clock_hz, ViolationLog& log);
   void write(Tick t, T1Reg r, std::uint8_t v);
   void on_pulse(const Pulse& p, int state);
+  // The capture ends at `end`: rebuilt pulses up to it that the pin never showed fail.
+  void finish(Tick end);
   std::uint64_t artefacts() const { return artefacts_; }
+  std::uint64_t judged() const { return judged_; }
+  std::uint64_t disconnected() const { return disconnected_; }  // pulses while COM1A = 00
+  bool tccr1a_written() const { return tccr1a_written_; }
+  // The pin model stopped (Timer1Pin::kMaxChanges); later pulses are not judged.
+  bool exhausted() const { return pin_.exhausted(); }
+  Tick exhausted_at() const { return tick_of(pin_.exhausted_at()); }
 
  private:
   std::uint64_t cycle_of(Tick t) const;
@@ -37,12 +49,15 @@ class RegisterCheck {
   Timer1Regs regs_;  // as written, for the prescaler and the restarts
   struct Expected {
     Tick rise, fall;
+    bool seen = false;  // a pulse of the pin was matched with it
   };
+  void missing(const Expected& e);
   std::deque<Expected> expected_;
   bool high_ = false;
   Tick rise_ = 0;
   std::deque<Tick> restarts_;
-  std::uint64_t artefacts_ = 0;
+  std::uint64_t artefacts_ = 0, judged_ = 0, disconnected_ = 0;
+  bool tccr1a_written_ = false;
 };
 
 }  // namespace servoscope

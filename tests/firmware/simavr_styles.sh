@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Servo firmware written the ways other people write it (firmware/styles/),
+# run unchanged under simavr: each verdict must be right for the right
+# reason. Exit 77 (skipped) without the AVR tools.
+set -euo pipefail
+root=$1 bin=$2
+command -v avr-gcc >/dev/null && command -v simavr >/dev/null || { echo "avr-gcc/simavr not installed: skipped"; exit 77; }
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+spec=$root/specs/hobby-servo-180.toml
+status=0
+
+run() {  # name: build firmware/styles/NAME.c, run it, leave $out/NAME.vcd
+  local name=$1
+  avr-gcc -mmcu=atmega328p -DF_CPU=16000000UL -Os -Wall -Wextra -Werror -I/usr/include/simavr/avr \
+    -ffunction-sections -fdata-sections -o "$out/$name.elf" "$root/firmware/styles/$name.c" \
+    -Wl,--relax,--gc-sections -Wl,--undefined=_mmcu,--section-start=.mmcu=0x910000
+  mkdir -p "$out/$name"
+  (cd "$out/$name" && timeout 120 simavr "../$name.elf" >log 2>&1) || { echo "FAIL $name: simavr failed" >&2; status=1; }
+  mv "$out/$name/servo.vcd" "$out/$name.vcd"
+}
+json() { /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$@"; }
+expect() {  # name, exit status, python expression on the JSON that must print True, what it shows
+  local name=$1 want=$2 cond=$3 what=$4 rc=0
+  shift 4
+  "$bin" check "$out/$name.vcd" --spec "$spec" --json "$out/$name.json" --quiet "$@" || rc=$?
+  if [ "$rc" != "$want" ]; then echo "FAIL $name: exit status $rc, expected $want" >&2; status=1; return; fi
+  if [ "$(json "$out/$name.json" "$cond")" != True ]; then echo "FAIL $name: not $what" >&2; status=1; return; fi
+  echo "ok   $name $*: $what"
+}
+
+# Software PWM on PB5 from a Timer1 CTC interrupt, COM1A = 00: a correct
+# firmware, which the register rule once failed on all 75 pulses.
+run soft_pwm
+expect soft_pwm 0 '"register-mismatch" in d["not_judged"] and "not named OC1A" in d["not_judged"]["register-mismatch"] and d["count"] == 75' \
+  "a pass, register-mismatch not judged (not OC1A)"
+expect soft_pwm 0 '"COM1A is 00" in d["not_judged"]["register-mismatch"]' \
+  "a pass, register-mismatch not judged (COM1A = 00)" --register-pin OC1A
+
+# Mode 14 with ICR1 written after the clock starts: the chip draws 1.5 ms
+# every 20 ms, simavr 1.6 nothing. Once a pass of register-mismatch.
+run mode14_icr_late
+expect mode14_icr_late 1 'd["count"] == 0 and d["violation_counts"]["register-mismatch"] >= 20' \
+  "a failure: the registers' pulses are missing from the pin"
+exit $status
