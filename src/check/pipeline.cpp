@@ -154,7 +154,7 @@ class Pipeline final : public CaptureSink, public PulseSink {
             registers_->tccr1a_written() ? "as TCCR1A was written" : "TCCR1A never written, its reset value");
       } else if (registers_->exhausted()) {
         const std::string why = fmt::format(
-            "past {} s the Timer1 registers toggle OC1A more than {} times: no servo signal, and more than servoscope "
+            "past {} the Timer1 registers toggle OC1A more than {} times: no servo signal, and more than servoscope "
             "models", format_instant(ts_.seconds(registers_->exhausted_at()), ts_.tick_seconds()), Timer1Pin::kMaxChanges);
         if (registers_->judged() == 0) {
           r_.checked[static_cast<std::size_t>(Rule::register_mismatch)] = false;
