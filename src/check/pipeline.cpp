@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cctype>
 #include <memory>
 #include <optional>
@@ -29,6 +30,9 @@ bool is_compare_output(std::string_view pin) {
          std::isdigit(static_cast<unsigned char>(pin[2])) &&
          (pin.size() == 3 || std::string_view("ABCabc").find(pin[3]) != std::string_view::npos);
 }
+
+// The usual AVR clocks: crystals and the internal RC oscillator.
+constexpr double kClocks[] = {1e6, 2e6, 4e6, 8e6, 10e6, 12e6, 16e6, 20e6, 1.8432e6, 3.6864e6, 7.3728e6, 11.0592e6, 14.7456e6, 18.432e6};
 
 std::string signal_name(const CaptureHeader& h, std::uint32_t signal) {
   for (const auto& v : h.vars)
@@ -74,10 +78,20 @@ class Pipeline final : public CaptureSink, public PulseSink {
     if (opt_.registers && opt_.spec) reg_of_ = timer1_register_signals(h);
     if (!reg_of_.empty()) {
       // the registers describe OC1A only: any other pin is not judged by them, and said so
-      const std::string pin = opt_.register_pin.empty() ? signal_name(h, c.probe.signal) : opt_.register_pin;
+      std::string pin = opt_.register_pin.empty() ? signal_name(h, c.probe.signal) : opt_.register_pin;
+      // the ELF's trace declarations say which port pin the signal is
+      if (opt_.register_pin.empty() && opt_.firmware)
+        if (std::string out = opt_.firmware->compare_output(pin); !out.empty()) pin = out;
       if (!iequals(pin, "OC1A")) {
+        const FirmwareInfo* fw = opt_.firmware;
+        const auto traced = fw ? std::find_if(fw->pins.begin(), fw->pins.end(), [&](auto& p) { return p.name == pin; })
+                               : std::vector<FirmwareInfo::PortPin>::const_iterator{};
         r_.not_judged[static_cast<std::size_t>(Rule::register_mismatch)] =
-            is_compare_output(pin)
+            fw && traced != fw->pins.end()
+                ? fmt::format("the signal '{}' is port {} pin {} of the {} ({}), not OC1A: the Timer1 registers do not "
+                              "drive it",
+                              pin, traced->port, traced->pin, fw->mcu, fw->file)
+            : is_compare_output(pin)
                 ? fmt::format("{} is not OC1A: servoscope's register model draws Timer1's OC1A only", pin)
                 : fmt::format("the signal '{}' is not named OC1A, the pin the Timer1 registers drive; if it is "
                               "OC1A, give --register-pin OC1A",
@@ -96,7 +110,11 @@ class Pipeline final : public CaptureSink, public PulseSink {
         r_.checked[static_cast<std::size_t>(Rule::para_state)] = expected_feed_ != nullptr;
       }
       r_.checked[static_cast<std::size_t>(Rule::register_mismatch)] = !reg_of_.empty();
-      if (!reg_of_.empty()) registers_.emplace(h.timescale, opt_.clock_hz, r_.violations);
+      if (!reg_of_.empty()) {
+        registers_.emplace(h.timescale, opt_.clock_hz, r_.violations);
+        r_.clock_hz = opt_.clock_hz;
+        r_.clock_source = opt_.clock_source.empty() ? "the default" : opt_.clock_source;
+      }
     }
     if (opt_.listener) opt_.listener->on_start(r_.signal, h.timescale);
     return probes;
@@ -162,6 +180,9 @@ class Pipeline final : public CaptureSink, public PulseSink {
         } else {
           r_.warnings.add({file_, 0, 0}, "register-mismatch judged only in part: " + why);
         }
+      } else if (const double k = registers_->width_ratio(); k > 0) {
+        // every judged pulse off by one factor: the clock, not the firmware
+        r_.warnings.add({file_, 0, 0}, clock_hint(k));
       } else if (registers_->disconnected() > 0) {
         r_.warnings.add({file_, 0, 0}, fmt::format("{} pulses while COM1A was 00 (OC1A disconnected) were not compared "
                                                    "with the Timer1 registers", registers_->disconnected()));
@@ -233,6 +254,22 @@ class Pipeline final : public CaptureSink, public PulseSink {
     }
   }
   static constexpr double kSlowEdge = 0.2;  // a transition beyond 20 % of the width
+
+  // Every judged pulse is k times what the registers give at the clock used:
+  // name the clock that would make them agree, and where to give it.
+  std::string clock_hint(double k) const {
+    const double f = opt_.clock_hz / k;
+    double best = 0;
+    for (double c : kClocks)
+      if (std::fabs(c / f - 1) < 0.005) best = c;
+    const std::string given = fmt::format("{:g} MHz", opt_.clock_hz / 1e6);
+    return fmt::format("every pulse is {:.4g}× the width the Timer1 registers give at {} ({}): {} — give --clock {:g}MHz, "
+                       "or --elf FIRMWARE.elf, which records F_CPU",
+                       k, given, r_.clock_source,
+                       best > 0 ? fmt::format("the MCU clock is probably {:g} MHz", best / 1e6)
+                                : fmt::format("a clock of {:.6g} MHz would make them agree", f / 1e6),
+                       (best > 0 ? best : f) / 1e6);
+  }
 
   bool has_logged() const { return !opt_.state_signal.empty() || logged_feed_ != nullptr; }
 

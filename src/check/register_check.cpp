@@ -1,5 +1,6 @@
 #include "servoscope/check/register_check.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -80,10 +81,22 @@ void RegisterCheck::on_pulse(const Pulse& p, int state) {
     if (__builtin_mul_overflow(w, ts_.fs_per_tick, &expected_width)) expected_width = INT64_MAX / 2;
     mismatch = std::llabs(p.width() - w) > tol;
     expected_.front().seen = true;
+    if (w > 0) {
+      const double k = static_cast<double>(p.width()) / static_cast<double>(w);
+      ratio_min_ = ratios_ ? std::min(ratio_min_, k) : k;
+      ratio_max_ = ratios_ ? std::max(ratio_max_, k) : k;
+      ++ratios_;
+    }
   }
   if (!mismatch) return;
   if (restarted) ++artefacts_;
   else log_.add({Rule::register_mismatch, p.rise, p.width(), expected_width, '~', p.line, state});
+}
+
+double RegisterCheck::width_ratio() const {
+  if (ratios_ < 3 || ratio_min_ <= 0 || ratio_max_ / ratio_min_ > 1.001) return 0;
+  const double k = (ratio_min_ + ratio_max_) / 2;
+  return std::fabs(k - 1) > 0.01 ? k : 0;
 }
 
 void RegisterCheck::finish(Tick end) {

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <cstdlib>
 
 #include "commands.hpp"
@@ -34,6 +35,8 @@ struct CheckOptions {
   std::string state_signal, states, sensors;
   bool infer_states = false;
   std::string clock = "16MHz";
+  bool clock_given = false;
+  std::string elf;
   bool no_registers = false;
   std::string register_pin;
   std::string plot, plot_kind = "timeline", html;
@@ -86,8 +89,25 @@ int run(const CheckOptions& o) {
   a.sensors_log = o.sensors;
   a.infer_states = o.infer_states;
   a.clock_hz = parse_clock(o.clock, "--clock");
+  std::optional<FirmwareInfo> firmware;
+  std::string clock_source = o.clock_given ? "--clock" : "";
+  if (!o.elf.empty()) {
+    firmware = read_firmware_elf(o.elf);
+    a.firmware = &*firmware;
+    if (firmware->f_cpu == 0)
+      throw InputError({o.elf, 0, 0}, "the ELF's .mmcu section records no clock: give --clock (AVR_MCU(F_CPU, …) sets it)");
+    if (!o.clock_given) {
+      a.clock_hz = firmware->f_cpu;
+      clock_source = fmt::format("F_CPU of {} in {}", firmware->mcu.empty() ? "the MCU" : firmware->mcu, o.elf);
+    } else if (static_cast<double>(firmware->f_cpu) != a.clock_hz) {
+      std::fprintf(stderr, "servoscope: warning: --clock %g MHz overrides the %g MHz that %s records\n", a.clock_hz / 1e6,
+                   firmware->f_cpu / 1e6, o.elf.c_str());
+    }
+  }
   a.registers = !o.no_registers;
   a.register_pin = o.register_pin;
+
+  a.clock_source = clock_source;
 
   std::vector<std::unique_ptr<PlotRecorder>> recorders;
   if (!o.plot.empty() || !o.html.empty())
@@ -174,7 +194,11 @@ Run setup_check(CLI::App& app) {
                 "against --state-signal/--states.");
   g->add_flag("--infer-states", o->infer_states, "No state source: classify each pulse to the state whose window holds it.");
   auto* t = app.add_option_group("registers", "Timer1 register traces in a simavr VCD (OCR1AL/H, ICR1L/H, TCCR1A/B):");
-  t->add_option("--clock", o->clock, "The MCU clock, which a VCD does not record.")->capture_default_str();
+  t->add_option("--clock", o->clock, "The MCU clock, which a VCD does not record (default 16MHz, or the ELF's F_CPU).")
+      ->each([o](const std::string&) { o->clock_given = true; });
+  t->add_option("--elf", o->elf,
+                "The firmware ELF that made the capture: its .mmcu section (simavr's AVR_MCU metadata) gives the MCU\n"
+                "clock and which port pin each traced signal is (PB1 on an ATmega328P is OC1A).");
   t->add_flag("--no-registers", o->no_registers, "Do not compare the pin with the width the registers give.");
   t->add_option("--register-pin", o->register_pin,
                 "Which compare output the checked signal is (OC1A), when its name does not say: only OC1A is\n"

@@ -116,7 +116,11 @@ json result_json(const FileResult& r, const Spec* spec) {
   j["violations"] = list;
   j["violation_counts"] = counts;
   j["violations_truncated"] = list.size() < r.violations.total();
-  if (r.checked[static_cast<std::size_t>(Rule::register_mismatch)]) j["register_artefacts"] = r.register_artefacts;
+  if (r.checked[static_cast<std::size_t>(Rule::register_mismatch)]) {
+    j["register_artefacts"] = r.register_artefacts;
+    j["register_clock_hz"] = r.clock_hz;
+    j["register_clock_source"] = valid_utf8(r.clock_source);
+  }
   if (r.state_source.empty()) return j;
   j["state_source"] = r.state_source;
   json states = json::array();

@@ -153,6 +153,8 @@ void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcome
                                 ? "pass"
                                 : fmt::format("FAIL ({} violation{})", r.violations.count(rule),
                                               r.violations.count(rule) == 1 ? "" : "s");
+      if (rule == Rule::register_mismatch && r.clock_hz > 0)
+        verdict += fmt::format(" (MCU clock {:g} MHz, {})", r.clock_hz / 1e6, r.clock_source);
       if (rule == Rule::register_mismatch && r.register_artefacts)
         verdict += fmt::format(" ({} pulses where the firmware restarted the Timer1 clock, simavr's work-around, not judged)",
                                r.register_artefacts);

@@ -10,9 +10,9 @@ trap 'rm -rf "$out"' EXIT
 spec=$root/specs/hobby-servo-180.toml
 status=0
 
-run() {  # name: build firmware/styles/NAME.c, run it, leave $out/NAME.vcd
-  local name=$1
-  avr-gcc -mmcu=atmega328p -DF_CPU=16000000UL -Os -Wall -Wextra -Werror -I/usr/include/simavr/avr \
+run() {  # name [mcu f_cpu]: build firmware/styles/NAME.c, run it, leave $out/NAME.vcd and .elf
+  local name=$1 mcu=${2:-atmega328p} f_cpu=${3:-16000000UL}
+  avr-gcc -mmcu="$mcu" -DF_CPU="$f_cpu" -Os -Wall -Wextra -Werror -I/usr/include/simavr/avr \
     -ffunction-sections -fdata-sections -o "$out/$name.elf" "$root/firmware/styles/$name.c" \
     -Wl,--relax,--gc-sections -Wl,--undefined=_mmcu,--section-start=.mmcu=0x910000
   mkdir -p "$out/$name"
@@ -36,10 +36,18 @@ expect soft_pwm 0 '"register-mismatch" in d["not_judged"] and "not named OC1A" i
   "a pass, register-mismatch not judged (not OC1A)"
 expect soft_pwm 0 '"COM1A is 00" in d["not_judged"]["register-mismatch"]' \
   "a pass, register-mismatch not judged (COM1A = 00)" --register-pin OC1A
+expect soft_pwm 0 '"port B pin 5 of the atmega328p" in d["not_judged"]["register-mismatch"]' \
+  "a pass, register-mismatch not judged (the ELF says PB5)" --elf "$out/soft_pwm.elf"
 
 # Mode 14 with ICR1 written after the clock starts: the chip draws 1.5 ms
 # every 20 ms, simavr 1.6 nothing. Once a pass of register-mismatch.
 run mode14_icr_late
 expect mode14_icr_late 1 'd["count"] == 0 and d["violation_counts"]["register-mismatch"] >= 20' \
   "a failure: the registers' pulses are missing from the pin"
+# An ATmega8 at 8 MHz: the VCD does not say the clock, the ELF does.
+run atmega8_8mhz atmega8 8000000UL
+expect atmega8_8mhz 0 'd["register_clock_hz"] == 8e6 and d["count"] >= 20' \
+  "a pass at the ELF's 8 MHz" --elf "$out/atmega8_8mhz.elf"
+expect atmega8_8mhz 1 'any("the MCU clock is probably 8 MHz" in w["message"] for w in d["warnings"])' \
+  "a failure at the default 16 MHz, with the clock named"
 exit $status

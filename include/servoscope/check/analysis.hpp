@@ -13,6 +13,7 @@
 
 #include "servoscope/read/analog_edges.hpp"
 #include "servoscope/read/byte_source.hpp"
+#include "servoscope/read/firmware_elf.hpp"
 #include "servoscope/check/checker.hpp"
 #include "servoscope/base/diagnostic.hpp"
 #include "servoscope/measure/pulse.hpp"
@@ -55,6 +56,8 @@ struct AnalysisOptions {
   bool registers = true;
   double clock_hz = 16e6;    // the MCU clock; VCDs do not say it
   std::string register_pin;  // which compare output the signal is ("OC1A"); "" = the signal's name says
+  const FirmwareInfo* firmware = nullptr;  // --elf: the MCU, its pins (clock_hz already set from it)
+  std::string clock_source;  // where clock_hz came from, for the reports ("" = the default)
 };
 
 struct FileResult {
@@ -76,6 +79,8 @@ struct FileResult {
   std::uint64_t overshoot_n = 0;
 
   std::uint64_t register_artefacts = 0;  // pulses in frames where the firmware restarted Timer1
+  double clock_hz = 0;                   // the MCU clock the register rule used (0: not used)
+  std::string clock_source;              // "--clock", "the default", or the ELF file
 
   std::string state_source;  // how states were known ("" = not at all)
   std::array<DurationStats, 13> state_widths;    // judged pulse widths by state 0..12

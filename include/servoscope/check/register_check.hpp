@@ -34,6 +34,9 @@ class RegisterCheck {
   std::uint64_t judged() const { return judged_; }
   std::uint64_t disconnected() const { return disconnected_; }  // pulses while COM1A = 00
   bool tccr1a_written() const { return tccr1a_written_; }
+  // When every judged pulse (three at least) is the same multiple of the
+  // registers' width, far from 1 — a wrong clock — that multiple; else 0.
+  double width_ratio() const;
   // The pin model stopped (Timer1Pin::kMaxChanges); later pulses are not judged.
   bool exhausted() const { return pin_.exhausted(); }
   Tick exhausted_at() const { return tick_of(pin_.exhausted_at()); }
@@ -57,6 +60,8 @@ class RegisterCheck {
   Tick rise_ = 0;
   std::deque<Tick> restarts_;
   std::uint64_t artefacts_ = 0, judged_ = 0, disconnected_ = 0;
+  std::uint64_t ratios_ = 0;            // judged pulses with a rebuilt one beside them
+  double ratio_min_ = 0, ratio_max_ = 0;  // of pin width over register width
   bool tccr1a_written_ = false;
 };
 
