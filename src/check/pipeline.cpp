@@ -155,6 +155,15 @@ class Pipeline final : public CaptureSink, public PulseSink {
   }
 
   void on_end(Tick start, Tick end) override {
+    if (opt_.until >= 0) {
+      // the file ends at its last change; the recording ran until `until`
+      const Tick until = opt_.until / ts_.fs_per_tick;
+      if (until >= end) end = until;
+      else
+        r_.warnings.add({file_, 0, 0}, fmt::format("the capture runs to {}, past --until {}: its own end is used",
+                                                   format_instant(ts_.seconds(end), ts_.tick_seconds()),
+                                                   format_instant(seconds_from_femtos(opt_.until), ts_.tick_seconds())));
+    }
     r_.start = start;
     r_.end = end;
     advance(end);

@@ -34,7 +34,13 @@ Tick RegisterCheck::tick_of(std::uint64_t cycle) const {
 void RegisterCheck::write(Tick t, T1Reg r, std::uint8_t v) {
   const bool running = regs_.prescaler() != 0;
   regs_.write(r, v);
-  if (r == T1Reg::tccr1b && running && regs_.prescaler() == 0) restarts_.push_back(t);
+  // the work-around stops the clock and starts it again at once; a clock
+  // stopped for longer (or for good) is the firmware's doing, judged as such
+  if (r == T1Reg::tccr1b && running && regs_.prescaler() == 0) stopped_at_ = t;
+  if (r == T1Reg::tccr1b && !running && regs_.prescaler() != 0 && stopped_at_ >= 0) {
+    if (cycle_of(t) - cycle_of(stopped_at_) <= kRestartCycles) restarts_.push_back(stopped_at_);
+    stopped_at_ = -1;
+  }
   if (r == T1Reg::tccr1a) tccr1a_written_ = true;
   pin_.write(cycle_of(t), r, v);
 }

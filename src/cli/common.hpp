@@ -14,6 +14,7 @@ struct CaptureOptions {
   std::string signal, format, polarity = "high";
   std::string levels, min_width;
   double mid = 50, hysteresis = 10;
+  std::string until;
 };
 
 // "50us", "0.05 ms", "50 µs", "2e-5" (seconds) → femtoseconds (base/units);
@@ -50,6 +51,9 @@ inline void add_capture_options(CLI::App& app, CaptureOptions& o) {
   app.add_option("--format", o.format, "Capture format instead of detecting it (see `servoscope formats`).");
   app.add_option("--polarity", o.polarity, "Level of the pulse: high (default) or low for inverted signals.")
       ->check(CLI::IsMember({"high", "low"}));
+  app.add_option("--until", o.until,
+                 "How long the recording ran (e.g. 600ms), when the file ends at its last change, as simavr's VCDs\n"
+                 "do: a signal that stopped before then is a frame gap.");
   auto* g = app.add_option_group("analog", "Scope captures (volts to edges, IEEE 181):");
   g->add_option("--levels", o.levels, "State levels LOW,HIGH in volts (default: the histogram's modes).");
   g->add_option("--mid", o.mid, "Reference level, % of the amplitude.")->capture_default_str()->check(CLI::Range(1.0, 99.0));
@@ -68,6 +72,7 @@ inline AnalysisOptions analysis_options(const CaptureOptions& o) {
   a.analog.hysteresis = o.hysteresis / 100;
   if (!o.min_width.empty()) a.analog.min_width = parse_duration(o.min_width, "--min-width");
   if (!o.levels.empty()) a.analog.levels = parse_levels(o.levels);
+  if (!o.until.empty()) a.until = parse_duration(o.until, "--until");
   return a;
 }
 

@@ -367,3 +367,24 @@ TEST(Trust, ARecordFullOfHolesIsUncertain) {
   EXPECT_EQ(j["verdict"], "uncertain") << j.dump();
   EXPECT_EQ(j["uncertain"][0]["figure"], "rows");
 }
+
+// A simavr VCD ends at its last change: a signal that stopped 100 ms into a
+// 600 ms run looks like a 100 ms capture. --until gives the run's length,
+// and the silence after the last pulse is the frame gap it is.
+TEST(Trust, UntilGivesTheRunItsTrueEnd) {
+  const std::string spec = write_file("trust/gap.toml", std::string(kSpec) + "[period]\nmax_gap_ms = 60\n");
+  std::string v = "$timescale 1us $end\n$var wire 1 ! servo $end\n$enddefinitions $end\n#0\n0!\n";
+  for (int i = 0; i < 5; ++i) v += fmt::format("#{}\n1!\n#{}\n0!\n", 1000 + i * 20000, 2500 + i * 20000);
+  const std::string vcd = write_file("trust/stops.vcd", v);  // last change at 82.5 ms
+  auto quiet = run_servoscope(fmt::format("check '{}' --spec '{}'", vcd, spec));
+  EXPECT_EQ(quiet.status, 0) << quiet.out;  // what the file alone can tell
+  auto until = run_servoscope(fmt::format("check '{}' --spec '{}' --until 600ms --json -", vcd, spec));
+  EXPECT_EQ(until.status, 1) << until.out;
+  const auto j = nlohmann::json::parse(until.out);
+  EXPECT_EQ(j["violation_counts"]["frame-gap"], 1);
+  EXPECT_DOUBLE_EQ(j["end_s"].get<double>(), 0.6);
+  EXPECT_DOUBLE_EQ(j["violations"][0]["measured"].get<double>(), 0.6 - 0.081);  // from the last rise
+  auto early = run_servoscope(fmt::format("check '{}' --spec '{}' --until 50ms", vcd, spec));
+  EXPECT_EQ(early.status, 0);
+  EXPECT_NE(early.out.find("past --until 0.050000 s: its own end is used"), std::string::npos) << early.out;
+}

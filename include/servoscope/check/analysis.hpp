@@ -40,6 +40,7 @@ struct AnalysisOptions {
   std::size_t max_violations = 1000;   // kept in full; all are counted
   PulseListener* listener = nullptr;
   TapWindow tap;                       // sees an analog signal's samples (a zoom plot's second pass)
+  Femtos until = -1;                   // the recording ran this long (from time 0): its true end, ≥ the file's
   ByteSource* source = nullptr;        // read from here, not from the file (which then only names it)
 
   // Where the Para-analyzer state comes from (at most one of the first three;

@@ -58,7 +58,11 @@ class RegisterCheck {
   std::deque<Expected> expected_;
   bool high_ = false;
   Tick rise_ = 0;
-  std::deque<Tick> restarts_;
+  std::deque<Tick> restarts_;  // where the work-around stopped the clock to restart it
+  Tick stopped_at_ = -1;
+  // A stop and a start this close are the work-around (two writes of TCCR1B:
+  // a few cycles; 256 leaves room for an interrupt in between).
+  static constexpr std::uint64_t kRestartCycles = 256;
   std::uint64_t artefacts_ = 0, judged_ = 0, disconnected_ = 0;
   std::uint64_t ratios_ = 0;            // judged pulses with a rebuilt one beside them
   double ratio_min_ = 0, ratio_max_ = 0;  // of pin width over register width
