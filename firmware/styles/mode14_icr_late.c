@@ -3,8 +3,8 @@
  * much published code uses — the clock started first (TCCR1B with CS11),
  * ICR1 written after it. On the real ATmega328P this makes the usual servo
  * frame: 1.5 ms every 20 ms on OC1A. simavr 1.6 draws nothing on OC1A in
- * this order (it fixes TOP when the clock starts), so the simulator's pin
- * and the chip's disagree: the register rule must say so, not pass.
+ * this order, so the simulator's pin and the chip's disagree: servoscope
+ * must name the artefact once and judge the chip's pin, which passes.
  * Runs for about 0.45 s, then stops.
  */
 #include <avr/interrupt.h>
@@ -29,10 +29,10 @@ ISR(TIMER1_OVF_vect) { ++frames; }
 
 int main(void) {
   DDRB = 1 << PB1;
+  OCR1A = 2999; /* 1.5 ms */
   TCCR1A = (1 << COM1A1) | (1 << WGM11);
-  TCCR1B = (1 << WGM13) | (1 << WGM12) | (1 << CS11); /* clock first … */
+  TCCR1B = (1 << WGM13) | (1 << WGM12) | (1 << CS11); /* the clock first … */
   ICR1 = 39999;                                       /* … then TOP: 20 ms */
-  OCR1A = 2999;                                       /* 1.5 ms */
   TIMSK1 = 1 << TOIE1;
   sei();
   /* simavr 1.6 never raises the overflow here either: time the run by cycles */

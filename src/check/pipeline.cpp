@@ -11,6 +11,7 @@
 #include "servoscope/read/formats.hpp"
 #include "servoscope/check/register_check.hpp"
 #include "servoscope/read/signal_select.hpp"
+#include "chip_pin.hpp"
 #include "register_signals.hpp"
 #include "state_bits.hpp"
 #include "state_feeds.hpp"
@@ -65,7 +66,15 @@ class Pipeline final : public CaptureSink, public PulseSink {
     ts_ = h.timescale;
     r_.timescale = h.timescale;
     r_.resolution = std::max(r_.resolution, h.timescale.fs_per_tick);
-    SignalChoice c = select_signal(h, file_, opt_.signal);
+    SignalChoice c;
+    try {
+      c = select_signal(h, file_, opt_.signal);
+    } catch (const InputError&) {
+      // the chip's pin needs no signal of the capture, only its registers
+      if (!opt_.chip_pin) throw;
+      c.display = "OC1A";
+      c.probe = {0, -1};
+    }
     r_.signal = c.display;
     std::vector<Probe> probes{c.probe};
     if (!opt_.state_signal.empty()) {
@@ -75,8 +84,18 @@ class Pipeline final : public CaptureSink, public PulseSink {
       state_bits_ = StateBits(parts.size());
     }
     reg_first_ = probes.size();
-    if (opt_.registers && opt_.spec) reg_of_ = timer1_register_signals(h);
-    if (!reg_of_.empty()) {
+    if ((opt_.registers && opt_.spec) || opt_.chip_pin) reg_of_ = timer1_register_signals(h);
+    if (opt_.chip_pin) {
+      if (reg_of_.empty())
+        throw InputError({file_, 0, 0}, "the chip's pin is rebuilt from the Timer1 registers, and this capture does not "
+                                        "trace them (OCR1AL and TCCR1B at least)");
+      chip_.emplace(h.timescale, opt_.clock_hz, [this](Tick t, int level) {
+        advance(t);
+        detector_.level(t, Value{static_cast<std::uint64_t>(level), true}, chip_line_);
+      });
+      r_.not_judged[static_cast<std::size_t>(Rule::register_mismatch)] =
+          "the pulses judged are the registers' own (the chip's pin, rebuilt from them)";
+    } else if (!reg_of_.empty()) {
       // the registers describe OC1A only: any other pin is not judged by them, and said so
       std::string pin = opt_.register_pin.empty() ? signal_name(h, c.probe.signal) : opt_.register_pin;
       // the ELF's trace declarations say which port pin the signal is
@@ -109,8 +128,8 @@ class Pipeline final : public CaptureSink, public PulseSink {
         r_.checked[static_cast<std::size_t>(Rule::state_latency)] = !opt_.infer_states;
         r_.checked[static_cast<std::size_t>(Rule::para_state)] = expected_feed_ != nullptr;
       }
-      r_.checked[static_cast<std::size_t>(Rule::register_mismatch)] = !reg_of_.empty();
-      if (!reg_of_.empty()) {
+      r_.checked[static_cast<std::size_t>(Rule::register_mismatch)] = !reg_of_.empty() && !chip_;
+      if (!reg_of_.empty() && !chip_) {
         registers_.emplace(h.timescale, opt_.clock_hz, r_.violations);
         r_.clock_hz = opt_.clock_hz;
         r_.clock_source = opt_.clock_source.empty() ? "the default" : opt_.clock_source;
@@ -122,8 +141,17 @@ class Pipeline final : public CaptureSink, public PulseSink {
 
   void on_value(std::size_t probe, Tick t, Value v, std::uint32_t line) override {
     if (probe >= reg_first_) {
-      if (v.known && registers_) registers_->write(t, reg_of_[probe - reg_first_].second, static_cast<std::uint8_t>(v.bits));
+      const T1Reg reg = reg_of_[probe - reg_first_].second;
+      if (v.known && registers_) registers_->write(t, reg, static_cast<std::uint8_t>(v.bits));
+      if (v.known && chip_) {
+        chip_line_ = line;
+        chip_->write(t, reg, static_cast<std::uint8_t>(v.bits));
+      }
       return;
+    }
+    if (chip_) {
+      chip_->run_until(t);  // the chip's edges before this change come first
+      if (probe == 0) return;  // the simulator's pin: not what is judged
     }
     if (probe > 0) return state_value(probe - 1, t, v, line);
     advance(t);
@@ -166,6 +194,14 @@ class Pipeline final : public CaptureSink, public PulseSink {
     }
     r_.start = start;
     r_.end = end;
+    if (chip_) {
+      chip_->run_until(end);
+      if (chip_->exhausted())
+        r_.doubts.push_back({"chip", fmt::format("the chip's pin is rebuilt only part of the way: the Timer1 registers "
+                                                 "toggle it more than {} times, no servo signal",
+                                                 Timer1Pin::kMaxChanges),
+                             0});
+    }
     advance(end);
     detector_.finish();
     if (checker_) checker_->end(end);
@@ -173,6 +209,7 @@ class Pipeline final : public CaptureSink, public PulseSink {
     if (registers_) {
       registers_->finish(end);
       r_.register_artefacts = registers_->artefacts();
+      if (r_.violations.count(Rule::register_mismatch)) r_.register_cause = registers_->diagnosis();
       if (registers_->judged() == 0 && registers_->disconnected() > 0) {
         r_.checked[static_cast<std::size_t>(Rule::register_mismatch)] = false;
         r_.not_judged[static_cast<std::size_t>(Rule::register_mismatch)] = fmt::format(
@@ -191,6 +228,7 @@ class Pipeline final : public CaptureSink, public PulseSink {
         }
       } else if (const double k = registers_->width_ratio(); k > 0) {
         // every judged pulse off by one factor: the clock, not the firmware
+        r_.clock_ratio = k;
         r_.warnings.add({file_, 0, 0}, clock_hint(k));
       } else if (registers_->disconnected() > 0) {
         r_.warnings.add({file_, 0, 0}, fmt::format("{} pulses while COM1A was 00 (OC1A disconnected) were not compared "
@@ -316,11 +354,15 @@ class Pipeline final : public CaptureSink, public PulseSink {
   std::size_t reg_first_ = SIZE_MAX;                    // first register probe
   std::vector<std::pair<std::uint32_t, T1Reg>> reg_of_;  // register probes: signal, register
   std::optional<RegisterCheck> registers_;
+  std::optional<ChipPin> chip_;  // --chip-pin: the registers' pin is the one judged
+  std::uint32_t chip_line_ = 0;   // the register write the chip's edges follow from
 };
 
 }  // namespace
 
-FileResult analyse(const std::string& file, const AnalysisOptions& options) {
+namespace {
+
+FileResult analyse_once(const std::string& file, const AnalysisOptions& options) {
   FileResult r;
   r.file = file;
   r.violations = ViolationLog(options.max_violations);
@@ -328,6 +370,35 @@ FileResult analyse(const std::string& file, const AnalysisOptions& options) {
   r.format = options.source ? read_capture(*options.source, file, options.format, p, r.warnings, options.analog)
                             : read_capture(file, options.format, p, r.warnings, options.analog);
   return r;
+}
+
+}  // namespace
+
+FileResult analyse(const std::string& file, const AnalysisOptions& options) {
+  FileResult sim = analyse_once(file, options);
+  const std::uint64_t mismatches = sim.violations.count(Rule::register_mismatch);
+  // The simulator's pin does not follow the registers: what the firmware
+  // would do on the chip is the pin rebuilt from them, so the rules are
+  // judged there, once, and the simulator's pin is reported untrusted — one
+  // finding, not a pile of violations of three rules. (A capture held in
+  // memory cannot be read twice: it keeps the simulator's verdict.)
+  // (A clock off by a constant factor is the user's to correct: the warning names it.)
+  if (options.chip_pin || mismatches == 0 || options.source || sim.clock_ratio > 0) return sim;
+  AnalysisOptions o = options;
+  o.chip_pin = true;
+  FileResult chip = analyse_once(file, o);
+  chip.signal = sim.signal;
+  chip.register_artefacts = sim.register_artefacts;
+  chip.clock_hz = sim.clock_hz;
+  chip.clock_source = sim.clock_source;
+  chip.simulator = FileResult::SimulatorPin{sim.signal, sim.pulses(), mismatches, sim.register_cause};
+  chip.doubts.push_back(
+      {"simulator",
+       fmt::format("the simulator's pin {} ({} pulses) does not follow the Timer1 registers ({} register-mismatch): "
+                   "{}. The rules are judged on the pin the chip draws from those registers",
+                   sim.signal, sim.pulses(), mismatches, sim.register_cause),
+       0});
+  return chip;
 }
 
 }  // namespace servoscope

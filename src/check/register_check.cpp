@@ -38,8 +38,20 @@ void RegisterCheck::write(Tick t, T1Reg r, std::uint8_t v) {
   // stopped for longer (or for good) is the firmware's doing, judged as such
   if (r == T1Reg::tccr1b && running && regs_.prescaler() == 0) stopped_at_ = t;
   if (r == T1Reg::tccr1b && !running && regs_.prescaler() != 0 && stopped_at_ >= 0) {
-    if (cycle_of(t) - cycle_of(stopped_at_) <= kRestartCycles) restarts_.push_back(stopped_at_);
+    if (cycle_of(t) - cycle_of(stopped_at_) <= kRestartCycles) {
+      restarts_.push_back(stopped_at_);
+      ++restarts_total_;
+    }
     stopped_at_ = -1;
+  }
+  // what simavr 1.6 is known to draw wrongly (docs/simavr.md)
+  const bool now_running = regs_.prescaler() != 0;
+  if (now_running) {
+    const int m = regs_.wgm();
+    if (!started_ && (r == T1Reg::tccr1b || r == T1Reg::tccr1a)) started_ = true;
+    if ((m >= 1 && m <= 3) || (m >= 8 && m <= 11)) phase_correct_mode_ = m;
+    if (running && m == 14 && r == T1Reg::icr1l) icr_late_ = true;
+    if (running && m == 14 && r == T1Reg::ocr1al) ++ocr_while_running_;
   }
   if (r == T1Reg::tccr1a) tccr1a_written_ = true;
   pin_.write(cycle_of(t), r, v);
@@ -97,6 +109,21 @@ void RegisterCheck::on_pulse(const Pulse& p, int state) {
   if (!mismatch) return;
   if (restarted) ++artefacts_;
   else log_.add({Rule::register_mismatch, p.rise, p.width(), expected_width, '~', p.line, state});
+}
+
+std::string RegisterCheck::diagnosis() const {
+  if (phase_correct_mode_ >= 0)
+    return "Timer1 runs in phase-correct mode " + std::to_string(phase_correct_mode_) +
+           ", which simavr 1.6 does not draw on OC1A, whatever the order of the writes; simulate in fast PWM "
+           "(mode 14) to see the pin, or rely on the chip's pin";
+  if (icr_late_)
+    return "ICR1 (TOP) was written after the Timer1 clock started in mode 14, and simavr 1.6 then never toggles "
+           "OC1A; work-around: write ICR1 and OCR1A before setting TCCR1B's clock-select bits";
+  if (ocr_while_running_ > restarts_total_)
+    return "OCR1A was written while Timer1 ran in mode 14, and simavr 1.6 never re-reads it there (fixed in simavr "
+           "1.8): the pin keeps the first width; work-around: stop and restart the clock after each write "
+           "(TCCR1B &= ~CS; TCCR1B |= CS)";
+  return "simavr's pin does not follow the Timer1 registers the same capture traces";
 }
 
 double RegisterCheck::width_ratio() const {

@@ -39,6 +39,7 @@ struct CheckOptions {
   std::string elf;
   bool no_registers = false;
   std::string register_pin;
+  bool chip_pin = false;
   std::string plot, plot_kind = "timeline", html;
 };
 
@@ -106,6 +107,7 @@ int run(const CheckOptions& o) {
   }
   a.registers = !o.no_registers;
   a.register_pin = o.register_pin;
+  a.chip_pin = o.chip_pin;
 
   a.clock_source = clock_source;
 
@@ -196,6 +198,9 @@ Run setup_check(CLI::App& app) {
   auto* t = app.add_option_group("registers", "Timer1 register traces in a simavr VCD (OCR1AL/H, ICR1L/H, TCCR1A/B):");
   t->add_option("--clock", o->clock, "The MCU clock, which a VCD does not record (default 16MHz, or the ELF's F_CPU).")
       ->each([o](const std::string&) { o->clock_given = true; });
+  t->add_flag("--chip-pin", o->chip_pin,
+              "Judge the pin the real chip draws from the traced Timer1 registers, not the simulator's. Done by\n"
+              "itself when the simulator's pin does not follow them: the artefact is then named, the verdict uncertain.");
   t->add_option("--elf", o->elf,
                 "The firmware ELF that made the capture: its .mmcu section (simavr's AVR_MCU metadata) gives the MCU\n"
                 "clock and which port pin each traced signal is (PB1 on an ATmega328P is OC1A).");

@@ -116,6 +116,12 @@ json result_json(const FileResult& r, const Spec* spec) {
   j["violations"] = list;
   j["violation_counts"] = counts;
   j["violations_truncated"] = list.size() < r.violations.total();
+  if (r.simulator)
+    j["simulator"] = {{"signal", valid_utf8(r.simulator->signal)},
+                      {"pulses", r.simulator->pulses},
+                      {"register_mismatches", r.simulator->mismatches},
+                      {"cause", r.simulator->cause},
+                      {"judged_on", "the chip's pin, rebuilt from the Timer1 registers"}};
   if (r.checked[static_cast<std::size_t>(Rule::register_mismatch)]) {
     j["register_artefacts"] = r.register_artefacts;
     j["register_clock_hz"] = r.clock_hz;

@@ -28,8 +28,8 @@ const Case kCases[] = {
     {"check vcd-timeout-register-model.vcd --spec ../../specs/corridor-robot.toml", 2,
      "vcd-timeout-register-model.vcd:123:1: error: time goes backwards"},
     {"check vcd-timer1-fast-pwm.vcd --spec ../../specs/corridor-robot.toml", 1,
-     "register-mismatch judged only in part: past 1.441792 s the Timer1 registers toggle OC1A more than 4194304 times",
-     true},
+     "chip              UNCERTAIN: the chip's pin is rebuilt only part of the way: the Timer1 registers toggle it more "
+     "than 4194304 times", true},
     {"check csv-1.csv --spec ../../specs/corridor-robot.toml", 1, "(epoch time?)", true},
     {"measure csv-tek-trigger-1e300.csv", 2, "csv-tek-trigger-1e300.csv: error: the header puts the record's start more"},
     {"measure csv-interval-huge.csv", 2, "csv-interval-huge.csv: error: the header gives a sample interval of more than 1000 s"},

@@ -21,7 +21,15 @@ expect() {  # variant, rules that must be violated
   done
   echo "ok   $v: $*"
 }
-expect unpatched register-mismatch state-width
+# without the work-around simavr keeps the first width: the chip's pin is
+# judged instead (it passes) and the artefact named once — uncertain, exit 1
+"$bin" check "$out/corridor-unpatched.vcd" --spec "$root/specs/corridor-robot.toml" --state-signal PORTD \
+  --json "$out/unpatched.json" --quiet && { echo "FAIL unpatched: exit status 0" >&2; status=1; }
+/usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1]));
+sim = d.get("simulator") or {}
+ok = d["verdict"] == "uncertain" and sim.get("register_mismatches", 0) > 100 and "OCR1A was written while Timer1 ran in mode 14" in sim.get("cause", "") and sum(d["violation_counts"].values()) == 0
+sys.exit(0 if ok else 1)' "$out/unpatched.json" || { echo "FAIL unpatched: not judged on the chip's pin with the artefact named" >&2; status=1; }
+echo "ok   unpatched: uncertain, judged on the chip's pin, the mode-14 OCR1A artefact named"
 expect fault-prescaler frame-gap pulse-width
 expect fault-state-table state-width pulse-width
 expect fault-end-dwell end-dwell

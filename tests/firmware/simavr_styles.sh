@@ -40,10 +40,10 @@ expect soft_pwm 0 '"port B pin 5 of the atmega328p" in d["not_judged"]["register
   "a pass, register-mismatch not judged (the ELF says PB5)" --elf "$out/soft_pwm.elf"
 
 # Mode 14 with ICR1 written after the clock starts: the chip draws 1.5 ms
-# every 20 ms, simavr 1.6 nothing. Once a pass of register-mismatch.
+# every 20 ms, simavr 1.6 nothing. Once a plain pass (only frame-gap failed).
 run mode14_icr_late
-expect mode14_icr_late 1 'd["count"] == 0 and d["violation_counts"]["register-mismatch"] >= 20' \
-  "a failure: the registers' pulses are missing from the pin"
+expect mode14_icr_late 1 'd["verdict"] == "uncertain" and d["simulator"]["pulses"] == 0 and "ICR1 (TOP) was written after" in d["simulator"]["cause"] and d["count"] >= 20 and sum(d["violation_counts"].values()) == 0' \
+  "uncertain: judged on the chip's pin (it passes), the ICR1 artefact named once"
 # An ATmega8 at 8 MHz: the VCD does not say the clock, the ELF does.
 run atmega8_8mhz atmega8 8000000UL
 expect atmega8_8mhz 0 'd["register_clock_hz"] == 8e6 and d["count"] >= 20' \

@@ -59,6 +59,9 @@ struct AnalysisOptions {
   std::string register_pin;  // which compare output the signal is ("OC1A"); "" = the signal's name says
   const FirmwareInfo* firmware = nullptr;  // --elf: the MCU, its pins (clock_hz already set from it)
   std::string clock_source;  // where clock_hz came from, for the reports ("" = the default)
+  // Judge the pin the real chip draws from the traced Timer1 registers, not
+  // the simulator's. analyse() does so by itself when the two disagree.
+  bool chip_pin = false;
 };
 
 struct FileResult {
@@ -96,6 +99,18 @@ struct FileResult {
     std::uint32_t line = 0;
   };
   std::vector<Doubt> doubts;
+
+  // Set when the simulator's pin did not follow the Timer1 registers: the
+  // rules were then judged on the chip's pin rebuilt from them, and this is
+  // what the simulator's pin showed (a "simulator" doubt says so too).
+  struct SimulatorPin {
+    std::string signal;
+    std::uint64_t pulses = 0, mismatches = 0;
+    std::string cause;  // the known artefact and its work-around
+  };
+  std::optional<SimulatorPin> simulator;
+  std::string register_cause;  // RegisterCheck::diagnosis(), when the rule found mismatches
+  double clock_ratio = 0;      // every judged pulse this multiple of the registers' width: a wrong clock
 
   std::uint64_t pulses() const { return width.count(); }
   bool trusted() const { return doubts.empty(); }

@@ -16,6 +16,7 @@
 #include "servoscope/base/stage.hpp"
 #include <cstdint>
 #include <deque>
+#include <string>
 
 #include "servoscope/check/checker.hpp"
 #include "servoscope/measure/pulse.hpp"
@@ -37,6 +38,10 @@ class RegisterCheck {
   // When every judged pulse (three at least) is the same multiple of the
   // registers' width, far from 1 — a wrong clock — that multiple; else 0.
   double width_ratio() const;
+  // Why the simulator's pin may not follow the registers, from the order and
+  // the mode of the writes (simavr 1.6's known artefacts, docs/simavr.md),
+  // with the work-around; a plain statement when none of them applies.
+  std::string diagnosis() const;
   // The pin model stopped (Timer1Pin::kMaxChanges); later pulses are not judged.
   bool exhausted() const { return pin_.exhausted(); }
   Tick exhausted_at() const { return tick_of(pin_.exhausted_at()); }
@@ -60,6 +65,10 @@ class RegisterCheck {
   Tick rise_ = 0;
   std::deque<Tick> restarts_;  // where the work-around stopped the clock to restart it
   Tick stopped_at_ = -1;
+  bool started_ = false, icr_late_ = false;
+  int phase_correct_mode_ = -1;              // a phase-correct mode the clock ran in
+  std::uint64_t ocr_while_running_ = 0;      // OCR1A writes in mode 14 with the clock running
+  std::uint64_t restarts_total_ = 0;
   // A stop and a start this close are the work-around (two writes of TCCR1B:
   // a few cycles; 256 leaves room for an interrupt in between).
   static constexpr std::uint64_t kRestartCycles = 256;
