@@ -129,7 +129,7 @@ TEST(Timer1Pin, StopsAfterItsBudgetOfChanges) {
   r.pin.run_until(64'000'000);          // 4 s at 16 MHz: 11.6 M changes asked
   EXPECT_TRUE(r.pin.exhausted());
   EXPECT_EQ(r.edges.size(), Timer1Pin::kMaxChanges);
-  // the last change is where the budget ran out, about 4 Mi × 5.5 cycles in
+  // the last change is where the budget ran out, about 1 Mi × 5.5 cycles in
   EXPECT_NEAR(static_cast<double>(r.pin.exhausted_at()), Timer1Pin::kMaxChanges * 5.5, 11.0);
   r.pin.write(70'000'000, T1Reg::tccr1b, 0x1a);  // later writes are ignored
   r.pin.run_until(80'000'000);

@@ -102,10 +102,10 @@ TEST(Limits, GeneratedRecordAtMost200MegaSamples) {
   EXPECT_NE(r.err.find("1000000001 samples is more than a scope records (200000000 at most)"), std::string::npos) << r.err;
 }
 
-TEST(Limits, TimerTraceRebuildsAtMost4MiPinChanges) {
+TEST(Limits, TimerTraceRebuildsAtMost1MiPinChanges) {
   // mode 14 with TOP = 10 at 16 MHz: an 11-cycle PWM, 1.45 M changes a second
   expect_refused("fast.txt",
                  "# servoscope timer-trace 1\n# clock_hz 16000000\ncycle,register,value\n0,ICR1,10\n0,OCR1A,5\n"
                  "0,TCCR1A,0x82\n0,TCCR1B,0x19\n64000000,TCCR1B,0\n",
-                 "measure '{f}'", ":8: error: the registers toggle the pin more than 4194304 times by cycle 23068667");
+                 "measure '{f}'", ":8: error: the registers toggle the pin more than 1048576 times by cycle 5767163");
 }

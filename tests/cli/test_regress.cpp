@@ -29,7 +29,7 @@ const Case kCases[] = {
      "vcd-timeout-register-model.vcd:123:1: error: time goes backwards"},
     {"check vcd-timer1-fast-pwm.vcd --spec ../../specs/corridor-robot.toml", 1,
      "chip              UNCERTAIN: the chip's pin is rebuilt only part of the way: the Timer1 registers toggle it more "
-     "than 4194304 times", true},
+     "than 1048576 times", true},
     {"check csv-1.csv --spec ../../specs/corridor-robot.toml", 1, "(epoch time?)", true},
     {"measure csv-tek-trigger-1e300.csv", 2, "csv-tek-trigger-1e300.csv: error: the header puts the record's start more"},
     {"measure csv-interval-huge.csv", 2, "csv-interval-huge.csv: error: the header gives a sample interval of more than 1000 s"},
@@ -41,6 +41,8 @@ const Case kCases[] = {
      "timer_trace-1b.txt:8:1: error: cycle 32768000130 at 100000 Hz is beyond 9223 s"},
     {"check hand-timer-trace-top0-2p63.txt --format timer-trace --spec ../../specs/corridor-robot.toml", 2,
      "hand-timer-trace-top0-2p63.txt:6:1: error: cycle 9223372036854775000 at 16000000 Hz is beyond 9223 s"},
+    {"check timer_trace-timeout-many-pulses.txt --format timer-trace --spec ../../specs/corridor-robot.toml", 2,
+     "timer_trace-timeout-many-pulses.txt:18: error: the registers toggle the pin more than 1048576 times"},
     {"check timer_trace-2.txt --format timer-trace --spec ../../specs/corridor-robot.toml --json /dev/null", 2,
      "timer_trace-2.txt:5:1: error: cycle 660130 at 10 Hz is beyond 9223 s"},
     {"para --sensors sensor_log-1.csv --spec sensor_log-1.spec.toml", 2,

@@ -22,10 +22,11 @@ namespace servoscope {
 
 class Timer1Pin {
  public:
-  // The model stops after this many pin changes (2 Mi pulses: 11 h of 20 ms
-  // frames, past the 9223 s a capture may span): registers that toggle the
-  // pin every few cycles over a long trace would otherwise take hours.
-  static constexpr std::uint64_t kMaxChanges = 4u << 20;
+  // The model stops after this many pin changes (512 Ki pulses: 2.9 h of
+  // 20 ms frames, past the 9223 s a capture may span at 50 Hz): registers
+  // that toggle the pin every few cycles over a long trace would otherwise
+  // take hours, and even 4 Mi changes took seconds under the sanitizers.
+  static constexpr std::uint64_t kMaxChanges = 1u << 20;
   using Edge = std::function<void(std::uint64_t cycle, int level)>;
   explicit Timer1Pin(Edge out) : out_(std::move(out)) {}
   // 8-bit register writes in time order (16-bit ones as two, high byte first).
