@@ -11,6 +11,7 @@
 #include <avr/io.h>
 #include <avr/sleep.h>
 #include <stdint.h>
+#include <util/delay.h>
 
 #include "avr_mcu_section.h"
 
@@ -35,9 +36,7 @@ int main(void) {
   ICR1 = 39999;                                       /* … then TOP: 20 ms */
   TIMSK1 = 1 << TOIE1;
   sei();
-  /* simavr 1.6 never raises the overflow here either: time the run by cycles */
-  for (volatile uint32_t i = 0; i < 20000ul; ++i) {
-  }
+  _delay_ms(450); /* simavr 1.6 never raises the overflow here either: time the run by cycles */
   TCCR1B = 0;
   cli();
   sleep_cpu();

@@ -126,10 +126,13 @@ void Timer1Pin::write(std::uint64_t cycle, T1Reg r, std::uint8_t v) {
     running_ = regs_.prescaler() != 0;
     if (running_ && !was) {
       base_ = cycle;  // the counter resumes, the prescaler with it
-      // starting at BOTTOM: the PWM output takes its BOTTOM level at once
+      // starting at BOTTOM: fast PWM sets (COM1A = 2) or clears the output at
+      // BOTTOM, so it takes that level at once (as simavr draws it); phase
+      // correct modes change it only on compare matches (datasheet table 16-3),
+      // so the pin keeps its level until the first one
       if ((fast_pwm() || phase_correct()) && tcnt_ == 0 && regs_.com1a() >= 2) {
         ocr_latched_ = regs_.ocr1a;
-        set_pin(cycle, regs_.com1a() == 2 ? 1 : 0);
+        if (fast_pwm()) set_pin(cycle, regs_.com1a() == 2 ? 1 : 0);
       }
     }
   }

@@ -1,6 +1,7 @@
 // The OC1A pin reconstructed from register writes, against the datasheet.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "servoscope/avr/timer1_pin.hpp"
@@ -90,12 +91,17 @@ TEST(Timer1Pin, PhaseCorrectMode10IsTwiceOcr) {
   r.pin.write(0, T1Reg::tccr1a, 0x82);  // COM1A1, WGM11: mode 10 with WGM13
   r.pin.write(0, T1Reg::tccr1b, 0x12);  // WGM13, CS11
   r.pin.run_until(5 * 320000);
-  // the first high time runs from the start (TCNT1 = 0) to the first match: half a pulse
+  // the output changes only on compare matches (cleared counting up, set
+  // counting down; datasheet table 16-3), never at BOTTOM: from the start
+  // (TCNT1 = 0, the pin low) the first pulse is a whole one, centred on the
+  // next BOTTOM
   auto w = r.widths();
   auto p = r.periods();
   ASSERT_GE(w.size(), 3u);
-  EXPECT_EQ(w[0], 1500u * 8);
-  for (std::size_t i = 1; i < w.size(); ++i) EXPECT_EQ(w[i], 2u * 1500 * 8);
+  const auto first_rise = std::find_if(r.edges.begin(), r.edges.end(), [](auto& e) { return e.second == 1; });
+  ASSERT_NE(first_rise, r.edges.end());
+  EXPECT_EQ(first_rise->first, (2u * 20000 - 1500) * 8);  // the first down-count match
+  for (std::size_t i = 0; i < w.size(); ++i) EXPECT_EQ(w[i], 2u * 1500 * 8);
   for (std::size_t i = 1; i < p.size(); ++i) EXPECT_EQ(p[i], 2u * 20000 * 8);
 }
 

@@ -44,6 +44,19 @@ expect soft_pwm 0 '"port B pin 5 of the atmega328p" in d["not_judged"]["register
 run mode14_icr_late
 expect mode14_icr_late 1 'd["verdict"] == "uncertain" and d["simulator"]["pulses"] == 0 and "ICR1 (TOP) was written after" in d["simulator"]["cause"] and d["count"] >= 20 and sum(d["violation_counts"].values()) == 0' \
   "uncertain: judged on the chip's pin (it passes), the ICR1 artefact named once"
+# Mode 14 with OCR1A rewritten while the clock runs: simavr keeps the first
+# width (1.5 ms) for good, the chip moves to 1.0 and 2.0 ms. Once a
+# register-mismatch violation for every moved frame, and no word why.
+run mode14_ocr_late
+expect mode14_ocr_late 1 'd["verdict"] == "uncertain" and "OCR1A was written while Timer1 ran in mode 14" in d["simulator"]["cause"] and abs(d["width_s"]["min"] - 0.001) < 1e-6 and abs(d["width_s"]["max"] - 0.002) < 1e-6 and sum(d["violation_counts"].values()) == 0' \
+  "uncertain: the chip's pin (1.0 to 2.0 ms) passes, the OCR1A artefact named once"
+
+# Phase-correct mode 10: simavr 1.6 draws nothing; the chip a 1.5 ms pulse
+# centred on each BOTTOM of a 20 ms frame.
+run mode10
+expect mode10 1 'd["verdict"] == "uncertain" and "phase-correct mode 10" in d["simulator"]["cause"] and d["simulator"]["pulses"] == 0 and d["count"] >= 20 and abs(d["width_s"]["mean"] - 0.0015) < 1e-6 and sum(d["violation_counts"].values()) == 0' \
+  "uncertain: the chip's pin passes, mode 10 named as not drawn"
+
 # An ATmega8 at 8 MHz: the VCD does not say the clock, the ELF does.
 run atmega8_8mhz atmega8 8000000UL
 expect atmega8_8mhz 0 'd["register_clock_hz"] == 8e6 and d["count"] >= 20' \
