@@ -70,10 +70,15 @@ class Pipeline final : public CaptureSink, public PulseSink {
     try {
       c = select_signal(h, file_, opt_.signal);
     } catch (const InputError&) {
-      // the chip's pin needs no signal of the capture, only its registers
-      if (!opt_.chip_pin) throw;
-      c.display = "OC1A";
-      c.probe = {0, -1};
+      if (std::optional<SignalChoice> oc1a = default_oc1a(h)) {
+        c = *oc1a;
+      } else if (opt_.chip_pin) {
+        // the chip's pin needs no signal of the capture, only its registers
+        c.display = "OC1A";
+        c.probe = {0, -1};
+      } else {
+        throw;
+      }
     }
     r_.signal = c.display;
     std::vector<Probe> probes{c.probe};
@@ -301,6 +306,29 @@ class Pipeline final : public CaptureSink, public PulseSink {
     }
   }
   static constexpr double kSlowEdge = 0.2;  // a transition beyond 20 % of the width
+
+  // No --signal and several 1-bit signals: when the capture traces the Timer1
+  // registers and one of the signals is named OC1A, that is the servo pin
+  // the registers drive — chosen, and said so.
+  std::optional<SignalChoice> default_oc1a(const CaptureHeader& h) {
+    if (!opt_.signal.empty() || timer1_register_signals(h).empty()) return std::nullopt;
+    std::optional<std::string> name;
+    std::size_t one_bit = 0;
+    for (const auto& v : h.vars) {
+      if (v.width != 1 || v.is_real) continue;
+      ++one_bit;
+      if (iequals(v.name, "OC1A")) {
+        if (name && *name != v.path) return std::nullopt;  // two of them: not for servoscope to pick
+        name = v.path;
+      }
+    }
+    if (!name) return std::nullopt;
+    SignalChoice c = select_signal(h, file_, *name);
+    r_.warnings.add({file_, 0, 0}, fmt::format("{} of the {} 1-bit signals chosen: the pin the traced Timer1 registers "
+                                               "drive (--signal chooses another)",
+                                               c.display, one_bit));
+    return c;
+  }
 
   // Every judged pulse is k times what the registers give at the clock used:
   // name the clock that would make them agree, and where to give it.

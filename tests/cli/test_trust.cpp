@@ -388,3 +388,27 @@ TEST(Trust, UntilGivesTheRunItsTrueEnd) {
   EXPECT_EQ(early.status, 0);
   EXPECT_NE(early.out.find("past --until 0.050000 s: its own end is used"), std::string::npos) << early.out;
 }
+
+// Several 1-bit signals and no --signal: with the Timer1 registers traced,
+// the one named OC1A is the pin they drive, chosen and said so; without
+// the registers there is no telling, and the user is asked.
+TEST(Trust, OC1AIsTheDefaultPinWhenTimer1IsTraced) {
+  const std::string spec = source_path("specs/corridor-robot.toml");
+  auto with_pins = [](std::string vcd) {
+    const std::string oc1a = "$var wire 1 ! OC1A $end\n";
+    vcd.replace(vcd.find(oc1a), oc1a.size(), oc1a + "$var wire 1 ) PB2 $end\n$var wire 1 * PB5 $end\n");
+    return vcd;
+  };
+  const std::string traced = write_file("trust/three-pins.vcd", with_pins(read_file(source_path("captures/simavr/corridor.vcd"))));
+  auto r = run_servoscope(fmt::format("check '{}' --spec '{}' --junit -", traced, spec));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("classname=\"" + traced + ":logic.OC1A\""), std::string::npos) << r.out.substr(0, 600);
+  auto t = run_servoscope(fmt::format("check '{}' --spec '{}'", traced, spec));
+  EXPECT_NE(t.out.find("logic.OC1A of the 3 1-bit signals chosen: the pin the traced Timer1 registers drive"),
+            std::string::npos) << t.out;
+  // sweep.vcd traces OCR1AL/H but not TCCR1B: no Timer1 to go by
+  const std::string untraced = write_file("trust/three-pins-untraced.vcd", with_pins(read_file(source_path("captures/simavr/sweep.vcd"))));
+  auto u = run_servoscope(fmt::format("check '{}' --spec '{}'", untraced, spec));
+  EXPECT_EQ(u.status, 2);
+  EXPECT_NE(u.err.find("--signal"), std::string::npos) << u.err;
+}
