@@ -22,6 +22,15 @@ void check_capture(std::string_view input, std::string_view format) {
   o.infer_states = o.spec && chunks.draw() % 2;
   o.polarity = chunks.draw() % 8 ? Polarity::high : Polarity::low;
   o.max_violations = 20;
+  // the options a user gives, now and then: every one opens paths of its own
+  switch (chunks.draw() % 8) {
+    case 0: o.analog.levels = std::pair<double, double>{0.0, 5.0}; break;        // --levels 0,5
+    case 1: o.analog.min_width = 50'000'000'000; break;                          // --min-width 50us
+    case 2: o.until = 600'000'000'000'000; break;                                 // --until 600ms
+    case 3: o.registers = false; break;                                          // --no-registers
+    case 4: o.clock_hz = 8e6; break;                                             // --clock 8MHz
+    default: break;
+  }
 
   std::vector<FileOutcome> outcomes(1);
   outcomes[0].file = "fuzz-input";
