@@ -12,14 +12,11 @@
 #include <util/delay.h>
 
 #include "avr_mcu_section.h"
+#include "timer1_traces.h"
 
 AVR_MCU(F_CPU, "atmega328p");
 AVR_MCU_VCD_FILE("servo.vcd", 1000);
-const struct avr_mmcu_vcd_trace_t _traces[] _MMCU_ = {
-    {AVR_MCU_VCD_SYMBOL("OCR1AL"), .what = (void*)&OCR1AL}, {AVR_MCU_VCD_SYMBOL("OCR1AH"), .what = (void*)&OCR1AH},
-    {AVR_MCU_VCD_SYMBOL("ICR1L"), .what = (void*)&ICR1L},   {AVR_MCU_VCD_SYMBOL("ICR1H"), .what = (void*)&ICR1H},
-    {AVR_MCU_VCD_SYMBOL("TCCR1A"), .what = (void*)&TCCR1A}, {AVR_MCU_VCD_SYMBOL("TCCR1B"), .what = (void*)&TCCR1B},
-};
+TIMER1_TRACES;
 AVR_MCU_VCD_PORT_PIN('B', 1, "OC1A");
 
 int main(void) {
