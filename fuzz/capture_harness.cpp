@@ -13,6 +13,7 @@ using namespace servoscope;
 
 void check_capture(std::string_view input, std::string_view format) {
   static const Spec spec = load_spec(source_path("specs/corridor-robot.toml"));
+  static constexpr const char* kPins[] = {"OC1B", "OC2A", "OC2", "OC0B"};
   Chunks chunks(input);
   MemorySource source(input, chunks.whole() ? std::function<std::size_t()>{} : [&chunks] { return chunks(); });
   AnalysisOptions o;
@@ -23,12 +24,14 @@ void check_capture(std::string_view input, std::string_view format) {
   o.polarity = chunks.draw() % 8 ? Polarity::high : Polarity::low;
   o.max_violations = 20;
   // the options a user gives, now and then: every one opens paths of its own
-  switch (chunks.draw() % 8) {
+  switch (chunks.draw() % 10) {
     case 0: o.analog.levels = std::pair<double, double>{0.0, 5.0}; break;        // --levels 0,5
     case 1: o.analog.min_width = 50'000'000'000; break;                          // --min-width 50us
     case 2: o.until = 600'000'000'000'000; break;                                 // --until 600ms
     case 3: o.registers = false; break;                                          // --no-registers
     case 4: o.clock_hz = 8e6; break;                                             // --clock 8MHz
+    case 5: o.register_pin = kPins[chunks.draw() % 4]; break;                    // --register-pin OC1B…
+    case 6: o.chip_pin = true; break;                                            // --chip-pin
     default: break;
   }
 

@@ -36,16 +36,18 @@ add_test(NAME simavr.firmware_faults_are_caught
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/simavr_faults.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
 add_test(NAME simavr.firmware_styles_judged_for_the_right_reason
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/simavr_styles.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
+add_test(NAME simavr.probes_pin_simavr_behaviour
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/simavr_probes.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
 set_tests_properties(simavr.captures_reproduce_and_pass simavr.firmware_faults_are_caught
-                     simavr.firmware_styles_judged_for_the_right_reason
+                     simavr.firmware_styles_judged_for_the_right_reason simavr.probes_pin_simavr_behaviour
                      PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 servoscope_test(para test_para)
 servoscope_test(check test_states)
 servoscope_test(check test_sources)
 servoscope_test(read test_csv_reader)
 servoscope_test(read test_firmware_elf)
-servoscope_test(avr test_timer1)
-servoscope_test(avr test_timer1_pin)
+servoscope_test(avr test_timer)
+servoscope_test(avr test_timer_pin)
 servoscope_test(generate test_generate)
 servoscope_test(generate test_layouts)
 add_dependencies(test_layouts servoscope)

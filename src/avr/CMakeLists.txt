@@ -1,3 +1,3 @@
-# The ATmega's Timer1 as a cycle-level model: the pin the chip draws from its
+# The ATmega timers as cycle-level models: the pins the chip draws from their
 # register writes.
-servoscope_stage(avr SOURCES timer1.cpp timer1_pin.cpp LINKS servoscope_base)
+servoscope_stage(avr SOURCES timer.cpp timer_pin.cpp LINKS servoscope_base)

@@ -11,19 +11,12 @@
 #include "servoscope/read/formats.hpp"
 #include "servoscope/check/register_check.hpp"
 #include "servoscope/read/signal_select.hpp"
-#include "chip_pin.hpp"
 #include "register_signals.hpp"
 #include "state_bits.hpp"
 #include "state_feeds.hpp"
 
 namespace servoscope {
 namespace {
-
-bool iequals(std::string_view a, std::string_view b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
-         });
-}
 
 // The AVR timers' compare outputs: OC0A, OC1B, OC2, OC3C…
 bool is_compare_output(std::string_view pin) {
@@ -67,20 +60,20 @@ class Pipeline final : public CaptureSink, public PulseSink {
     r_.timescale = h.timescale;
     r_.resolution = std::max(r_.resolution, h.timescale.fs_per_tick);
     SignalChoice c;
+    bool from_capture = true;  // the signal judged is one of the capture's
     try {
       c = select_signal(h, file_, opt_.signal);
     } catch (const InputError&) {
-      if (std::optional<SignalChoice> oc1a = default_oc1a(h)) {
-        c = *oc1a;
+      if (std::optional<SignalChoice> d = default_output(h)) {
+        c = *d;
       } else if (opt_.chip_pin) {
         // the chip's pin needs no signal of the capture, only its registers
-        c.display = "OC1A";
+        from_capture = false;
         c.probe = {0, -1};
       } else {
         throw;
       }
     }
-    r_.signal = c.display;
     std::vector<Probe> probes{c.probe};
     if (!opt_.state_signal.empty()) {
       const auto parts = StateBits::parts(opt_.state_signal);
@@ -89,39 +82,23 @@ class Pipeline final : public CaptureSink, public PulseSink {
       state_bits_ = StateBits(parts.size());
     }
     reg_first_ = probes.size();
-    if ((opt_.registers && opt_.spec) || opt_.chip_pin) reg_of_ = timer1_register_signals(h);
+    if ((opt_.registers && opt_.spec) || opt_.chip_pin) {
+      const std::string name = from_capture ? signal_name(h, c.probe.signal) : std::string();
+      const std::string why = judged_pin(h, name);
+      if (opt_.chip_pin && !pin_)
+        throw InputError({file_, 0, 0}, "the chip's pin cannot be rebuilt: " + why);
+      if (!pin_ && !why.empty() && traces_timer_registers(h))
+        r_.not_judged[static_cast<std::size_t>(Rule::register_mismatch)] = why;
+    }
+    r_.signal = from_capture ? c.display : pin_->name();
+    if (pin_) r_.register_pin = pin_->name();
     if (opt_.chip_pin) {
-      if (reg_of_.empty())
-        throw InputError({file_, 0, 0}, "the chip's pin is rebuilt from the Timer1 registers, and this capture does not "
-                                        "trace them (OCR1AL and TCCR1B at least)");
-      chip_.emplace(h.timescale, opt_.clock_hz, [this](Tick t, int level) {
+      chip_.emplace(h.timescale, opt_.clock_hz, *pin_, [this](Tick t, int level) {
         advance(t);
         detector_.level(t, Value{static_cast<std::uint64_t>(level), true}, chip_line_);
       });
       r_.not_judged[static_cast<std::size_t>(Rule::register_mismatch)] =
           "the pulses judged are the registers' own (the chip's pin, rebuilt from them)";
-    } else if (!reg_of_.empty()) {
-      // the registers describe OC1A only: any other pin is not judged by them, and said so
-      std::string pin = opt_.register_pin.empty() ? signal_name(h, c.probe.signal) : opt_.register_pin;
-      // the ELF's trace declarations say which port pin the signal is
-      if (opt_.register_pin.empty() && opt_.firmware)
-        if (std::string out = opt_.firmware->compare_output(pin); !out.empty()) pin = out;
-      if (!iequals(pin, "OC1A")) {
-        const FirmwareInfo* fw = opt_.firmware;
-        const auto traced = fw ? std::find_if(fw->pins.begin(), fw->pins.end(), [&](auto& p) { return p.name == pin; })
-                               : std::vector<FirmwareInfo::PortPin>::const_iterator{};
-        r_.not_judged[static_cast<std::size_t>(Rule::register_mismatch)] =
-            fw && traced != fw->pins.end()
-                ? fmt::format("the signal '{}' is port {} pin {} of the {} ({}), not OC1A: the Timer1 registers do not "
-                              "drive it",
-                              pin, traced->port, traced->pin, fw->mcu, fw->file)
-            : is_compare_output(pin)
-                ? fmt::format("{} is not OC1A: servoscope's register model draws Timer1's OC1A only", pin)
-                : fmt::format("the signal '{}' is not named OC1A, the pin the Timer1 registers drive; if it is "
-                              "OC1A, give --register-pin OC1A",
-                              pin);
-        reg_of_.clear();
-      }
     }
     for (auto& [signal, reg] : reg_of_) probes.push_back({signal, -1});
     if (opt_.spec) {
@@ -135,7 +112,11 @@ class Pipeline final : public CaptureSink, public PulseSink {
       }
       r_.checked[static_cast<std::size_t>(Rule::register_mismatch)] = !reg_of_.empty() && !chip_;
       if (!reg_of_.empty() && !chip_) {
-        registers_.emplace(h.timescale, opt_.clock_hz, r_.violations);
+        auto traced = [&](TimerReg r) {
+          return std::any_of(reg_of_.begin(), reg_of_.end(), [&](auto& x) { return x.second == r; });
+        };
+        registers_.emplace(h.timescale, opt_.clock_hz, *pin_, r_.violations, traced(TimerReg::icr_l) && traced(TimerReg::icr_h),
+                           traced(TimerReg::ocr_a_l));
         r_.clock_hz = opt_.clock_hz;
         r_.clock_source = opt_.clock_source.empty() ? "the default" : opt_.clock_source;
       }
@@ -146,7 +127,7 @@ class Pipeline final : public CaptureSink, public PulseSink {
 
   void on_value(std::size_t probe, Tick t, Value v, std::uint32_t line) override {
     if (probe >= reg_first_) {
-      const T1Reg reg = reg_of_[probe - reg_first_].second;
+      const TimerReg reg = reg_of_[probe - reg_first_].second;
       if (v.known && registers_) registers_->write(t, reg, static_cast<std::uint8_t>(v.bits));
       if (v.known && chip_) {
         chip_line_ = line;
@@ -202,9 +183,9 @@ class Pipeline final : public CaptureSink, public PulseSink {
     if (chip_) {
       chip_->run_until(end);
       if (chip_->exhausted())
-        r_.doubts.push_back({"chip", fmt::format("the chip's pin is rebuilt only part of the way: the Timer1 registers "
+        r_.doubts.push_back({"chip", fmt::format("the chip's pin is rebuilt only part of the way: the Timer{} registers "
                                                  "toggle it more than {} times, no servo signal",
-                                                 Timer1Pin::kMaxChanges),
+                                                 pin_->timer, TimerPin::kMaxChanges),
                              0});
     }
     advance(end);
@@ -215,16 +196,26 @@ class Pipeline final : public CaptureSink, public PulseSink {
       registers_->finish(end);
       r_.register_artefacts = registers_->artefacts();
       if (r_.violations.count(Rule::register_mismatch)) r_.register_cause = registers_->diagnosis();
+      const std::string pin = pin_->name(), timer = fmt::format("Timer{}", pin_->timer), com = registers_->com_bits();
+      const std::string control = register_name(pin_->timer, pin_->layout, TimerReg::ctrl_a);
       if (registers_->judged() == 0 && registers_->disconnected() > 0) {
         r_.checked[static_cast<std::size_t>(Rule::register_mismatch)] = false;
         r_.not_judged[static_cast<std::size_t>(Rule::register_mismatch)] = fmt::format(
-            "COM1A is 00 ({}): OC1A is disconnected, so the pin is a port bit that software drives and the Timer1 "
-            "registers say nothing of it",
-            registers_->tccr1a_written() ? "as TCCR1A was written" : "TCCR1A never written, its reset value");
+            "{} is 00 or gives normal port operation ({}): {} is disconnected, so the pin is a port bit that software "
+            "drives and the {} registers say nothing of it",
+            com, registers_->control_written() ? fmt::format("as {} was written", control)
+                                               : fmt::format("{} never written, its reset value", control),
+            pin, timer);
+      } else if (registers_->judged() == 0 && registers_->untraced_top() > 0) {
+        r_.checked[static_cast<std::size_t>(Rule::register_mismatch)] = false;
+        r_.not_judged[static_cast<std::size_t>(Rule::register_mismatch)] = fmt::format(
+            "{} runs in a mode whose TOP is {}, and the capture does not trace it: {} cannot be rebuilt", timer,
+            registers_->top_register(), pin);
       } else if (registers_->exhausted()) {
         const std::string why = fmt::format(
-            "past {} the Timer1 registers toggle OC1A more than {} times: no servo signal, and more than servoscope "
-            "models", format_instant(ts_.seconds(registers_->exhausted_at()), ts_.tick_seconds()), Timer1Pin::kMaxChanges);
+            "past {} the {} registers toggle {} more than {} times: no servo signal, and more than servoscope "
+            "models", format_instant(ts_.seconds(registers_->exhausted_at()), ts_.tick_seconds()), timer, pin,
+            TimerPin::kMaxChanges);
         if (registers_->judged() == 0) {
           r_.checked[static_cast<std::size_t>(Rule::register_mismatch)] = false;
           r_.not_judged[static_cast<std::size_t>(Rule::register_mismatch)] = why;
@@ -236,9 +227,13 @@ class Pipeline final : public CaptureSink, public PulseSink {
         r_.clock_ratio = k;
         r_.warnings.add({file_, 0, 0}, clock_hint(k));
       } else if (registers_->disconnected() > 0) {
-        r_.warnings.add({file_, 0, 0}, fmt::format("{} pulses while COM1A was 00 (OC1A disconnected) were not compared "
-                                                   "with the Timer1 registers", registers_->disconnected()));
+        r_.warnings.add({file_, 0, 0}, fmt::format("{} pulses while {} disconnected {} were not compared with the {} "
+                                                   "registers", registers_->disconnected(), com, pin, timer));
       }
+      if (registers_->judged() > 0 && registers_->untraced_top() > 0)
+        r_.warnings.add({file_, 0, 0}, fmt::format("{} pulses in a mode whose TOP is {}, which the capture does not "
+                                                   "trace, were not compared with the {} registers",
+                                                   registers_->untraced_top(), registers_->top_register(), timer));
     }
     if (states_) {
       r_.state_widths = states_->widths();
@@ -307,27 +302,66 @@ class Pipeline final : public CaptureSink, public PulseSink {
   }
   static constexpr double kSlowEdge = 0.2;  // a transition beyond 20 % of the width
 
-  // No --signal and several 1-bit signals: when the capture traces the Timer1
-  // registers and one of the signals is named OC1A, that is the servo pin
-  // the registers drive — chosen, and said so.
-  std::optional<SignalChoice> default_oc1a(const CaptureHeader& h) {
-    if (!opt_.signal.empty() || timer1_register_signals(h).empty()) return std::nullopt;
-    std::optional<std::string> name;
+  // No --signal and several 1-bit signals: when exactly one of them is named
+  // for a compare output whose timer registers the capture traces (OC1A
+  // beside OCR1AL/H and TCCR1A/B), that is the servo pin — chosen, and said so.
+  std::optional<SignalChoice> default_output(const CaptureHeader& h) {
+    if (!opt_.signal.empty()) return std::nullopt;
+    std::optional<std::string> path;
+    std::optional<CompareOutput> pin;
     std::size_t one_bit = 0;
     for (const auto& v : h.vars) {
       if (v.width != 1 || v.is_real) continue;
       ++one_bit;
-      if (iequals(v.name, "OC1A")) {
-        if (name && *name != v.path) return std::nullopt;  // two of them: not for servoscope to pick
-        name = v.path;
-      }
+      const std::optional<CompareOutput> out = compare_output(v.name);
+      if (!out || !timer_signals(h, *out).missing.empty()) continue;
+      if (path && *path != v.path) return std::nullopt;  // two of them: not for servoscope to pick
+      path = v.path;
+      pin = out;
     }
-    if (!name) return std::nullopt;
-    SignalChoice c = select_signal(h, file_, *name);
-    r_.warnings.add({file_, 0, 0}, fmt::format("{} of the {} 1-bit signals chosen: the pin the traced Timer1 registers "
-                                               "drive (--signal chooses another)",
-                                               c.display, one_bit));
+    if (!path) return std::nullopt;
+    SignalChoice c = select_signal(h, file_, *path);
+    r_.warnings.add({file_, 0, 0}, fmt::format("{} of the {} 1-bit signals chosen: the compare output the traced "
+                                               "Timer{} registers drive (--signal chooses another)",
+                                               c.display, one_bit, pin->timer));
     return c;
+  }
+
+  // Which compare output the registers are modelled for: --register-pin,
+  // else the signal's name, else the port pin the ELF says the signal is
+  // (none of them: OC1A, for the chip's pin without a signal). Sets pin_ and
+  // reg_of_ when the capture traces that pin's registers; else returns why not.
+  std::string judged_pin(const CaptureHeader& h, const std::string& signal) {
+    std::string name = !opt_.register_pin.empty() ? opt_.register_pin : signal.empty() ? "OC1A" : signal;
+    const FirmwareInfo* fw = opt_.firmware;
+    if (opt_.register_pin.empty() && fw && !compare_output(name))
+      if (std::string out = fw->compare_output(name); !out.empty()) name = out;
+    const std::optional<CompareOutput> out = compare_output(name);
+    if (!out) {
+      const auto traced = fw ? std::find_if(fw->pins.begin(), fw->pins.end(), [&](auto& p) { return p.name == name; })
+                             : std::vector<FirmwareInfo::PortPin>::const_iterator{};
+      if (fw && traced != fw->pins.end())
+        return fmt::format("the signal '{}' is port {} pin {} of the {} ({}), not a compare output: no timer's "
+                           "registers drive it",
+                           name, traced->port, traced->pin, fw->mcu, fw->file);
+      if (is_compare_output(name))
+        return fmt::format("{} is not a compare output servoscope models (OC0A, OC0B, OC1A, OC1B, OC2A, OC2B, the "
+                           "ATmega8's OC2)",
+                           name);
+      return fmt::format("the signal '{}' is not named for a compare output (OC1A, OC1B, OC0A, OC2A…), the pins the "
+                         "traced timer registers drive; if it is one, give --register-pin OC1A (or the one it is)",
+                         name);
+    }
+    TimerSignals regs = timer_signals(h, *out);
+    if (!regs.missing.empty()) {
+      std::string list;
+      for (const auto& m : regs.missing) list += (list.empty() ? "" : ", ") + m;
+      return fmt::format("{} is driven by Timer{}, and the capture does not trace {}: the pin cannot be rebuilt",
+                         out->name(), out->timer, list);
+    }
+    pin_ = out;
+    reg_of_ = std::move(regs.regs);
+    return {};
   }
 
   // Every judged pulse is k times what the registers give at the clock used:
@@ -338,9 +372,9 @@ class Pipeline final : public CaptureSink, public PulseSink {
     for (double c : kClocks)
       if (std::fabs(c / f - 1) < 0.005) best = c;
     const std::string given = fmt::format("{:g} MHz", opt_.clock_hz / 1e6);
-    return fmt::format("every pulse is {:.4g}× the width the Timer1 registers give at {} ({}): {} — give --clock {:g}MHz, "
+    return fmt::format("every pulse is {:.4g}× the width the Timer{} registers give at {} ({}): {} — give --clock {:g}MHz, "
                        "or --elf FIRMWARE.elf, which records F_CPU",
-                       k, given, r_.clock_source,
+                       k, pin_->timer, given, r_.clock_source,
                        best > 0 ? fmt::format("the MCU clock is probably {:g} MHz", best / 1e6)
                                 : fmt::format("a clock of {:.6g} MHz would make them agree", f / 1e6),
                        (best > 0 ? best : f) / 1e6);
@@ -380,7 +414,8 @@ class Pipeline final : public CaptureSink, public PulseSink {
   std::pair<std::uint64_t, std::uint32_t> bad_state_;  // the first: value, line
   std::uint32_t zero_line_ = 0;
   std::size_t reg_first_ = SIZE_MAX;                    // first register probe
-  std::vector<std::pair<std::uint32_t, T1Reg>> reg_of_;  // register probes: signal, register
+  std::optional<CompareOutput> pin_;                       // the compare output the registers are modelled for
+  std::vector<std::pair<std::uint32_t, TimerReg>> reg_of_;  // register probes: signal, register
   std::optional<RegisterCheck> registers_;
   std::optional<ChipPin> chip_;  // --chip-pin: the registers' pin is the one judged
   std::uint32_t chip_line_ = 0;   // the register write the chip's edges follow from
@@ -414,6 +449,7 @@ FileResult analyse(const std::string& file, const AnalysisOptions& options) {
   if (options.chip_pin || mismatches == 0 || options.source || sim.clock_ratio > 0) return sim;
   AnalysisOptions o = options;
   o.chip_pin = true;
+  o.register_pin = sim.register_pin;  // the pin the rule judged, however it was known
   FileResult chip = analyse_once(file, o);
   chip.signal = sim.signal;
   chip.register_artefacts = sim.register_artefacts;
@@ -422,9 +458,9 @@ FileResult analyse(const std::string& file, const AnalysisOptions& options) {
   chip.simulator = FileResult::SimulatorPin{sim.signal, sim.pulses(), mismatches, sim.register_cause};
   chip.doubts.push_back(
       {"simulator",
-       fmt::format("the simulator's pin {} ({} pulses) does not follow the Timer1 registers ({} register-mismatch): "
+       fmt::format("the simulator's pin {} ({} pulses) does not follow the {} registers ({} register-mismatch): "
                    "{}. The rules are judged on the pin the chip draws from those registers",
-                   sim.signal, sim.pulses(), mismatches, sim.register_cause),
+                   sim.signal, sim.pulses(), sim.register_pin.size() > 2 ? "Timer" + sim.register_pin.substr(2, 1) : "timer", mismatches, sim.register_cause),
        0});
   return chip;
 }

@@ -6,55 +6,61 @@
 
 namespace servoscope {
 
-RegisterCheck::RegisterCheck(Timescale ts, double clock_hz, ViolationLog& log)
+RegisterCheck::RegisterCheck(Timescale ts, double clock_hz, CompareOutput pin, ViolationLog& log, bool icr_traced,
+                             bool ocra_traced)
     : ts_(ts),
-      fs_per_cycle_(1e15 / clock_hz),
       log_(log),
-      pin_([this](std::uint64_t cycle, int level) {
-        const Tick t = tick_of(cycle);
-        if (level == 1) {
-          rise_ = t;
-          high_ = true;
-        } else if (high_) {
-          expected_.push_back({rise_, t});
-          high_ = false;
-        }
-      }) {
-  pin_.reset(0);
+      chip_(ts, clock_hz, pin,
+            [this](Tick t, int level) {
+              if (level == 1) {
+                rise_ = t;
+                high_ = true;
+              } else if (high_) {
+                expected_.push_back({rise_, t, last_rise_ >= 0 ? rise_ - last_rise_ : -1});
+                last_rise_ = rise_;
+                high_ = false;
+              }
+            }),
+      regs_(pin.timer, pin.layout),
+      icr_traced_(icr_traced),
+      ocra_traced_(ocra_traced) {}
+
+bool RegisterCheck::top_untraced() const {
+  const TopFrom top = regs_.mode().top;
+  return (top == TopFrom::icr && !icr_traced_) || (top == TopFrom::ocra && !ocra_traced_ && pin().unit != 0);
 }
 
-std::uint64_t RegisterCheck::cycle_of(Tick t) const {
-  return static_cast<std::uint64_t>(std::llround(static_cast<double>(t) * static_cast<double>(ts_.fs_per_tick) / fs_per_cycle_));
+std::string RegisterCheck::top_register() const {
+  const CompareOutput p = pin();
+  return regs_.mode().top == TopFrom::icr ? register_name(p.timer, p.layout, TimerReg::icr_l)
+                                           : register_name(p.timer, p.layout, TimerReg::ocr_a_l);
 }
 
-Tick RegisterCheck::tick_of(std::uint64_t cycle) const {
-  return std::llround(static_cast<double>(cycle) * fs_per_cycle_ / static_cast<double>(ts_.fs_per_tick));
-}
-
-void RegisterCheck::write(Tick t, T1Reg r, std::uint8_t v) {
+void RegisterCheck::write(Tick t, TimerReg r, std::uint8_t v) {
   const bool running = regs_.prescaler() != 0;
   regs_.write(r, v);
   // the work-around stops the clock and starts it again at once; a clock
   // stopped for longer (or for good) is the firmware's doing, judged as such
-  if (r == T1Reg::tccr1b && running && regs_.prescaler() == 0) stopped_at_ = t;
-  if (r == T1Reg::tccr1b && !running && regs_.prescaler() != 0 && stopped_at_ >= 0) {
-    if (cycle_of(t) - cycle_of(stopped_at_) <= kRestartCycles) {
+  if (r == regs_.clock_register() && running && regs_.prescaler() == 0) stopped_at_ = t;
+  if (r == regs_.clock_register() && !running && regs_.prescaler() != 0 && stopped_at_ >= 0) {
+    if (chip_.cycle_of(t) - chip_.cycle_of(stopped_at_) <= kRestartCycles) {
       restarts_.push_back(stopped_at_);
       ++restarts_total_;
     }
     stopped_at_ = -1;
   }
-  // what simavr 1.6 is known to draw wrongly (docs/simavr.md)
-  const bool now_running = regs_.prescaler() != 0;
-  if (now_running) {
+  // what simavr 1.6 is known to draw wrongly on OC1A (docs/simavr.md)
+  if (regs_.prescaler() != 0 && pin() == kOC1A) {
     const int m = regs_.wgm();
-    if (!started_ && (r == T1Reg::tccr1b || r == T1Reg::tccr1a)) started_ = true;
-    if ((m >= 1 && m <= 3) || (m >= 8 && m <= 11)) phase_correct_mode_ = m;
-    if (running && m == 14 && r == T1Reg::icr1l) icr_late_ = true;
-    if (running && m == 14 && r == T1Reg::ocr1al) ++ocr_while_running_;
+    if (regs_.mode().phase_correct()) phase_correct_mode_ = m;
+    if (running && m == 14 && r == TimerReg::icr_l) icr_late_ = true;
+    if (running && m == 14 && r == TimerReg::ocr_a_l) ++ocr_while_running_;
   }
-  if (r == T1Reg::tccr1a) tccr1a_written_ = true;
-  pin_.write(cycle_of(t), r, v);
+  if (r == TimerReg::ctrl_a) control_written_ = true;
+  const Connection now{t, regs_.drives(pin().unit), top_untraced()};
+  if (now.drives != connection_.back().drives || now.top_untraced != connection_.back().top_untraced)
+    connection_.push_back(now);
+  chip_.write(t, r, v);
 }
 
 void RegisterCheck::missing(const Expected& e) {
@@ -71,17 +77,22 @@ void RegisterCheck::missing(const Expected& e) {
 }
 
 void RegisterCheck::on_pulse(const Pulse& p, int state) {
-  if (pin_.exhausted()) return;
-  if (regs_.com1a() == 0) {
-    ++disconnected_;  // OC1A disconnected: the registers say nothing of this pin
+  if (chip_.exhausted()) return;
+  while (connection_.size() >= 2 && connection_[1].from <= p.rise) connection_.pop_front();
+  if (!connection_.front().drives) {
+    ++disconnected_;  // the output disconnected: the registers say nothing of this pin
+    return;
+  }
+  if (connection_.front().top_untraced) {
+    ++untraced_top_;
     return;
   }
   ++judged_;
   const int n = std::max(regs_.prescaler(), 1);
-  const Femtos tolerance = static_cast<Femtos>(n * fs_per_cycle_) + ts_.fs_per_tick;
+  const Femtos tolerance = static_cast<Femtos>(n * chip_.fs_per_cycle()) + ts_.fs_per_tick;
   const Tick tol = ts_.ceil_ticks(tolerance);
   // the capture has been read up to the next rise: the registers are known that far
-  pin_.run_until(cycle_of(p.period >= 0 ? p.rise + p.period : p.fall + tol));
+  chip_.run_until(p.period >= 0 ? p.rise + p.period : p.fall + tol);
   // the rebuilt pulse nearest to this one (the two drift apart by the
   // simulator's artefacts, never by a frame); those passed over never
   // reached the pin
@@ -105,7 +116,14 @@ void RegisterCheck::on_pulse(const Pulse& p, int state) {
       ratio_max_ = ratios_ ? std::max(ratio_max_, k) : k;
       ++ratios_;
     }
+    if (const Tick since = expected_.front().since; since > 0 && pin_rise_ >= 0) {
+      const double k = static_cast<double>(p.rise - pin_rise_) / static_cast<double>(since);
+      frame_min_ = frame_ratios_ ? std::min(frame_min_, k) : k;
+      frame_max_ = frame_ratios_ ? std::max(frame_max_, k) : k;
+      ++frame_ratios_;
+    }
   }
+  pin_rise_ = p.rise;
   if (!mismatch) return;
   if (restarted) ++artefacts_;
   else log_.add({Rule::register_mismatch, p.rise, p.width(), expected_width, '~', p.line, state});
@@ -123,19 +141,26 @@ std::string RegisterCheck::diagnosis() const {
     return "OCR1A was written while Timer1 ran in mode 14, and simavr 1.6 never re-reads it there (fixed in simavr "
            "1.8): the pin keeps the first width; work-around: stop and restart the clock after each write "
            "(TCCR1B &= ~CS; TCCR1B |= CS)";
-  return "simavr's pin does not follow the Timer1 registers the same capture traces";
+  return "simavr's pin does not follow the Timer" + std::to_string(pin().timer) +
+         " registers the same capture traces — or the signal is not " + pin().name() +
+         " (--signal, --register-pin, --elf tell which pin it is)";
 }
 
 double RegisterCheck::width_ratio() const {
   if (ratios_ < 3 || ratio_min_ <= 0 || ratio_max_ / ratio_min_ > 1.001) return 0;
   const double k = (ratio_min_ + ratio_max_) / 2;
-  return std::fabs(k - 1) > 0.01 ? k : 0;
+  if (std::fabs(k - 1) <= 0.01) return 0;
+  // widths alone off by k, frames not: another pin, not another clock
+  if (frame_ratios_ < 2 || frame_min_ <= 0 || std::fabs(frame_min_ / k - 1) > 0.01 || std::fabs(frame_max_ / k - 1) > 0.01)
+    return 0;
+  return k;
 }
 
 void RegisterCheck::finish(Tick end) {
-  if (regs_.com1a() == 0 && judged_ == 0) return;  // never connected: nothing to say of this pin
-  pin_.run_until(cycle_of(end));
-  const Tick until = pin_.exhausted() ? tick_of(pin_.exhausted_at()) : end;
+  if (!regs_.drives(pin().unit) && judged_ == 0) return;  // never connected: nothing to say of this pin
+  if (top_untraced()) return;
+  chip_.run_until(end);
+  const Tick until = chip_.exhausted() ? chip_.exhausted_at() : end;
   for (const Expected& e : expected_)
     if (e.fall <= until) missing(e);
   expected_.clear();

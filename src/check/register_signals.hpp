@@ -1,29 +1,45 @@
-// Internal to the pipeline: the Timer1 registers a VCD traces, found by the
-// names simavr gives them (OCR1AL, ICR1H, TCCR1B…; timer1_register). Only a
-// capture that traces at least OCR1AL and TCCR1B can rebuild the pin, so
-// any fewer give none.
+// Internal to the pipeline: the timer registers a VCD traces, found by the
+// names simavr gives them (OCR1AL, ICR1H, TCCR1B, OCR2A, TCCR2…;
+// timer_register), for the compare output being judged. Only a capture that
+// traces the output's control and compare registers (CompareOutput::needed)
+// can rebuild the pin; with any missing, it gives none and says which.
 #pragma once
 #include <algorithm>
 #include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
-#include "servoscope/avr/timer1.hpp"
+#include "servoscope/avr/timer.hpp"
 #include "servoscope/read/capture.hpp"
 
 namespace servoscope {
 
-// (signal, register) for each 8-bit Timer1 register of the capture, each
-// signal once.
-inline std::vector<std::pair<std::uint32_t, T1Reg>> timer1_register_signals(const CaptureHeader& h) {
-  std::vector<std::pair<std::uint32_t, T1Reg>> out;
+struct TimerSignals {
+  std::vector<std::pair<std::uint32_t, TimerReg>> regs;  // (signal, register), each signal once
+  std::vector<std::string> missing;                       // needed registers the capture does not trace
+  bool traced(TimerReg r) const {
+    return std::any_of(regs.begin(), regs.end(), [&](auto& x) { return x.second == r; });
+  }
+};
+
+inline TimerSignals timer_signals(const CaptureHeader& h, CompareOutput pin) {
+  TimerSignals s;
   for (auto& v : h.vars)
-    if (auto reg = timer1_register(v.name); reg && v.width == 8 && !v.is_real &&
-        std::none_of(out.begin(), out.end(), [&](auto& x) { return x.first == v.signal; }))
-      out.emplace_back(v.signal, *reg);
-  auto traced = [&](T1Reg r) { return std::any_of(out.begin(), out.end(), [&](auto& x) { return x.second == r; }); };
-  if (!traced(T1Reg::ocr1al) || !traced(T1Reg::tccr1b)) out.clear();
-  return out;
+    if (auto reg = timer_register(v.name); reg && reg->timer == pin.timer && reg->layout == pin.layout &&
+                                           v.width == 8 && !v.is_real &&
+                                           std::none_of(s.regs.begin(), s.regs.end(), [&](auto& x) { return x.first == v.signal; }))
+      s.regs.emplace_back(v.signal, reg->reg);
+  for (TimerReg r : pin.needed())
+    if (!s.traced(r)) s.missing.push_back(register_name(pin.timer, pin.layout, r));
+  if (!s.missing.empty()) s.regs.clear();
+  return s;
+}
+
+// Whether the capture traces any timer register at all (then the register
+// rule has something to say, if only why it does not judge the pin).
+inline bool traces_timer_registers(const CaptureHeader& h) {
+  return std::any_of(h.vars.begin(), h.vars.end(), [](auto& v) { return timer_register(v.name).has_value(); });
 }
 
 }  // namespace servoscope

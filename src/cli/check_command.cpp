@@ -195,22 +195,25 @@ Run setup_check(CLI::App& app) {
                 "A log of the six ultrasonic distances: servoscope computes the states (alone), or checks para-state "
                 "against --state-signal/--states.");
   g->add_flag("--infer-states", o->infer_states, "No state source: classify each pulse to the state whose window holds it.");
-  auto* t = app.add_option_group("registers", "Timer1 register traces in a simavr VCD (OCR1AL/H, ICR1L/H, TCCR1A/B):");
+  auto* t = app.add_option_group("registers",
+                                 "Timer register traces in a simavr VCD (Timer1: OCR1AL/H, OCR1BL/H, ICR1L/H, TCCR1A/B;\n"
+                                 "Timer0/2: TCCRnA/B, OCRnA/B; the ATmega8's Timer2: TCCR2, OCR2):");
   t->add_option("--clock", o->clock, "The MCU clock, which a VCD does not record (default 16MHz, or the ELF's F_CPU).")
       ->each([o](const std::string&) { o->clock_given = true; });
   t->add_flag("--chip-pin", o->chip_pin,
-              "Judge the pin the real chip draws from the traced Timer1 registers, not the simulator's. Done by\n"
+              "Judge the pin the real chip draws from the traced timer registers, not the simulator's. Done by\n"
               "itself when the simulator's pin does not follow them: the artefact is then named, the verdict uncertain.");
   t->add_option("--elf", o->elf,
                 "The firmware ELF that made the capture: its .mmcu section (simavr's AVR_MCU metadata) gives the MCU\n"
                 "clock and which port pin each traced signal is (PB1 on an ATmega328P is OC1A).");
   t->add_flag("--no-registers", o->no_registers, "Do not compare the pin with the width the registers give.");
   t->add_option("--register-pin", o->register_pin,
-                "Which compare output the checked signal is (OC1A), when its name does not say: only OC1A is\n"
-                "compared with the registers; any other pin, or OC1A while COM1A = 00, is reported not judged.");
+                "Which compare output the checked signal is (OC1A, OC1B, OC0A, OC0B, OC2A, OC2B, OC2), when neither\n"
+                "its name nor --elf says: a pin that is none of them, or one its COM bits disconnect, is reported\n"
+                "not judged.");
   app.footer(
       "Rules: signal (no pulses never passes), pulse-width, period, frame-gap, end-dwell; with states also\n"
-      "state-width, state-latency, para-state; with Timer1 registers traced, register-mismatch\n"
+      "state-width, state-latency, para-state; with timer registers traced, register-mismatch\n"
       "(see specs/README.md).\n"
       "Examples:\n  servoscope check captures/simavr/sweep.vcd --spec specs/hobby-servo-180.toml --junit servo.xml\n"
       "  servoscope check F0000CH1.CSV --spec specs/hobby-servo-180.toml --plot tds.svg --html report.html\n"

@@ -23,22 +23,31 @@ std::uint32_t le(std::string_view b, std::size_t at, int n) {
 
 std::string cstring(std::string_view b) { return std::string(b.substr(0, std::min(b.find('\0'), b.size()))); }
 
-// The compare outputs of the MCUs whose Timer1 servoscope models, by port
-// pin (datasheets: ATmega48/88/168/328 and ATmega8 put OC1A on PB1, OC1B on
-// PB2; the ATmega640/1280/2560 on PB5 and PB6).
+// The compare outputs of the MCUs whose timers servoscope models, by port
+// pin (pin-out tables of the datasheets): the ATmega48/88/168/328 put OC1A
+// on PB1, OC1B on PB2, OC2A on PB3, OC2B on PD3, OC0A on PD6, OC0B on PD5;
+// the ATmega8 OC1A, OC1B and OC2 on PB1, PB2, PB3; the ATmega640/1280/2560
+// OC1A, OC1B on PB5, PB6, OC0A on PB7, OC0B on PG5, OC2A on PB4, OC2B on PH6.
 struct PinMap {
   const char* mcu_prefix;
   char port;
   int pin;
   const char* output;
 };
+#define SERVOSCOPE_MEGA_X8(m)                                                                          \
+  {m, 'B', 1, "OC1A"}, {m, 'B', 2, "OC1B"}, {m, 'B', 3, "OC2A"}, {m, 'D', 3, "OC2B"}, {m, 'D', 6, "OC0A"}, \
+      {m, 'D', 5, "OC0B"}
+#define SERVOSCOPE_MEGA_XX0(m)                                                                         \
+  {m, 'B', 5, "OC1A"}, {m, 'B', 6, "OC1B"}, {m, 'B', 7, "OC0A"}, {m, 'G', 5, "OC0B"}, {m, 'B', 4, "OC2A"}, \
+      {m, 'H', 6, "OC2B"}
 constexpr PinMap kPins[] = {
-    {"atmega48", 'B', 1, "OC1A"},  {"atmega48", 'B', 2, "OC1B"},  {"atmega88", 'B', 1, "OC1A"},
-    {"atmega88", 'B', 2, "OC1B"},  {"atmega168", 'B', 1, "OC1A"}, {"atmega168", 'B', 2, "OC1B"},
-    {"atmega328", 'B', 1, "OC1A"}, {"atmega328", 'B', 2, "OC1B"}, {"atmega8", 'B', 1, "OC1A"},
-    {"atmega8", 'B', 2, "OC1B"},   {"atmega640", 'B', 5, "OC1A"}, {"atmega1280", 'B', 5, "OC1A"},
-    {"atmega2560", 'B', 5, "OC1A"},
+    SERVOSCOPE_MEGA_X8("atmega48"),   SERVOSCOPE_MEGA_X8("atmega88"),    SERVOSCOPE_MEGA_X8("atmega168"),
+    SERVOSCOPE_MEGA_X8("atmega328"),  SERVOSCOPE_MEGA_XX0("atmega640"),  SERVOSCOPE_MEGA_XX0("atmega1280"),
+    SERVOSCOPE_MEGA_XX0("atmega2560"), {"atmega8", 'B', 1, "OC1A"},       {"atmega8", 'B', 2, "OC1B"},
+    {"atmega8", 'B', 3, "OC2"},
 };
+#undef SERVOSCOPE_MEGA_X8
+#undef SERVOSCOPE_MEGA_XX0
 
 }  // namespace
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "csv/csv_layout.hpp"
-#include "servoscope/avr/timer1_pin.hpp"
+#include "servoscope/avr/timer_pin.hpp"
 
 namespace servoscope {
 namespace {
@@ -32,7 +32,7 @@ class TimerTraceReader final : public Reader {
   // (no warnings of its own: every oddity of a trace is an error or a doubt)
   TimerTraceReader(std::string file, CaptureSink& sink, Warnings&)
       : file_(std::move(file)), sink_(sink),
-        pin_([this](std::uint64_t cycle, int level) { edge(cycle, level); }) {}
+        pin_(kOC1A, [this](std::uint64_t cycle, int level) { edge(cycle, level); }) {}
 
   void feed(std::string_view chunk) override {
     while (!chunk.empty() && !done_) {
@@ -83,7 +83,7 @@ class TimerTraceReader final : public Reader {
     throw InputError({file_, line_, 0},
                      fmt::format("the registers toggle the pin more than {} times by cycle {} ({:.6f} s): no servo "
                                  "signal, and more than servoscope rebuilds",
-                                 Timer1Pin::kMaxChanges, pin_.exhausted_at(),
+                                 TimerPin::kMaxChanges, pin_.exhausted_at(),
                                  static_cast<double>(pin_.exhausted_at()) / static_cast<double>(clock_)));
   }
 
@@ -112,12 +112,14 @@ class TimerTraceReader final : public Reader {
     if (!integer(val, value)) fail(c2 + 2, fmt::format("value '{}' is not a number", val));
     last_ = cycle;
     write_line_ = line_;
-    if (reg == "OCR1A" || reg == "ICR1") {
+    if (reg == "OCR1A" || reg == "OCR1B" || reg == "ICR1") {
       if (value > 0xffff) fail(c2 + 2, fmt::format("{} is a 16-bit register: {} is too large", reg, value));
-      return pin_.write16(cycle, reg == "ICR1", static_cast<std::uint16_t>(value));
+      const TimerReg low = reg == "ICR1" ? TimerReg::icr_l : reg == "OCR1B" ? TimerReg::ocr_b_l : TimerReg::ocr_a_l;
+      return pin_.write16(cycle, low, static_cast<std::uint16_t>(value));
     }
     if (value > 0xff) fail(c2 + 2, fmt::format("{} is an 8-bit register: {} is too large", reg, value));
-    if (auto r = timer1_register(reg)) return pin_.write(cycle, *r, static_cast<std::uint8_t>(value));
+    if (auto r = timer_register(reg); r && r->timer == 1)
+      return pin_.write(cycle, r->reg, static_cast<std::uint8_t>(value));
     for (std::size_t i = 0; i < signals_.size(); ++i)
       if (signals_[i] == reg) {
         pin_.run_until(cycle);  // edges before this write come first
@@ -186,7 +188,7 @@ class TimerTraceReader final : public Reader {
 
   std::string file_;
   CaptureSink& sink_;
-  Timer1Pin pin_;
+  TimerPin pin_;
   std::string tail_;
   std::uint32_t line_ = 0, write_line_ = 0;
   bool body_ = false, done_ = false;

@@ -30,6 +30,11 @@ bool within_resolution(const FileResult& r, const Violation& v) {
 
 std::string state_label(int s) { return fmt::format("state {} {}", s, para::state_symbol(s)); }
 
+namespace {
+// "Timer2" for "OC2B": whose registers a register-mismatch compares with
+std::string timer_of(const std::string& pin) { return pin.size() > 2 ? "Timer" + pin.substr(2, 1) : "timer"; }
+}  // namespace
+
 std::string violation_line(const FileResult& r, const Violation& v) {
   const double res = shown_time_resolution(r);
   const std::string where = v.line ? fmt::format("{}:{}", r.file, v.line) : r.file;
@@ -44,11 +49,11 @@ std::string violation_line(const FileResult& r, const Violation& v) {
                : fmt::format("{} holds {} complete pulse{} in the {} captured, the spec asks at least {}", r.signal,
                              v.expected, v.expected == 1 ? "" : "s", measured, v.limit);
   else if (v.rule == Rule::register_mismatch && v.relation == '!')
-    what = fmt::format("no pulse on the pin where the Timer1 registers give {} (the simulator did not draw it, or "
+    what = fmt::format("no pulse on the pin where the {} registers give {} on {} (the simulator did not draw it, or "
                        "the firmware drives another pin)",
-                       format_duration(seconds_from_femtos(v.limit), res));
+                       timer_of(r.register_pin), format_duration(seconds_from_femtos(v.limit), res), r.register_pin);
   else if (v.rule == Rule::register_mismatch)
-    what = fmt::format("{} on the pin where the Timer1 registers give {}", measured,
+    what = fmt::format("{} on the pin where the {} registers give {}", measured, timer_of(r.register_pin),
                        format_duration(seconds_from_femtos(v.limit), res));
   else if (v.rule == Rule::para_state)
     what = fmt::format("logged {}, the Para-analyzer gives {}", state_label(v.state), state_label(v.expected));

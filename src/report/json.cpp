@@ -121,9 +121,10 @@ json result_json(const FileResult& r, const Spec* spec) {
                       {"pulses", r.simulator->pulses},
                       {"register_mismatches", r.simulator->mismatches},
                       {"cause", r.simulator->cause},
-                      {"judged_on", "the chip's pin, rebuilt from the Timer1 registers"}};
+                      {"judged_on", "the chip's pin " + r.register_pin + ", rebuilt from the timer registers"}};
   if (r.checked[static_cast<std::size_t>(Rule::register_mismatch)]) {
     j["register_artefacts"] = r.register_artefacts;
+    j["register_pin"] = r.register_pin;
     j["register_clock_hz"] = r.clock_hz;
     j["register_clock_source"] = valid_utf8(r.clock_source);
   }

@@ -404,7 +404,7 @@ TEST(Trust, OC1AIsTheDefaultPinWhenTimer1IsTraced) {
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("classname=\"" + traced + ":logic.OC1A\""), std::string::npos) << r.out.substr(0, 600);
   auto t = run_servoscope(fmt::format("check '{}' --spec '{}'", traced, spec));
-  EXPECT_NE(t.out.find("logic.OC1A of the 3 1-bit signals chosen: the pin the traced Timer1 registers drive"),
+  EXPECT_NE(t.out.find("logic.OC1A of the 3 1-bit signals chosen: the compare output the traced Timer1 registers drive"),
             std::string::npos) << t.out;
   // sweep.vcd traces OCR1AL/H but not TCCR1B: no Timer1 to go by
   const std::string untraced = write_file("trust/three-pins-untraced.vcd", with_pins(read_file(source_path("captures/simavr/sweep.vcd"))));

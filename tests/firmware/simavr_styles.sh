@@ -32,8 +32,8 @@ expect() {  # name, exit status, python expression on the JSON that must print T
 # Software PWM on PB5 from a Timer1 CTC interrupt, COM1A = 00: a correct
 # firmware, which the register rule once failed on all 75 pulses.
 run soft_pwm
-expect soft_pwm 0 '"register-mismatch" in d["not_judged"] and "not named OC1A" in d["not_judged"]["register-mismatch"] and d["count"] == 75' \
-  "a pass, register-mismatch not judged (not OC1A)"
+expect soft_pwm 0 '"register-mismatch" in d["not_judged"] and "not named for a compare output" in d["not_judged"]["register-mismatch"] and d["count"] == 75' \
+  "a pass, register-mismatch not judged (not a compare output)"
 expect soft_pwm 0 '"COM1A is 00" in d["not_judged"]["register-mismatch"]' \
   "a pass, register-mismatch not judged (COM1A = 00)" --register-pin OC1A
 expect soft_pwm 0 '"port B pin 5 of the atmega328p" in d["not_judged"]["register-mismatch"]' \
@@ -57,10 +57,11 @@ run mode10
 expect mode10 1 'd["verdict"] == "uncertain" and "phase-correct mode 10" in d["simulator"]["cause"] and d["simulator"]["pulses"] == 0 and d["count"] >= 20 and abs(d["width_s"]["mean"] - 0.0015) < 1e-6 and sum(d["violation_counts"].values()) == 0' \
   "uncertain: the chip's pin passes, mode 10 named as not drawn"
 
-# An ATmega8 at 8 MHz: the VCD does not say the clock, the ELF does.
+# An ATmega8 at 8 MHz with a Timer2 servo on OC2 (CTC, toggled, the
+# interrupt loading each half): the VCD does not say the clock, the ELF does.
 run atmega8_8mhz atmega8 8000000UL
-expect atmega8_8mhz 0 'd["register_clock_hz"] == 8e6 and d["count"] >= 20' \
-  "a pass at the ELF's 8 MHz" --elf "$out/atmega8_8mhz.elf"
+expect atmega8_8mhz 0 'd["register_clock_hz"] == 8e6 and d["register_pin"] == "OC2" and d["count"] >= 20 and abs(d["width_s"]["mean"] - 0.001536) < 2e-6 and "simulator" not in d' \
+  "a pass at the ELF's 8 MHz, OC2 judged against Timer2" --elf "$out/atmega8_8mhz.elf"
 expect atmega8_8mhz 1 'any("the MCU clock is probably 8 MHz" in w["message"] for w in d["warnings"])' \
   "a failure at the default 16 MHz, with the clock named"
 exit $status

@@ -19,7 +19,7 @@
 #include "servoscope/measure/pulse.hpp"
 #include "servoscope/check/spec.hpp"
 #include "servoscope/check/states.hpp"
-#include "servoscope/avr/timer1.hpp"
+#include "servoscope/avr/timer.hpp"
 
 namespace servoscope {
 
@@ -52,14 +52,16 @@ struct AnalysisOptions {
 
   AnalogOptions analog;      // scope captures: levels, reference, hysteresis, glitch filter
 
-  // Timer1 register traces (simavr's OCR1AL/H, ICR1L/H, TCCR1A/B) in a VCD:
-  // each pulse is compared with the width the registers give.
+  // Timer register traces in a VCD (simavr's OCR1AL/H, ICR1L/H, TCCR1A/B,
+  // OCR1BL/H, TCCR0A/B, OCR0A/B, TCCR2A/B, OCR2A/B, the ATmega8's TCCR2 and
+  // OCR2): each pulse of a compare output is compared with the pulse the
+  // registers make on it.
   bool registers = true;
   double clock_hz = 16e6;    // the MCU clock; VCDs do not say it
-  std::string register_pin;  // which compare output the signal is ("OC1A"); "" = the signal's name says
+  std::string register_pin;  // which compare output the signal is ("OC1B"); "" = the signal's name (or the ELF) says
   const FirmwareInfo* firmware = nullptr;  // --elf: the MCU, its pins (clock_hz already set from it)
   std::string clock_source;  // where clock_hz came from, for the reports ("" = the default)
-  // Judge the pin the real chip draws from the traced Timer1 registers, not
+  // Judge the pin the real chip draws from the traced timer registers, not
   // the simulator's. analyse() does so by itself when the two disagree.
   bool chip_pin = false;
 };
@@ -82,7 +84,8 @@ struct FileResult {
   double overshoot_max = 0, overshoot_sum = 0;  // fractions of the amplitude
   std::uint64_t overshoot_n = 0;
 
-  std::uint64_t register_artefacts = 0;  // pulses in frames where the firmware restarted Timer1
+  std::string register_pin;              // the compare output the registers were modelled for ("" = none)
+  std::uint64_t register_artefacts = 0;  // pulses in frames where the firmware restarted the timer
   double clock_hz = 0;                   // the MCU clock the register rule used (0: not used)
   std::string clock_source;              // "--clock", "the default", or the ELF file
 
@@ -100,7 +103,7 @@ struct FileResult {
   };
   std::vector<Doubt> doubts;
 
-  // Set when the simulator's pin did not follow the Timer1 registers: the
+  // Set when the simulator's pin did not follow the timer registers: the
   // rules were then judged on the chip's pin rebuilt from them, and this is
   // what the simulator's pin showed (a "simulator" doubt says so too).
   struct SimulatorPin {

@@ -1,6 +1,6 @@
 // Firmware timer traces: the register writes firmware (or a host build of it
 // with a logging timer HAL) makes, from which the OC1A pin is reconstructed
-// with the semantics of the real chip (timer1_pin.hpp). Format, documented in
+// with the semantics of the real chip (timer_pin.hpp). Format, documented in
 // docs/timer-trace.md:
 //   # servoscope timer-trace 1
 //   # timer atmega328p timer1

@@ -1,0 +1,49 @@
+// The pin the real chip draws from the timer registers a capture traces
+// (TimerPin, the model that reads timer traces), as level changes in the
+// capture's ticks: what `check` judges when the simulator's own pin does not
+// follow the registers (analysis.hpp), and what register-mismatch compares
+// the simulator's pin with.
+#pragma once
+#define SERVOSCOPE_HEADER_STAGE SERVOSCOPE_STAGE_CHECK
+#include "servoscope/base/stage.hpp"
+#include <cmath>
+#include <cstdint>
+#include <functional>
+
+#include "servoscope/avr/timer_pin.hpp"
+#include "servoscope/base/time.hpp"
+
+namespace servoscope {
+
+class ChipPin {
+ public:
+  using Out = std::function<void(Tick t, int level)>;
+  ChipPin(Timescale ts, double clock_hz, CompareOutput pin, Out out)
+      : ts_(ts), fs_per_cycle_(1e15 / clock_hz), out_(std::move(out)),
+        pin_(pin, [this](std::uint64_t cycle, int level) { out_(tick_of(cycle), level); }) {
+    pin_.reset(0);
+  }
+  // Runs the pin up to `t` (its edges before the write come first), then writes.
+  void write(Tick t, TimerReg r, std::uint8_t v) { pin_.write(cycle_of(t), r, v); }
+  void run_until(Tick t) { pin_.run_until(cycle_of(t)); }
+  bool exhausted() const { return pin_.exhausted(); }
+  Tick exhausted_at() const { return tick_of(pin_.exhausted_at()); }
+  const TimerRegs& regs() const { return pin_.regs(); }
+  CompareOutput output() const { return pin_.output(); }
+  double fs_per_cycle() const { return fs_per_cycle_; }
+
+  std::uint64_t cycle_of(Tick t) const {
+    return static_cast<std::uint64_t>(std::llround(static_cast<double>(t) * static_cast<double>(ts_.fs_per_tick) / fs_per_cycle_));
+  }
+  Tick tick_of(std::uint64_t cycle) const {
+    return std::llround(static_cast<double>(cycle) * fs_per_cycle_ / static_cast<double>(ts_.fs_per_tick));
+  }
+
+ private:
+  Timescale ts_;
+  double fs_per_cycle_;
+  Out out_;
+  TimerPin pin_;
+};
+
+}  // namespace servoscope
