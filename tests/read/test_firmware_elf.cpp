@@ -71,7 +71,7 @@ TEST(FirmwareElf, ReadsTheMcuTheClockAndTheTraces) {
   EXPECT_EQ(f.registers[0], "OCR1AL");
 }
 
-TEST(FirmwareElf, KnowsWhichPortPinIsOC1A) {
+TEST(FirmwareElf, KnowsWhichPortPinIsOC1AOrOC1B) {
   FirmwareInfo f;
   f.pins = {{'B', 1, "servo"}, {'B', 5, "PB5"}, {'B', 2, "b"}};
   f.mcu = "atmega328p";
@@ -83,6 +83,26 @@ TEST(FirmwareElf, KnowsWhichPortPinIsOC1A) {
   EXPECT_EQ(f.compare_output("servo"), "");
   f.mcu = "atmega88";  // not the ATmega8's table by accident: the same pins all the same
   EXPECT_EQ(f.compare_output("servo"), "OC1A");
+}
+
+// The 8-bit timers' outputs, from the datasheets' pin-out tables: PB3 is
+// the ATmega8's OC2 and the ATmega328P's OC2A; PD3, PD6, PD5 are OC2B,
+// OC0A, OC0B there; the ATmega2560 puts OC2A on PB4 and OC0B on PG5.
+TEST(FirmwareElf, KnowsTheEightBitTimersOutputs) {
+  FirmwareInfo f;
+  f.pins = {{'B', 3, "pb3"}, {'D', 3, "pd3"}, {'D', 6, "pd6"}, {'D', 5, "pd5"}, {'B', 4, "pb4"}, {'G', 5, "pg5"}};
+  f.mcu = "atmega8";
+  EXPECT_EQ(f.compare_output("pb3"), "OC2");
+  EXPECT_EQ(f.compare_output("pd3"), "");
+  f.mcu = "atmega328p";
+  EXPECT_EQ(f.compare_output("pb3"), "OC2A");
+  EXPECT_EQ(f.compare_output("pd3"), "OC2B");
+  EXPECT_EQ(f.compare_output("pd6"), "OC0A");
+  EXPECT_EQ(f.compare_output("pd5"), "OC0B");
+  f.mcu = "atmega2560";
+  EXPECT_EQ(f.compare_output("pb4"), "OC2A");
+  EXPECT_EQ(f.compare_output("pg5"), "OC0B");
+  EXPECT_EQ(f.compare_output("pb3"), "");
 }
 
 TEST(FirmwareElf, RefusesWhatIsNotAFirmwareWithSimavrMetadata) {
