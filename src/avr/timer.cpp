@@ -1,18 +1,8 @@
 #include "servoscope/avr/timer.hpp"
 
-#include <cctype>
+#include "servoscope/base/text.hpp"
 
 namespace servoscope {
-namespace {
-
-bool is(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::toupper(static_cast<unsigned char>(a[i])) != b[i]) return false;
-  return true;
-}
-
-}  // namespace
 
 std::optional<TimerRegister> timer_register(std::string_view n) {
   using L = TimerLayout;
@@ -69,9 +59,9 @@ std::optional<CompareOutput> compare_output(std::string_view p) {
   for (int t : {0, 1, 2}) {
     const TimerLayout l = t == 1 ? TimerLayout::t16 : TimerLayout::t8;
     for (int u : {0, 1})
-      if (is(p, CompareOutput{t, u, l}.name())) return CompareOutput{t, u, l};
+      if (iequals(p, CompareOutput{t, u, l}.name())) return CompareOutput{t, u, l};
   }
-  if (is(p, "OC2")) return CompareOutput{2, 0, TimerLayout::t8_single};
+  if (iequals(p, "OC2")) return CompareOutput{2, 0, TimerLayout::t8_single};
   return std::nullopt;
 }
 

@@ -37,4 +37,19 @@ std::string valid_utf8(std::string_view s) {
   return out;
 }
 
+namespace {
+char lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
+}  // namespace
+
+bool iequals(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && istarts_with(a, b);
+}
+
+bool istarts_with(std::string_view s, std::string_view p) {
+  if (s.size() < p.size()) return false;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (lower(s[i]) != lower(p[i])) return false;
+  return true;
+}
+
 }  // namespace servoscope

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "servoscope/base/diagnostic.hpp"
+#include "servoscope/base/text.hpp"
 
 namespace servoscope {
 namespace {
@@ -44,6 +45,14 @@ bool matches(const VarInfo& v, std::string_view q) {
   return v.path.size() > q.size() && v.path.ends_with(q) && v.path[v.path.size() - q.size() - 1] == '.';
 }
 
+// The same, case ignored: the second try, after an exact match found nothing.
+bool matches_ci(const VarInfo& v, std::string_view q) {
+  if (q.starts_with("id:")) return false;
+  if (iequals(v.name, q) || iequals(v.path, q)) return true;
+  return v.path.size() > q.size() && iequals(std::string_view(v.path).substr(v.path.size() - q.size()), q) &&
+         v.path[v.path.size() - q.size() - 1] == '.';
+}
+
 // Distinct signals among the declarations matching q (first declaration each).
 // Whether signal v.signal was seen before: one flag a signal, so that a
 // capture of a million declarations is read in linear time.
@@ -63,10 +72,26 @@ class SeenSignals {
 
 std::vector<const VarInfo*> find(const CaptureHeader& h, std::string_view q) {
   std::vector<const VarInfo*> out;
+  for (auto match : {matches, matches_ci}) {
+    SeenSignals seen(h);
+    for (auto& v : h.vars)
+      if (match(v, q) && seen.first(v)) out.push_back(&v);
+    if (!out.empty()) break;
+  }
+  return out;
+}
+
+// The channels the instrument numbers `n`.
+std::vector<const VarInfo*> find_number(const CaptureHeader& h, int n) {
+  std::vector<const VarInfo*> out;
   SeenSignals seen(h);
   for (auto& v : h.vars)
-    if (matches(v, q) && seen.first(v)) out.push_back(&v);
+    if (v.number == n && seen.first(v)) out.push_back(&v);
   return out;
+}
+
+bool numbered(const CaptureHeader& h) {
+  return std::any_of(h.vars.begin(), h.vars.end(), [](const VarInfo& v) { return v.number >= 0; });
 }
 
 // "NAME[N]" → NAME and N
@@ -110,11 +135,14 @@ SignalChoice choose(const CaptureHeader& h, const std::string& file, std::string
       return {{v.signal, pos}, fmt::format("{}[{}]", v.path, bit)};
     }
   }
-  if (found.empty() && h.first_is_default && !query.empty() &&
-      query.find_first_not_of("0123456789") == std::string_view::npos) {
-    // a channel number, 1 for the first channel
-    const unsigned n = static_cast<unsigned>(std::stoul(std::string(query)));
-    if (n >= 1 && n <= h.vars.size()) return {{h.vars[n - 1].signal, -1}, h.vars[n - 1].path};
+  if (const int n = instrument_number(query); found.empty() && n >= 0) {
+    if (numbered(h)) {
+      // the instrument's own number: Saleae's Channel 3, a scope's CH3
+      found = find_number(h, n);
+    } else if (h.first_is_default && n >= 1 && static_cast<std::size_t>(n) <= h.vars.size()) {
+      // channels without numbers (a CSV's "volts" column): the n-th, 1 for the first
+      return {{h.vars[static_cast<std::size_t>(n) - 1].signal, -1}, h.vars[static_cast<std::size_t>(n) - 1].path};
+    }
   }
   if (found.empty())
     throw InputError({file, 0, 0}, fmt::format("no signal '{}' in this capture; it has:", query) + candidates(h));
@@ -133,6 +161,19 @@ SignalChoice choose(const CaptureHeader& h, const std::string& file, std::string
 }
 
 }  // namespace
+
+int instrument_number(std::string_view s) {
+  for (std::string_view prefix : {"channel", "ch"})
+    if (istarts_with(s, prefix)) {
+      s.remove_prefix(prefix.size());
+      break;
+    }
+  while (!s.empty() && (s.front() == ' ' || s.front() == '_')) s.remove_prefix(1);
+  int n = -1;
+  if (s.empty() || s.size() > 4) return -1;
+  auto r = std::from_chars(s.data(), s.data() + s.size(), n);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size() && n >= 0 ? n : -1;
+}
 
 SignalChoice select_signal(const CaptureHeader& header, const std::string& file, std::string_view query) {
   return choose(header, file, query, true);

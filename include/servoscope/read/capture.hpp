@@ -27,6 +27,10 @@ struct VarInfo {
   bool is_real = false;
   std::uint32_t signal = 0;  // distinct identifier index
   std::uint32_t line = 0;    // where it is declared
+  // The instrument's own number for the channel, -1 when it has none:
+  // Saleae's "Channel 3" is 3 (Saleae counts from 0), a scope's CH2 or
+  // Keysight's column "2" is 2. `--signal 3` means this number.
+  int number = -1;
 };
 
 struct CaptureHeader {

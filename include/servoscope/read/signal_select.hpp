@@ -1,6 +1,9 @@
 // Choosing the signal to measure: by name, dotted path, path suffix, bit of a
-// vector ("PORTD[1]") or identifier code ("id:!"); with no query, the only
-// 1-bit signal. Declarations sharing an identifier are one signal.
+// vector ("PORTD[1]") or identifier code ("id:!"), exactly or else without
+// case ("ch2" for "CH2"); by the instrument's channel number ("3", "CH3",
+// "Channel 3": Saleae's Channel 3, a scope's CH3, Keysight's column "3");
+// with no query, the only 1-bit signal. Declarations sharing an identifier
+// are one signal.
 #pragma once
 #define SERVOSCOPE_HEADER_STAGE SERVOSCOPE_STAGE_READ
 #include "servoscope/base/stage.hpp"
@@ -15,6 +18,10 @@ struct SignalChoice {
   Probe probe;
   std::string display;  // "PORTD[1]", "tb.dut.clk"
 };
+
+// The channel number in a name or a query as instruments and people write
+// it: "3", "CH3", "ch 3", "Channel 3"; -1 for anything else.
+int instrument_number(std::string_view name);
 
 // Throws InputError (located at the file) listing the candidates when the
 // query matches none, several, or a signal that is not one bit.

@@ -6,6 +6,7 @@
 #include "csv_fast_row.hpp"
 #include "csv_layout.hpp"
 #include "servoscope/read/csv_reader.hpp"
+#include "servoscope/read/signal_select.hpp"
 
 namespace servoscope {
 namespace {
@@ -181,6 +182,7 @@ class CsvReader final : public Reader {
       v.id = std::to_string(L_.channels[i].col + 1);
       v.type = L_.digital ? "logic" : "analog";
       v.name = v.path = L_.channels[i].name;
+      v.number = instrument_number(v.name);
       v.signal = static_cast<std::uint32_t>(i);
       v.line = 1;
       h.vars.push_back(v);

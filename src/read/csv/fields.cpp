@@ -5,6 +5,7 @@
 #include <string>
 
 #include "dialect.hpp"
+#include "servoscope/base/text.hpp"
 #include "servoscope/base/units.hpp"
 
 namespace servoscope::csv {
@@ -41,12 +42,7 @@ bool is_number(std::string_view s) {
 
 bool number(std::string_view s, double& v) { return parse_number(s, false, v); }
 
-bool starts_with_ci(std::string_view s, std::string_view p) {
-  if (s.size() < p.size()) return false;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(s[i])) != std::tolower(static_cast<unsigned char>(p[i]))) return false;
-  return true;
-}
+bool starts_with_ci(std::string_view s, std::string_view p) { return istarts_with(s, p); }
 
 void fail(const std::string& file, std::uint32_t line, const std::string& msg) { throw InputError({file, line, 0}, msg); }
 

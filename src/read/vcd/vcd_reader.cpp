@@ -30,6 +30,7 @@ constexpr auto kBit = make_bit_table();
 constexpr std::size_t kMaxLine = 16u << 20;  // longer lines are not a VCD (a 16 Mi-bit vector fits)
 constexpr std::size_t kMaxVars = 1u << 20;   // declarations: 1 Mi, about 250 MB of header at most
 constexpr std::size_t kMaxName = 4096;       // an identifier code or a name
+constexpr std::size_t kMaxWords = 256;       // of one declaration: a name with spaces, a range
 
 struct StringHash {
   using is_transparent = void;
@@ -385,6 +386,8 @@ class VcdReader final : public Reader {
     // '$' alone or '$x' can be an identifier code; only a keyword means a missing $end.
     if (args_.size() != 2 && is_header_keyword(tok))
       fail(t, fmt::format("{} inside {} (missing $end?)", tok, cmd_name_));
+    // a name may hold spaces, but a declaration of this many words has lost its $end
+    if (args_.size() >= kMaxWords) fail(t, fmt::format("{} of more than {} words (missing $end?)", cmd_name_, kMaxWords));
     args_.emplace_back(tok);
   }
 
@@ -441,10 +444,17 @@ class VcdReader final : public Reader {
       fail_cmd(fmt::format("bad $var size '{}'", printable(args_[1])));
     v.width = width;
     v.id = args_[2];
+    // The name runs to the range, if any, or to $end: sigrok writes channel
+    // names with spaces unescaped ("$var wire 1 ! High-Side PWM $end"), so a
+    // word after the name is part of it unless it opens a range ("[7:0]").
+    std::size_t range_at = 4;
+    while (range_at < args_.size() && !args_[range_at].starts_with("[")) ++range_at;
     std::string name = args_[3];
+    for (std::size_t i = 4; i < range_at; ++i) name += " " + args_[i];
+    if (name.size() > kMaxName) fail_cmd(fmt::format("an identifier or a name longer than {} bytes", kMaxName));
     if (!name.empty() && name[0] == '\\') name.erase(0, 1);  // escaped identifier
     std::string range;
-    for (std::size_t i = 4; i < args_.size(); ++i) range += args_[i];
+    for (std::size_t i = range_at; i < args_.size(); ++i) range += args_[i];
     if (range.empty()) {
       // a range glued to the name: "data[7:0]" (a bit like "a[3]" stays a name)
       auto lb = name.find('[');
