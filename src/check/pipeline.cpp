@@ -425,13 +425,19 @@ class Pipeline final : public CaptureSink, public PulseSink {
 
 namespace {
 
+// "-", standard input, as reports and messages name it
+constexpr const char* kStdin = "<stdin>";
+
 FileResult analyse_once(const std::string& file, const AnalysisOptions& options) {
+  const std::string name = file == "-" ? kStdin : file;
   FileResult r;
-  r.file = file;
+  r.file = name;
   r.violations = ViolationLog(options.max_violations);
-  Pipeline p(file, options, r);
-  r.format = options.source ? read_capture(*options.source, file, options.format, p, r.warnings, options.analog)
-                            : read_capture(file, options.format, p, r.warnings, options.analog);
+  Pipeline p(name, options, r);
+  std::unique_ptr<ByteSource> stdin_source = file == "-" && !options.source ? open_file_source("-") : nullptr;
+  ByteSource* source = options.source ? options.source : stdin_source.get();
+  r.format = source ? read_capture(*source, name, options.format, p, r.warnings, options.analog)
+                    : read_capture(file, options.format, p, r.warnings, options.analog);
   return r;
 }
 
@@ -444,9 +450,10 @@ FileResult analyse(const std::string& file, const AnalysisOptions& options) {
   // would do on the chip is the pin rebuilt from them, so the rules are
   // judged there, once, and the simulator's pin is reported untrusted — one
   // finding, not a pile of violations of three rules. (A capture held in
-  // memory cannot be read twice: it keeps the simulator's verdict.)
+  // memory or on standard input cannot be read twice: it keeps the
+  // simulator's verdict.)
   // (A clock off by a constant factor is the user's to correct: the warning names it.)
-  if (options.chip_pin || mismatches == 0 || options.source || sim.clock_ratio > 0) return sim;
+  if (options.chip_pin || mismatches == 0 || options.source || file == "-" || sim.clock_ratio > 0) return sim;
   AnalysisOptions o = options;
   o.chip_pin = true;
   o.register_pin = sim.register_pin;  // the pin the rule judged, however it was known

@@ -51,7 +51,7 @@ std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions&
   std::atomic<std::size_t> next{0};
   auto work = [&] {
     for (std::size_t i; (i = next++) < o.files.size();) {
-      out[i].file = o.files[i];
+      out[i].file = o.files[i] == "-" ? "<stdin>" : o.files[i];
       try {
         AnalysisOptions ai = a;
         if (!recorders.empty()) ai.listener = recorders[i].get();
@@ -73,6 +73,8 @@ std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions&
 }
 
 int run(const CheckOptions& o) {
+  if (std::count(o.files.begin(), o.files.end(), "-") > 1)
+    throw InputError({"<stdin>", 0, 0}, "standard input (-) is given twice: it can be read once");
   const Spec spec = load_spec(o.spec);
   OutputFile json, junit;
   if (!o.json.empty()) json = OutputFile(o.json);
@@ -170,7 +172,7 @@ int run(const CheckOptions& o) {
 
 Run setup_check(CLI::App& app) {
   auto o = std::make_shared<CheckOptions>();
-  app.add_option("FILE", o->files, "Captures to check (several are checked in parallel).")->required();
+  app.add_option("FILE", o->files, "Captures to check (several are checked in parallel; - reads standard input).")->required();
   app.add_option("--spec", o->spec, "Spec file (TOML): the servo's timing, see specs/README.md.")->required();
   add_capture_options(app, o->capture);
   app.add_option("--json", o->json, "Write the results as JSON to this file (- for standard output).");

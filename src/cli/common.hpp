@@ -46,8 +46,9 @@ inline std::pair<double, double> parse_levels(const std::string& text) {
 
 inline void add_capture_options(CLI::App& app, CaptureOptions& o) {
   app.add_option("--signal,-s", o.signal,
-                 "Signal to measure: name, dotted path, a bit of a vector (PORTD[1]), id:CODE, or a scope channel's "
-                 "name or number (CH2, 2). Default: the only 1-bit signal, or a scope's first channel.");
+                 "Signal to measure: name (case ignored when nothing matches exactly), dotted path, a bit of a vector\n"
+                 "(PORTD[1]), id:CODE, or the instrument's channel number: 3, CH3 or 'Channel 3' is Saleae's\n"
+                 "Channel 3, a scope's CH3. Default: the only 1-bit signal, or a scope's first channel.");
   app.add_option("--format", o.format, "Capture format instead of detecting it (see `servoscope formats`).");
   app.add_option("--polarity", o.polarity, "Level of the pulse: high (default) or low for inverted signals.")
       ->check(CLI::IsMember({"high", "low"}));

@@ -66,7 +66,7 @@ int run(const MeasureOptions& o) {
 
 Run setup_measure(CLI::App& app) {
   auto o = std::make_shared<MeasureOptions>();
-  app.add_option("FILE", o->file, "Capture to read (VCD).")->required();
+  app.add_option("FILE", o->file, "Capture to read (- reads standard input).")->required();
   add_capture_options(app, o->capture);
   app.add_option("--json", o->json, "Write the figures as JSON to this file (- for standard output).");
   app.add_flag("--pulses", o->pulses, "List every pulse: rise, fall, width, period (in the JSON when --json is given).");

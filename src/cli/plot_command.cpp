@@ -57,7 +57,7 @@ int run(const PlotOptions& o) {
 
 Run setup_plot(CLI::App& app) {
   auto o = std::make_shared<PlotOptions>();
-  app.add_option("FILE", o->file, "The capture to plot.")->required();
+  app.add_option("FILE", o->file, "The capture to plot (- reads standard input).")->required();
   app.add_option("--spec", o->spec, "Spec file: its band, limits and state windows are drawn, its violations marked.");
   app.add_option("-o,--output", o->out, "Plot file: .svg, .png or .pdf. With several kinds, -KIND is added to its name.")
       ->required();

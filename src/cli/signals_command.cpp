@@ -29,7 +29,7 @@ void print_error(const std::string& message) { std::cerr << message << "\n"; }
 Run setup_signals(CLI::App& app) {
   auto file = std::make_shared<std::string>();
   auto format = std::make_shared<std::string>();
-  app.add_option("FILE", *file, "Capture to list.")->required();
+  app.add_option("FILE", *file, "Capture to list (- reads standard input).")->required();
   app.add_option("--format", *format, "Capture format instead of detecting it.");
   return [file, format] {
     HeaderOnly h;

@@ -27,6 +27,11 @@ constexpr std::size_t kDetectHead = 64u << 10;
 class FileSource : public ByteSource {
  public:
   explicit FileSource(const std::string& file) : file_(file), buf_(kChunk) {
+    if (file == "-") {  // standard input: a pipe from a logic analyser, or a file redirected
+      fd_ = STDIN_FILENO;
+      owned_ = false;
+      return;
+    }
     fd_ = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd_ < 0) os_error(file, "cannot open");
     struct stat st {};
@@ -37,7 +42,9 @@ class FileSource : public ByteSource {
     }
     ::posix_fadvise(fd_, 0, 0, POSIX_FADV_SEQUENTIAL);
   }
-  ~FileSource() override { ::close(fd_); }
+  ~FileSource() override {
+    if (owned_) ::close(fd_);
+  }
   FileSource(const FileSource&) = delete;
   FileSource& operator=(const FileSource&) = delete;
 
@@ -53,6 +60,7 @@ class FileSource : public ByteSource {
   std::string file_;
   std::vector<char> buf_;
   int fd_ = -1;
+  bool owned_ = true;
 };
 
 }  // namespace

@@ -126,17 +126,59 @@ TEST(Channels, VcdNamesWithSpaces) {
   EXPECT_EQ(bus.status, 0) << bus.err;  // the range after the spaced name is still a range
 }
 
-// The lidarlite session as libsigrok's CSV output writes it (its VCD's 1802
-// pulses are the reference figure of ../shared/real-captures).
-TEST(Channels, SigrokCsvOfARealSession) {
+// The lidarlite session as libsigrok's CSV output writes it, piped in as
+// the bench recipe does (its VCD's 1802 pulses are the reference figure of
+// ../shared/real-captures).
+TEST(Channels, SigrokCsvOfARealSessionThroughAPipe) {
   const std::string real = real_captures();
   if (real.empty()) GTEST_SKIP() << "../shared/real-captures is absent";
   if (std::system("command -v sigrok-cli >/dev/null 2>&1") != 0) GTEST_SKIP() << "sigrok-cli is not installed";
-  const std::string csv = (temp_dir() / "lidarlite.csv").string();
-  ASSERT_EQ(std::system(fmt::format("sigrok-cli -i '{}/saleae-pwm/lidarlite_5mhz.sr' -O csv > '{}'", real, csv).c_str()), 0);
-  auto r = run_servoscope(fmt::format("measure '{}' --json -", csv));
+  auto r = run_servoscope(fmt::format("--version >/dev/null && sigrok-cli -i '{}/saleae-pwm/lidarlite_5mhz.sr' -O csv "
+                                      "</dev/null | '{}' measure - --json -",
+                                      real, SERVOSCOPE_BINARY),
+                          SERVOSCOPE_SOURCE_DIR, "");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["signal"], "PWM");
+  EXPECT_EQ(j["format"], "sigrok");
   EXPECT_EQ(j["count"], 1802);
+}
+
+// `-` reads standard input as it arrives: a capture piped in gives the file's
+// result, for a simavr VCD, for a scope CSV straight from the generator
+// (whose schedule says the width), and for an error's location.
+TEST(Channels, StandardInputGivesTheFilesResult) {
+  const std::string spec = source_path("specs/corridor-robot.toml");
+  const std::string vcd = source_path("captures/simavr/corridor.vcd");
+  auto strip_file = [](const std::string& json) {
+    auto j = nlohmann::json::parse(json);
+    j.erase("file");
+    return j.dump();
+  };
+  auto file = run_servoscope(fmt::format("check '{}' --spec '{}' --state-signal PORTD --json -", vcd, spec));
+  auto piped = run_servoscope(fmt::format("check - --spec '{}' --state-signal PORTD --json -", spec), SERVOSCOPE_SOURCE_DIR, vcd);
+  ASSERT_EQ(file.status, 0) << file.err;
+  ASSERT_EQ(piped.status, 0) << piped.err;
+  EXPECT_EQ(strip_file(piped.out), strip_file(file.out));
+  EXPECT_EQ(nlohmann::json::parse(piped.out)["file"], "<stdin>");
+
+  const std::string hobby = source_path("specs/hobby-servo-180.toml");
+  const std::string gen = fmt::format("generate --spec '{}' --schedule '1s width=1.7ms' --to keysight", hobby);
+  const std::string csv = (temp_dir() / "pipe-keysight.csv").string();
+  ASSERT_EQ(run_servoscope(gen + " -o '" + csv + "'").status, 0);
+  auto from_file = run_servoscope(fmt::format("measure '{}' --json -", csv));
+  // a real pipe, the generator writing as the reader reads
+  auto from_pipe = run_servoscope(
+      fmt::format("{} -o - 2>/dev/null </dev/null | '{}' measure - --json -", gen, SERVOSCOPE_BINARY), SERVOSCOPE_SOURCE_DIR, "");
+  ASSERT_EQ(from_pipe.status, 0) << from_pipe.err;
+  auto a = nlohmann::json::parse(from_file.out), b = nlohmann::json::parse(from_pipe.out);
+  EXPECT_EQ(b["format"], "keysight");
+  EXPECT_EQ(b["count"], a["count"]);
+  EXPECT_GE(b["count"].get<int>(), 45);
+  EXPECT_NEAR(b["width_s"]["mean"].get<double>(), 1.7e-3, 2e-6);
+  EXPECT_EQ(b["width_s"]["mean"], a["width_s"]["mean"]);
+
+  auto bad = run_servoscope("measure -");  // standard input: /dev/null
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("<stdin>"), std::string::npos) << bad.err;
 }

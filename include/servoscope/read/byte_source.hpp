@@ -21,7 +21,8 @@ class ByteSource {
   virtual std::string_view next() = 0;
 };
 
-// Opens `file` for reading in 1 MiB chunks; throws InputError when it cannot.
+// Opens `file` for reading in 1 MiB chunks ("-": standard input, read as it
+// arrives); throws InputError when it cannot.
 std::unique_ptr<ByteSource> open_file_source(const std::string& file);
 
 // Hands out `bytes` (not copied: it must outlive the source) in chunks whose
