@@ -35,6 +35,10 @@ find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+# sigrok sessions (.sr) are zip archives. Through pkg-config: Debian's libzip
+# CMake package insists on the zipcmp tools, which libzip-dev does not ship.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 
 # The library, one target per pipeline stage (README: Layout). A stage links
 # only the stages below it, and its headers refuse to be included from a

@@ -3,9 +3,9 @@
 # analog-to-edge conversion, and the logs that travel beside a capture.
 servoscope_stage(read
   SOURCES file_source.cpp firmware_elf.cpp formats.cpp signal_select.cpp analog_edges.cpp
-          timer_trace_reader.cpp sensor_log.cpp
+          timer_trace_reader.cpp sensor_log.cpp sigrok_session.cpp
           vcd/vcd_reader.cpp
           csv/csv_reader.cpp csv/dialects.cpp csv/fields.cpp
           csv/tek_tds.cpp csv/tek_mdo.cpp csv/rigol.cpp csv/siglent.cpp csv/keysight.cpp
           csv/picoscope.cpp csv/saleae.cpp csv/sigrok.cpp csv/generic.cpp
-  LINKS servoscope_avr servoscope_para servoscope_base)
+  LINKS servoscope_avr servoscope_para servoscope_base PkgConfig::LIBZIP)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "servoscope/read/formats.hpp"
+#include "servoscope/read/sigrok_session.hpp"
 
 namespace servoscope {
 namespace {
@@ -63,6 +64,24 @@ class FileSource : public ByteSource {
   bool owned_ = true;
 };
 
+// A chunk already taken from a source, handed out again before the rest.
+class PrefixedSource : public ByteSource {
+ public:
+  PrefixedSource(std::string_view first, ByteSource& rest) : first_(first), rest_(rest) {}
+  std::string_view next() override {
+    if (!given_) {
+      given_ = true;
+      if (!first_.empty()) return first_;
+    }
+    return rest_.next();
+  }
+
+ private:
+  std::string_view first_;
+  ByteSource& rest_;
+  bool given_ = false;
+};
+
 }  // namespace
 
 std::unique_ptr<ByteSource> open_file_source(const std::string& file) { return std::make_unique<FileSource>(file); }
@@ -111,6 +130,18 @@ std::string read_capture(ByteSource& source, const std::string& file, std::strin
 std::string read_capture(const std::string& file, std::string_view format, CaptureSink& sink, Warnings& warnings,
                          const AnalogOptions& analog) {
   auto source = open_file_source(file);
+  // a zip (a sigrok session) is read by libzip from the file, not as a stream
+  if (file != "-" && (format == "sigrok-session" || format.empty())) {
+    std::string_view first = source->next();
+    if (format == "sigrok-session" || is_zip(first)) {
+      source.reset();
+      read_sigrok_session(file, sink, warnings, analog);
+      return "sigrok-session";
+    }
+    // not a zip: the rest as any capture, its first chunk first
+    PrefixedSource rest(first, *source);
+    return read_capture(rest, file, format, sink, warnings, analog);
+  }
   return read_capture(*source, file, format, sink, warnings, analog);
 }
 

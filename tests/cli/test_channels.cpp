@@ -182,3 +182,63 @@ TEST(Channels, StandardInputGivesTheFilesResult) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("<stdin>"), std::string::npos) << bad.err;
 }
+
+namespace {
+nlohmann::json measured(const std::string& args) {
+  auto r = run_servoscope("measure " + args + " --json -");
+  EXPECT_EQ(r.status, 0) << args << ": " << r.err;
+  return r.status == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
+}
+void same_pulses(const nlohmann::json& a, const nlohmann::json& b, double within_s, const std::string& what) {
+  EXPECT_EQ(a["count"], b["count"]) << what;
+  EXPECT_GT(a["count"].get<int>(), 0) << what;
+  for (const char* k : {"min", "max", "mean"}) {
+    EXPECT_NEAR(a["width_s"][k].get<double>(), b["width_s"][k].get<double>(), within_s) << what << " width " << k;
+    EXPECT_NEAR(a["period_s"][k].get<double>(), b["period_s"][k].get<double>(), within_s) << what << " period " << k;
+  }
+}
+}  // namespace
+
+// The sessions of ../shared/real-captures read directly give the pulses of
+// the VCD libsigrok wrote from them (lidarlite, 5 MHz: exactly; its 1802
+// pulses are the reference figure) and of libsigrok's CSV output (the
+// 24 MHz session's two moving channels, to the CSV's 1 ps rounding).
+TEST(Channels, SigrokSessionsGiveTheirExportsPulses) {
+  const std::string real = real_captures();
+  if (real.empty()) GTEST_SKIP() << "../shared/real-captures is absent";
+  const std::string sr = real + "/saleae-pwm/lidarlite_5mhz.sr";
+  const auto session = measured("'" + sr + "'");
+  EXPECT_EQ(session["format"], "sigrok-session");
+  EXPECT_EQ(session["signal"], "PWM");
+  EXPECT_EQ(session["count"], 1802);
+  same_pulses(session, measured("'" + real + "/saleae-pwm/lidarlite_5mhz.vcd' --signal PWM"), 0, "lidarlite");
+
+  if (std::system("command -v sigrok-cli >/dev/null 2>&1") != 0) GTEST_SKIP() << "sigrok-cli is not installed";
+  const std::string snippet = real + "/saleae-pwm/pwmtest_snippet.sr";
+  const std::string csv = (temp_dir() / "pwmtest.csv").string();
+  ASSERT_EQ(std::system(fmt::format("sigrok-cli -i '{}' -O csv > '{}'", snippet, csv).c_str()), 0);
+  for (const char* ch : {"4", "5"})  // the two that move (the other six stay high)
+    same_pulses(measured(fmt::format("'{}' --signal {}", snippet, ch)), measured(fmt::format("'{}' --signal {}", csv, ch)),
+                1e-12, std::string("pwmtest channel ") + ch);
+}
+
+// A session whose enabled channels start at probe 4, as sigrok-cli saves one
+// (-C 3,4,5): each channel keeps its own samples. (libsigrok 0.5.2's VCD
+// output of the same session puts another probe's samples under the names.)
+TEST(Channels, SigrokSessionWithChannelsFromProbe4) {
+  const std::string real = real_captures();
+  if (real.empty()) GTEST_SKIP() << "../shared/real-captures is absent";
+  if (std::system("command -v sigrok-cli >/dev/null 2>&1") != 0) GTEST_SKIP() << "sigrok-cli is not installed";
+  const std::string full = real + "/saleae-pwm/pwmtest_snippet.sr";
+  const std::string part = (temp_dir() / "from-probe4.sr").string();
+  ASSERT_EQ(std::system(fmt::format("sigrok-cli -i '{}' -C 3,4,5 -o '{}'", full, part).c_str()), 0);
+  auto listing = run_servoscope(fmt::format("signals '{}'", part));
+  EXPECT_NE(listing.out.find("probe4"), std::string::npos) << listing.out;  // the layout sigrok-cli wrote
+  for (const char* ch : {"4", "5"})
+    same_pulses(measured(fmt::format("'{}' --signal {}", part, ch)), measured(fmt::format("'{}' --signal {}", full, ch)), 0,
+                std::string("channel ") + ch);
+  // a zip cannot be streamed: standard input says what to do instead
+  auto piped = run_servoscope("measure -", SERVOSCOPE_SOURCE_DIR, part);
+  EXPECT_EQ(piped.status, 2);
+  EXPECT_NE(piped.err.find("sigrok session (.sr) is a zip archive, read from its file"), std::string::npos) << piped.err;
+}

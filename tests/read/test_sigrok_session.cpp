@@ -1,0 +1,146 @@
+// sigrok sessions (.sr) written here with libzip in the layout libsigrok's
+// srzip output writes (checked against sessions sigrok-cli wrote: see
+// tests/cli/test_channels.cpp), each channel with widths of its own, so a
+// wrong bit, a lost sample at a chunk boundary or a shifted time shows.
+#include <gtest/gtest.h>
+#include <zip.h>
+
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "servoscope/check/analysis.hpp"
+#include "support.hpp"
+
+using namespace servoscope;
+
+namespace {
+
+// A session of `entries` (name → bytes), written as a zip file.
+std::string session(const std::string& name, const std::map<std::string, std::string>& entries) {
+  const std::string path = (test::temp_dir() / name).string();
+  int err = 0;
+  zip_t* z = zip_open(path.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &err);
+  EXPECT_NE(z, nullptr);
+  for (auto& [n, bytes] : entries) {
+    zip_source_t* s = zip_source_buffer(z, bytes.data(), bytes.size(), 0);
+    EXPECT_GE(zip_file_add(z, n.c_str(), s, ZIP_FL_OVERWRITE), 0);
+  }
+  EXPECT_EQ(zip_close(z), 0);  // reads the buffers: `entries` outlives it
+  return path;
+}
+
+// Logic samples at 1 MHz: bit b high for 1000 + 100·b samples at the start
+// of every 20000-sample frame, five frames; unitsize bytes a sample.
+std::string logic_samples(unsigned unitsize, unsigned bits) {
+  std::string s;
+  for (int i = 0; i < 100000; ++i) {
+    const int t = i % 20000;
+    std::uint32_t v = 0;
+    for (unsigned b = 0; b < bits; ++b)
+      if (t >= 100 && t < 100 + 1000 + 100 * static_cast<int>(b)) v |= 1u << b;
+    for (unsigned k = 0; k < unitsize; ++k) s += static_cast<char>((v >> (8 * k)) & 0xff);
+  }
+  return s;
+}
+
+// `bytes` cut into chunk files NAME-1, NAME-2… of `size` bytes
+void chunked(std::map<std::string, std::string>& e, const std::string& name, const std::string& bytes, std::size_t size) {
+  for (std::size_t at = 0, k = 1; at < bytes.size(); at += size, ++k) e[name + "-" + std::to_string(k)] = bytes.substr(at, size);
+}
+
+FileResult measure(const std::string& file, const std::string& signal) {
+  AnalysisOptions o;
+  o.signal = signal;
+  return analyse(file, o);
+}
+
+std::string error_of(const std::string& file, const std::string& signal = "") {
+  try {
+    measure(file, signal);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+const char* kMeta8 =
+    "[global]\nsigrok version=0.5.2\n\n[device 1]\ncapturefile=logic-1\ntotal probes=8\nsamplerate=1 MHz\n"
+    "total analog=0\nprobe3=C\nprobe5=E\nprobe8=H\nunitsize=1\n";
+
+}  // namespace
+
+// The enabled probes need not start at the first (libsigrok 0.5.2's VCD
+// output gets this wrong): probeN is bit N−1 of each sample, whichever are
+// enabled, and the chunk files are one stream.
+TEST(SigrokSession, EachProbeIsItsOwnBitWhicheverAreEnabled) {
+  std::map<std::string, std::string> e{{"version", "2"}, {"metadata", kMeta8}};
+  chunked(e, "logic-1", logic_samples(1, 8), 33333);
+  const std::string f = session("probes.sr", e);
+  for (auto [name, bit] : {std::pair{"C", 2}, {"E", 4}, {"H", 7}}) {
+    const FileResult r = measure(f, name);
+    EXPECT_EQ(r.format, "sigrok-session");
+    EXPECT_EQ(r.pulses(), 5u) << name;  // each frame's rise at its sample 100
+    EXPECT_EQ(r.width.min(), r.width.max());
+    EXPECT_EQ(r.width.min() * r.timescale.fs_per_tick, (1000 + 100LL * bit) * 1'000'000'000) << name;
+  }
+  EXPECT_EQ(measure(f, "4").signal, "E");  // the instrument's number: probe5 is channel 4, as D4 is
+  EXPECT_NE(error_of(f).find("3 1-bit signals"), std::string::npos);  // no channel chosen for the user
+}
+
+// Two bytes a sample, chunk files of an odd size: samples cut across files.
+TEST(SigrokSession, SamplesCutAcrossChunkFilesStayWhole) {
+  std::map<std::string, std::string> e{
+      {"version", "2"},
+      {"metadata", "[device 1]\ncapturefile=logic-1\ntotal probes=16\nsamplerate=1 MHz\nprobe12=servo\nunitsize=2\n"}};
+  chunked(e, "logic-1", logic_samples(2, 16), 4097);
+  const FileResult r = measure(session("wide.sr", e), "servo");
+  EXPECT_EQ(r.pulses(), 5u);
+  EXPECT_EQ(r.width.min() * r.timescale.fs_per_tick, 2100LL * 1'000'000'000);
+  EXPECT_EQ(r.width.max(), r.width.min());
+}
+
+// An analog channel (float32 volts) goes through the analog edges as a
+// scope's samples do; version 1 keeps the logic in one file.
+TEST(SigrokSession, AnalogChannelsAndVersion1) {
+  std::string volts;
+  for (int i = 0; i < 100000; ++i) {
+    const int t = i % 20000;
+    const float v = t >= 100 && t < 1600 ? 5.0f : 0.0f;
+    char b[4];
+    std::memcpy(b, &v, 4);
+    volts.append(b, 4);
+  }
+  std::map<std::string, std::string> e{
+      {"version", "1"},
+      {"metadata", "[device 1]\ncapturefile=logic-1\ntotal probes=8\nsamplerate=1 MHz\ntotal analog=1\nprobe1=D0\n"
+                   "analog9=A0\nunitsize=1\n"},
+      {"logic-1", logic_samples(1, 8)}};
+  chunked(e, "analog-1-9", volts, 40000);
+  const std::string f = session("analog.sr", e);
+  const FileResult a = measure(f, "A0");
+  EXPECT_EQ(a.pulses(), 5u);
+  EXPECT_NEAR(seconds_from_femtos(a.width.mean() * a.timescale.fs_per_tick), 1.5e-3, 1e-9);
+  ASSERT_TRUE(a.levels);
+  EXPECT_NEAR(a.levels->high, 5.0, 1e-6);
+  const FileResult d = measure(f, "D0");
+  EXPECT_EQ(d.pulses(), 5u);
+  EXPECT_EQ(d.width.min() * d.timescale.fs_per_tick, 1000LL * 1'000'000'000);
+}
+
+// What is not a session it reads says so, at the metadata's line.
+TEST(SigrokSession, RefusesWhatItCannotRead) {
+  EXPECT_NE(error_of(session("nometa.sr", {{"version", "2"}, {"logic-1-1", "x"}})).find("without a 'metadata' entry"),
+            std::string::npos);
+  EXPECT_NE(error_of(session("v9.sr", {{"version", "9"}, {"metadata", kMeta8}})).find("version '9'"), std::string::npos);
+  const std::string beyond = session(
+      "beyond.sr", {{"version", "2"}, {"metadata", "[device 1]\ncapturefile=logic-1\nsamplerate=1 MHz\nprobe9=X\nunitsize=1\n"},
+                    {"logic-1-1", std::string(10, '\0')}});
+  EXPECT_NE(error_of(beyond).find("beyond.sr:4: error: metadata: probe9 lies beyond unitsize 1"), std::string::npos)
+      << error_of(beyond);
+  const std::string rate = session("rate.sr", {{"version", "2"}, {"metadata", "[device 1]\nsamplerate=fast\nprobe1=X\n"}});
+  EXPECT_NE(error_of(rate).find("samplerate 'fast'"), std::string::npos) << error_of(rate);
+  const std::string nodata = session("nodata.sr", {{"version", "2"}, {"metadata", kMeta8}});
+  EXPECT_NE(error_of(nodata, "C").find("no logic-1 or logic-1-1 data"), std::string::npos) << error_of(nodata, "C");
+}
