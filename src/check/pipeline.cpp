@@ -10,6 +10,7 @@
 
 #include "servoscope/read/formats.hpp"
 #include "servoscope/check/register_check.hpp"
+#include "servoscope/check/scan.hpp"
 #include "servoscope/read/signal_select.hpp"
 #include "register_signals.hpp"
 #include "state_bits.hpp"
@@ -441,10 +442,40 @@ FileResult analyse_once(const std::string& file, const AnalysisOptions& options)
   return r;
 }
 
+// No --signal and several channels: the one that looks like a servo
+// signal, when exactly one does, found by reading the file once more
+// (scan.hpp); else the error lists what each channel holds.
+FileResult analyse_chosen(const std::string& file, const AnalysisOptions& options) {
+  try {
+    return analyse_once(file, options);
+  } catch (const AmbiguousSignal& e) {
+    if (!options.signal.empty() || options.source || file == "-") throw;
+    const ScanResult scan = scan_capture(file, options);
+    std::vector<const ChannelScan*> servos;
+    std::string listing;
+    for (const ChannelScan& c : scan.channels) {
+      if (c.servo) servos.push_back(&c);
+      if (listing.size() < 4000) listing += fmt::format("\n  {}: {}{}", c.name, c.why, c.servo ? " — a servo signal" : "");
+    }
+    if (servos.size() != 1)
+      throw InputError(e.where(), fmt::format("{} channels, {} of them like a servo signal{}; choose one with --signal:{}",
+                                              scan.channels.size(), servos.size(),
+                                              options.spec ? " by the spec" : " (0.5–2.5 ms every 10–30 ms)", listing));
+    AnalysisOptions o = options;
+    o.signal = servos[0]->name;
+    FileResult r = analyse_once(file, o);
+    r.warnings.add({r.file, 0, 0},
+                   fmt::format("{} chosen of {} channels: the only one that looks like a servo signal ({}); --signal "
+                               "chooses another",
+                               servos[0]->name, scan.channels.size(), servos[0]->why));
+    return r;
+  }
+}
+
 }  // namespace
 
 FileResult analyse(const std::string& file, const AnalysisOptions& options) {
-  FileResult sim = analyse_once(file, options);
+  FileResult sim = analyse_chosen(file, options);
   const std::uint64_t mismatches = sim.violations.count(Rule::register_mismatch);
   // The simulator's pin does not follow the registers: what the firmware
   // would do on the chip is the pin rebuilt from them, so the rules are
@@ -456,6 +487,7 @@ FileResult analyse(const std::string& file, const AnalysisOptions& options) {
   if (options.chip_pin || mismatches == 0 || options.source || file == "-" || sim.clock_ratio > 0) return sim;
   AnalysisOptions o = options;
   o.chip_pin = true;
+  o.signal = sim.signal;  // as chosen, however
   o.register_pin = sim.register_pin;  // the pin the rule judged, however it was known
   FileResult chip = analyse_once(file, o);
   chip.signal = sim.signal;

@@ -11,6 +11,7 @@ using Run = std::function<int()>;
 Run setup_measure(CLI::App& app);
 Run setup_check(CLI::App& app);
 Run setup_signals(CLI::App& app);
+Run setup_scan(CLI::App& app);
 Run setup_formats(CLI::App& app);
 Run setup_para(CLI::App& app);
 Run setup_spec(CLI::App& app);

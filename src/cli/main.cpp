@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   add("plot", "Plot a capture: width timeline, histogram, period and jitter, Para-analyzer lattice, pulse zoom.", setup_plot);
   add("spec", "Check a spec file and show what it asks for; --c-header writes its state table for firmware.", setup_spec);
   add("signals", "List the signals a capture declares, with the names --signal accepts.", setup_signals);
+  add("scan", "Measure every channel of a capture in one pass and say which look like a servo signal.", setup_scan);
   add("formats", "List the capture formats servoscope reads.", setup_formats);
   try {
     app.parse(argc, argv);

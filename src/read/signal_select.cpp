@@ -107,7 +107,6 @@ bool split_bit(std::string_view q, std::string_view& base, int& bit) {
 }
 
 SignalChoice choose(const CaptureHeader& h, const std::string& file, std::string_view query, bool one_bit) {
-  if (query.empty() && h.first_is_default && !h.vars.empty()) return {{h.vars[0].signal, -1}, h.vars[0].path};
   if (query.empty()) {
     std::vector<const VarInfo*> bits;
     SeenSignals seen(h);
@@ -117,9 +116,9 @@ SignalChoice choose(const CaptureHeader& h, const std::string& file, std::string
     if (bits.empty())
       throw InputError({file, 0, 0}, "no 1-bit signal in this capture; choose a bit with --signal NAME[N]:" +
                                          candidates(h));
-    throw InputError({file, 0, 0},
-                     fmt::format("{} 1-bit signals in this capture; choose one with --signal:", bits.size()) +
-                         candidates(h, bits));
+    throw AmbiguousSignal({file, 0, 0},
+                          fmt::format("{} 1-bit signals in this capture; choose one with --signal:", bits.size()) +
+                              candidates(h, bits));
   }
   auto found = find(h, query);
   int bit = -1;

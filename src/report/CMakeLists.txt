@@ -1,5 +1,5 @@
-# Results to words: text, JSON, JUnit and the HTML report.
+# Results to words: text, JSON, JUnit, the HTML report, and the channel scan.
 servoscope_stage(report
-  SOURCES format.cpp text.cpp json.cpp junit.cpp html.cpp html_page.cpp
+  SOURCES format.cpp text.cpp json.cpp junit.cpp html.cpp html_page.cpp scan_report.cpp
   LINKS servoscope_plot servoscope_check servoscope_base)
 target_link_libraries(servoscope_report PRIVATE nlohmann_json::nlohmann_json)

@@ -242,3 +242,76 @@ TEST(Channels, SigrokSessionWithChannelsFromProbe4) {
   EXPECT_EQ(piped.status, 2);
   EXPECT_NE(piped.err.find("sigrok session (.sr) is a zip archive, read from its file"), std::string::npos) << piped.err;
 }
+
+namespace {
+// An 8-channel change-only Saleae export of a robot: Channels 1, 2, 4 and 6
+// are servos (1.0, 1.2, 1.5 and 1.8 ms every 20 ms), Channel 0 a 1 kHz drive
+// PWM, Channel 3 a sonar trigger (10 µs every 60 ms), 5 and 7 idle.
+std::string robot_saleae(std::initializer_list<int> servos = {1, 2, 4, 6}) {
+  std::map<long, std::map<int, int>> changes;  // µs → channel → level
+  auto pulse = [&](int ch, long rise, long width) {
+    changes[rise][ch] = 1;
+    changes[rise + width][ch] = 0;
+  };
+  const std::map<int, long> widths{{1, 1000}, {2, 1200}, {4, 1500}, {6, 1800}};
+  for (long t = 0; t < 200000; t += 1000) pulse(0, t + 100, 300);
+  for (long t = 0; t < 200000; t += 60000) pulse(3, t + 500, 10);
+  for (int ch : servos)
+    for (long t = 0; t < 200000; t += 20000) pulse(ch, t + 2000 + 50 * ch, widths.at(ch));
+  std::string s = "Time [s],Channel 0,Channel 1,Channel 2,Channel 3,Channel 4,Channel 5,Channel 6,Channel 7\n";
+  int level[8] = {};
+  s += "0.000000000,0,0,0,0,0,0,0,0\n";
+  for (auto& [us, set] : changes) {
+    for (auto [ch, l] : set) level[ch] = l;
+    s += fmt::format("{:.9f}", us * 1e-6);
+    for (int l : level) s += fmt::format(",{}", l);
+    s += "\n";
+  }
+  return s;
+}
+}  // namespace
+
+// `scan` on the capture nobody labelled: one line per channel, the servos said.
+TEST(Channels, ScanSaysWhichChannelsAreServos) {
+  const std::string f = write_file("channels/robot.csv", robot_saleae());
+  auto t = run_servoscope(fmt::format("scan '{}'", f));
+  ASSERT_EQ(t.status, 0) << t.err;
+  EXPECT_NE(t.out.find("4 of 8 channels look like a servo signal"), std::string::npos) << t.out;
+  auto j = run_servoscope(fmt::format("scan '{}' --json -", f));
+  ASSERT_EQ(j.status, 0) << j.err;
+  const auto d = nlohmann::json::parse(j.out);
+  ASSERT_EQ(d["channels"].size(), 8u);
+  const std::map<std::string, double> servo_ms{{"Channel 1", 1.0}, {"Channel 2", 1.2}, {"Channel 4", 1.5}, {"Channel 6", 1.8}};
+  for (const auto& c : d["channels"]) {
+    const std::string name = c["signal"];
+    EXPECT_EQ(c["servo"].get<bool>(), servo_ms.count(name) == 1) << name;
+    if (servo_ms.count(name)) {
+      EXPECT_NEAR(c["width_s"]["mean"].get<double>() * 1e3, servo_ms.at(name), 1e-9) << name;
+      EXPECT_NEAR(c["frequency_hz"].get<double>(), 50.0, 1e-6) << name;
+    }
+  }
+  EXPECT_NEAR(d["channels"][0]["frequency_hz"].get<double>(), 1000.0, 1e-6);
+  EXPECT_NEAR(d["channels"][0]["duty"].get<double>(), 0.3, 1e-9);
+  EXPECT_EQ(d["channels"][5]["pulses"], 0);
+}
+
+// No --signal: with one servo among the channels it is the one measured (and
+// said), with several none is, and each channel is described.
+TEST(Channels, TheOneServoChannelIsTheDefault) {
+  const std::string one = write_file("channels/robot1.csv", robot_saleae({4}));
+  auto r = run_servoscope(fmt::format("measure '{}' --json -", one));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["signal"], "Channel 4");
+  EXPECT_NEAR(j["width_s"]["mean"].get<double>(), 1.5e-3, 1e-9);
+  EXPECT_NE(r.err.find("Channel 4 chosen of 8 channels: the only one that looks like a servo signal (10 pulses of 1.5 ms "
+                       "every 20 ms)"),
+            std::string::npos) << r.err;
+  const std::string four = write_file("channels/robot4.csv", robot_saleae());
+  auto m = run_servoscope(fmt::format("check '{}' --spec specs/hobby-servo-180.toml", four));
+  EXPECT_EQ(m.status, 2);
+  EXPECT_NE(m.err.find("8 channels, 4 of them like a servo signal by the spec; choose one with --signal:"), std::string::npos)
+      << m.err;
+  EXPECT_NE(m.err.find("  Channel 0: 200 pulses of 0.3 ms every 1 ms\n"), std::string::npos) << m.err;
+  EXPECT_NE(m.err.find("  Channel 6: 10 pulses of 1.8 ms every 20 ms — a servo signal"), std::string::npos) << m.err;
+}

@@ -35,7 +35,7 @@ const Case kCases[] = {
     {"measure csv-interval-huge.csv", 2, "csv-interval-huge.csv: error: the header gives a sample interval of more than 1000 s"},
     {"measure csv-siglent-last-time-1e300.csv", 0,
      "csv-siglent-last-time-1e300.csv:7: warning: the time column says 1e+300 s where the header's sample interval", true},
-    {"check csv-exc-1.csv --spec ../../specs/corridor-robot.toml --json -", 1, "\"signal\": \"secon\xEF\xBF\xBD", true},
+    {"check csv-exc-1.csv --signal 1 --spec ../../specs/corridor-robot.toml --json -", 1, "\"signal\": \"secon\xEF\xBF\xBD", true},
     {"check timer_trace-1.txt --format timer-trace --spec ../../specs/corridor-robot.toml --json /dev/null", 1, ""},
     {"check timer_trace-1b.txt --format timer-trace --spec ../../specs/corridor-robot.toml", 2,
      "timer_trace-1b.txt:8:1: error: cycle 32768000130 at 100000 Hz is beyond 9223 s"},
@@ -108,7 +108,8 @@ TEST(Regress, AHugeHeaderIsReadInLinearTime) {
   auto r = run_servoscope(fmt::format("check '{}' --spec specs/hobby-servo-180.toml", file));
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("200000 1-bit signals in this capture; choose one with --signal"), std::string::npos) << r.err.substr(0, 300);
+  EXPECT_NE(r.err.find("200000 channels, 0 of them like a servo signal by the spec; choose one with --signal"),
+            std::string::npos) << r.err.substr(0, 300);
   EXPECT_LT(s, 30.0);  // about 0.3 s here; the quadratic selection took minutes
   auto one = run_servoscope(fmt::format("measure '{}' --signal sig199999", file));
   EXPECT_EQ(one.status, 0) << one.err;

@@ -406,9 +406,25 @@ TEST(Trust, OC1AIsTheDefaultPinWhenTimer1IsTraced) {
   auto t = run_servoscope(fmt::format("check '{}' --spec '{}'", traced, spec));
   EXPECT_NE(t.out.find("logic.OC1A of the 3 1-bit signals chosen: the compare output the traced Timer1 registers drive"),
             std::string::npos) << t.out;
-  // sweep.vcd traces OCR1AL/H but not TCCR1B: no Timer1 to go by
+  // sweep.vcd traces OCR1AL/H but not TCCR1B: no Timer1 to go by, so the
+  // channels are scanned, and OC1A is the only one that looks like a servo
   const std::string untraced = write_file("trust/three-pins-untraced.vcd", with_pins(read_file(source_path("captures/simavr/sweep.vcd"))));
   auto u = run_servoscope(fmt::format("check '{}' --spec '{}'", untraced, spec));
-  EXPECT_EQ(u.status, 2);
-  EXPECT_NE(u.err.find("--signal"), std::string::npos) << u.err;
+  EXPECT_EQ(u.status, 0) << u.err;
+  EXPECT_NE(u.out.find("logic.OC1A chosen of 3 channels: the only one that looks like a servo signal (170 pulses"),
+            std::string::npos) << u.out;
+  // two pins that both look like servos: neither is picked, each is described
+  std::string two;
+  for (std::string_view rest = read_file(source_path("captures/simavr/sweep.vcd")); !rest.empty();) {
+    const std::string_view line = rest.substr(0, rest.find('\n'));
+    rest.remove_prefix(std::min(rest.size(), line.size() + 1));
+    two += std::string(line) + "\n";
+    if (line == "$var wire 1 ! OC1A $end") two += "$var wire 1 ) OC1B $end\n";
+    if (line == "0!" || line == "1!" || line == "x!") two += std::string(1, line[0]) + ")\n";  // the same pulses
+  }
+  auto both = run_servoscope(fmt::format("check '{}' --spec '{}'", write_file("trust/two-servos.vcd", two), spec));
+  EXPECT_EQ(both.status, 2);
+  EXPECT_NE(both.err.find("2 channels, 2 of them like a servo signal by the spec; choose one with --signal:\n"
+                          "  logic.OC1A: 170 pulses of 1–2.01 ms every 20 ms — a servo signal"),
+            std::string::npos) << both.err;
 }

@@ -222,8 +222,15 @@ TEST(CsvReader, TdsTwoChannelPcSoftwareLayout) {
   FileResult ch2 = measure(path, "CH2");
   EXPECT_EQ(ch2.format, "tek-tds");
   EXPECT_NEAR(ch2.timescale.seconds(ch2.width.max()), 1.5e-3, 10e-6);
-  FileResult ch1 = measure(path);
+  FileResult ch1 = measure(path, "CH1");
   EXPECT_EQ(ch1.signal, "CH1");
+  // no --signal: both look like servo signals, so neither is taken for the user
+  try {
+    measure(path);
+    ADD_FAILURE() << "two servo channels, one chosen";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("2 channels, 2 of them like a servo signal"), std::string::npos) << e.what();
+  }
   EXPECT_NEAR(ch1.timescale.seconds(ch1.width.max()), 2.040e-3, 10e-6);
 }
 
@@ -369,7 +376,7 @@ TEST(CsvReader, BadInputNamesTheLine) {
   EXPECT_EQ(error("back.csv", "time,v\n0.001,1\n0.002,0\n0.0015,1\n"), ":4:1: error: time goes backwards");
   EXPECT_EQ(error("nan.csv", "time,v\n0.001,1\n0.002,abc\n"), ":3:7: error: 'abc' is not a number");
   EXPECT_EQ(error("short.csv", "time,a,b\n0.001,1,2\n0.002\n", "generic"),
-            ":3: error: 1 fields where 2 are needed (a truncated row?)");
+            ":3: error: 1 fields where 3 are needed (a truncated row?)");  // no --signal: every channel scanned
   EXPECT_EQ(error("headeronly.csv", "x-axis,1\nsecond,Volt\n"), ":2: error: no data rows after the header");
 }
 
@@ -389,7 +396,7 @@ TEST(RealCsv, AgilentProbeCompensationAt1199998Hz) {
 
 TEST(RealCsv, AgilentEmptyLastRowIsSkippedWithAWarning) {
   REQUIRE_REAL_CAPTURES();
-  FileResult r = measure(test::real_captures() + "/agilent-mso7034a/scope_3.csv");
+  FileResult r = measure(test::real_captures() + "/agilent-mso7034a/scope_3.csv", "1");
   ASSERT_EQ(r.warnings.list().size(), 1u);
   EXPECT_EQ(r.warnings.list()[0].at.line, 1002u);
   EXPECT_EQ(r.warnings.list()[0].message, "empty value: row skipped");

@@ -86,7 +86,8 @@ TEST(SigrokSession, EachProbeIsItsOwnBitWhicheverAreEnabled) {
     EXPECT_EQ(r.width.min() * r.timescale.fs_per_tick, (1000 + 100LL * bit) * 1'000'000'000) << name;
   }
   EXPECT_EQ(measure(f, "4").signal, "E");  // the instrument's number: probe5 is channel 4, as D4 is
-  EXPECT_NE(error_of(f).find("3 1-bit signals"), std::string::npos);  // no channel chosen for the user
+  // three servo signals: none chosen for the user, each said
+  EXPECT_NE(error_of(f).find("3 channels, 3 of them like a servo signal"), std::string::npos) << error_of(f);
 }
 
 // Two bytes a sample, chunk files of an odd size: samples cut across files.

@@ -38,7 +38,7 @@ struct CaptureHeader {
   Timescale timescale;
   std::vector<VarInfo> vars; // in declaration order
   std::uint32_t signal_count = 0;
-  bool first_is_default = false;  // no --signal: the first variable (scope channels)
+  bool first_is_default = false;  // channels (a CSV's): `--signal 2` may mean the second when none has a number
 };
 
 // Follow signal `signal`; `bit` is a bit position (0 = LSB), or -1 for the

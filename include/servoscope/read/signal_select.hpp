@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "servoscope/base/diagnostic.hpp"
 #include "servoscope/read/capture.hpp"
 
 namespace servoscope {
@@ -19,11 +20,19 @@ struct SignalChoice {
   std::string display;  // "PORTD[1]", "tb.dut.clk"
 };
 
+// No query and several candidates: the error `analyse` resolves, for a file
+// it can read twice, by scanning the channels for the one servo signal.
+class AmbiguousSignal : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 // The channel number in a name or a query as instruments and people write
 // it: "3", "CH3", "ch 3", "Channel 3"; -1 for anything else.
 int instrument_number(std::string_view name);
 
-// Throws InputError (located at the file) listing the candidates when the
+// Throws InputError (located at the file) listing the candidates (an
+// AmbiguousSignal when there was no query) when the
 // query matches none, several, or a signal that is not one bit.
 SignalChoice select_signal(const CaptureHeader& header, const std::string& file, std::string_view query);
 

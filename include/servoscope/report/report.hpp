@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "servoscope/check/analysis.hpp"
+#include "servoscope/check/scan.hpp"
 
 namespace servoscope {
 
@@ -40,6 +41,10 @@ void write_spec_text(std::ostream& out, const Spec& spec);
 // `max_lines` violation lines per rule and file are printed (0 = all).
 void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& spec,
                       std::size_t max_lines);
+
+// `servoscope scan`: a line a channel, and a summary.
+void write_scan_text(std::ostream& out, const ScanResult& r);
+std::string json_scan(const ScanResult& r);
 
 // JSON object of one file (keys in seconds); see README for the schema.
 std::string json_result(const FileResult& r, const Spec* spec);
