@@ -442,6 +442,60 @@ FileResult analyse_once(const std::string& file, const AnalysisOptions& options)
   return r;
 }
 
+// One reader feeding several pipelines (analyse_signals): each asks for its
+// probes; a probe two of them share is followed once and handed to both.
+class Fanout final : public CaptureSink {
+ public:
+  explicit Fanout(std::vector<std::unique_ptr<Pipeline>>& p) : p_(p) {}
+
+  std::vector<Probe> on_header(const CaptureHeader& h) override {
+    std::vector<Probe> all;
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      const std::vector<Probe> mine = p_[i]->on_header(h);
+      for (std::size_t k = 0; k < mine.size(); ++k) {
+        std::size_t g = 0;
+        while (g < all.size() && !(all[g].signal == mine[k].signal && all[g].bit == mine[k].bit)) ++g;
+        if (g == all.size()) {
+          all.push_back(mine[k]);
+          routes_.emplace_back();
+        }
+        routes_[g].push_back({i, k});
+      }
+    }
+    return all;
+  }
+  void on_value(std::size_t g, Tick t, Value v, std::uint32_t line) override {
+    for (auto [i, k] : routes_[g]) p_[i]->on_value(k, t, v, line);
+  }
+  void on_start(Tick start) override {
+    for (auto& p : p_) p->on_start(start);
+  }
+  void on_resolution(Femtos f) override {
+    for (auto& p : p_) p->on_resolution(f);
+  }
+  void on_edge_metrics(std::size_t g, const EdgeMetrics& m) override {
+    for (auto [i, k] : routes_[g]) p_[i]->on_edge_metrics(k, m);
+  }
+  void on_levels(std::size_t g, const AnalogLevels& l) override {
+    for (auto [i, k] : routes_[g]) p_[i]->on_levels(k, l);
+  }
+  void on_doubt(std::string_view figure, const std::string& reason, std::uint32_t line) override {
+    for (auto& p : p_) p->on_doubt(figure, reason, line);
+  }
+  TapWindow analog_tap(std::size_t g) override {
+    for (auto [i, k] : routes_[g])
+      if (TapWindow w = p_[i]->analog_tap(k); w.tap) return w;
+    return {};
+  }
+  void on_end(Tick start, Tick end) override {
+    for (auto& p : p_) p->on_end(start, end);
+  }
+
+ private:
+  std::vector<std::unique_ptr<Pipeline>>& p_;
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> routes_;  // probe → (pipeline, its probe)
+};
+
 // No --signal and several channels: the one that looks like a servo
 // signal, when exactly one does, found by reading the file once more
 // (scan.hpp); else the error lists what each channel holds.
@@ -502,6 +556,41 @@ FileResult analyse(const std::string& file, const AnalysisOptions& options) {
                    sim.signal, sim.pulses(), sim.register_pin.size() > 2 ? "Timer" + sim.register_pin.substr(2, 1) : "timer", mismatches, sim.register_cause),
        0});
   return chip;
+}
+
+std::vector<FileResult> analyse_signals(const std::string& file, const AnalysisOptions& options,
+                                        const std::vector<SignalRequest>& requests) {
+  if (requests.size() == 1) {
+    AnalysisOptions o = options;
+    o.signal = requests[0].signal;
+    if (requests[0].spec) o.spec = requests[0].spec;
+    if (requests[0].listener) o.listener = requests[0].listener;
+    return {analyse(file, o)};
+  }
+  const std::string name = file == "-" ? kStdin : file;
+  std::vector<AnalysisOptions> opts(requests.size(), options);
+  std::vector<FileResult> results(requests.size());
+  std::vector<std::unique_ptr<Pipeline>> pipelines;
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    opts[i].signal = requests[i].signal;
+    if (requests[i].spec) opts[i].spec = requests[i].spec;
+    opts[i].listener = requests[i].listener;
+    opts[i].chip_pin = false;  // no re-run here: one pass over the file for every signal
+    results[i].file = name;
+    results[i].violations = ViolationLog(options.max_violations);
+    pipelines.push_back(std::make_unique<Pipeline>(name, opts[i], results[i]));
+  }
+  Fanout fan(pipelines);
+  Warnings warnings;
+  std::unique_ptr<ByteSource> stdin_source = file == "-" && !options.source ? open_file_source("-") : nullptr;
+  ByteSource* source = options.source ? options.source : stdin_source.get();
+  const std::string format = source ? read_capture(*source, name, options.format, fan, warnings, options.analog)
+                                    : read_capture(file, options.format, fan, warnings, options.analog);
+  for (FileResult& r : results) {
+    r.format = format;
+    for (const Warning& w : warnings.list()) r.warnings.add(w.at, w.message);  // the reader's, for every signal
+  }
+  return results;
 }
 
 }  // namespace servoscope

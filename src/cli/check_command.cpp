@@ -9,6 +9,7 @@
 #include <array>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <cstdlib>
@@ -26,6 +27,7 @@ namespace {
 struct CheckOptions {
   std::vector<std::string> files;
   std::string spec;
+  std::vector<std::string> signals;  // NAME or NAME=SPEC, each checked in the same pass
   CaptureOptions capture;
   std::string json, junit;
   unsigned jobs = 0;
@@ -43,23 +45,52 @@ struct CheckOptions {
   std::string plot, plot_kind = "timeline", html;
 };
 
-// Checks every file, several at once; outcomes keep the order of the files.
-// `recorders`, when not empty, gather each file's plot data.
+// A signal to check and the spec it is checked against ("" = --spec).
+struct SignalSpec {
+  std::string signal, spec;
+};
+
+// "CH1=specs/steering.toml" → CH1 and its spec; "CH1" → CH1 and --spec. The
+// split is at the last '=' followed by a .toml path, so names may hold '='.
+SignalSpec parse_signal_spec(const std::string& arg) {
+  const auto eq = arg.rfind('=');
+  if (eq != std::string::npos && eq > 0 && arg.size() > eq + 5 && arg.ends_with(".toml"))
+    return {arg.substr(0, eq), arg.substr(eq + 1)};
+  return {arg, ""};
+}
+
+// Checks every file, several at once, each signal of a file in one pass over
+// it; outcomes are file by file, the signals of a file in the order given.
+// `recorders`, when not empty, gather each outcome's plot data.
 std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions& a,
+                                   const std::vector<std::pair<std::string, const Spec*>>& signals,
                                    std::vector<std::unique_ptr<PlotRecorder>>& recorders) {
-  std::vector<FileOutcome> out(o.files.size());
+  const std::size_t per_file = std::max<std::size_t>(1, signals.size());
+  std::vector<FileOutcome> out(o.files.size() * per_file);
   std::atomic<std::size_t> next{0};
   auto work = [&] {
     for (std::size_t i; (i = next++) < o.files.size();) {
-      out[i].file = o.files[i] == "-" ? "<stdin>" : o.files[i];
+      const std::string name = o.files[i] == "-" ? "<stdin>" : o.files[i];
+      std::vector<SignalRequest> req;
+      for (std::size_t j = 0; j < signals.size(); ++j)
+        req.push_back({signals[j].first, signals[j].second, recorders.empty() ? nullptr : recorders[i * per_file + j].get()});
+      for (std::size_t j = 0; j < per_file; ++j) {
+        out[i * per_file + j].file = name;
+        if (j < signals.size()) out[i * per_file + j].spec = signals[j].second;
+      }
       try {
-        AnalysisOptions ai = a;
-        if (!recorders.empty()) ai.listener = recorders[i].get();
-        out[i].result = analyse(o.files[i], ai);
+        if (req.empty()) {
+          AnalysisOptions ai = a;
+          if (!recorders.empty()) ai.listener = recorders[i].get();
+          out[i].result = analyse(o.files[i], ai);
+        } else {
+          std::vector<FileResult> results = analyse_signals(o.files[i], a, req);
+          for (std::size_t j = 0; j < results.size(); ++j) out[i * per_file + j].result = std::move(results[j]);
+        }
       } catch (const InputError& e) {
-        out[i].error = e.what();
+        for (std::size_t j = 0; j < per_file; ++j) out[i * per_file + j].error = e.what();
       } catch (const std::exception& e) {
-        out[i].error = fmt::format("{}: error: {}", o.files[i], e.what());
+        for (std::size_t j = 0; j < per_file; ++j) out[i * per_file + j].error = fmt::format("{}: error: {}", o.files[i], e.what());
       }
     }
   };
@@ -75,7 +106,25 @@ std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions&
 int run(const CheckOptions& o) {
   if (std::count(o.files.begin(), o.files.end(), "-") > 1)
     throw InputError({"<stdin>", 0, 0}, "standard input (-) is given twice: it can be read once");
-  const Spec spec = load_spec(o.spec);
+  // each signal's own spec, loaded once each; the run's spec is --spec, or
+  // the first signal's when every signal names its own
+  std::vector<SignalSpec> wanted;
+  for (const auto& arg : o.signals) wanted.push_back(parse_signal_spec(arg));
+  std::map<std::string, Spec> own;
+  for (const auto& w : wanted)
+    if (!w.spec.empty() && !own.count(w.spec)) own.emplace(w.spec, load_spec(w.spec));
+  if (o.spec.empty() && (wanted.empty() || std::any_of(wanted.begin(), wanted.end(), [](auto& w) { return w.spec.empty(); })))
+    throw CLI::RequiredError("--spec (or a spec for every --signal: --signal CH1=steering.toml)");
+  const Spec spec = o.spec.empty() ? own.at(wanted[0].spec) : load_spec(o.spec);
+  std::vector<std::pair<std::string, const Spec*>> signals;
+  for (const auto& w : wanted) signals.emplace_back(w.signal, w.spec.empty() ? nullptr : &own.at(w.spec));
+  // one signal against the run's spec: the single-signal path (with its
+  // default rules and the chip-pin re-run)
+  CaptureOptions capture = o.capture;
+  if (signals.size() == 1 && !signals[0].second) {
+    capture.signal = signals[0].first;
+    signals.clear();
+  }
   OutputFile json, junit;
   if (!o.json.empty()) json = OutputFile(o.json);
   if (!o.junit.empty()) junit = OutputFile(o.junit);
@@ -84,7 +133,7 @@ int run(const CheckOptions& o) {
   if (!o.html.empty()) html = OutputFile(o.html);
   if (!o.plot.empty()) check_plot_directory(o.plot);
   const std::vector<PlotKind> plot_kinds = o.plot.empty() ? std::vector<PlotKind>{} : parse_plot_kinds(o.plot_kind, "--plot-kind");
-  AnalysisOptions a = analysis_options(o.capture);
+  AnalysisOptions a = analysis_options(capture);
   a.spec = &spec;
   a.max_violations = o.max_violations;
   a.state_signal = o.state_signal;
@@ -114,9 +163,13 @@ int run(const CheckOptions& o) {
   a.clock_source = clock_source;
 
   std::vector<std::unique_ptr<PlotRecorder>> recorders;
+  const std::size_t per_file = std::max<std::size_t>(1, signals.size());
   if (!o.plot.empty() || !o.html.empty())
-    for (std::size_t i = 0; i < o.files.size(); ++i) recorders.push_back(std::make_unique<PlotRecorder>(&spec));
-  std::vector<FileOutcome> outcomes = check_all(o, a, recorders);
+    for (std::size_t i = 0; i < o.files.size() * per_file; ++i) {
+      const Spec* own_spec = signals.empty() ? nullptr : signals[i % per_file].second;
+      recorders.push_back(std::make_unique<PlotRecorder>(own_spec ? own_spec : &spec));
+    }
+  std::vector<FileOutcome> outcomes = check_all(o, a, signals, recorders);
   bool errors = false, failed = false;
   for (auto& oc : outcomes) {
     if (!oc.result) {
@@ -128,6 +181,8 @@ int run(const CheckOptions& o) {
   }
   if (!json.is_stdout() && !o.quiet) {
     write_spec_text(std::cout, spec);
+    for (const auto& [path, s] : own)
+      if (path != spec.path) write_spec_text(std::cout, s);
     write_check_text(std::cout, outcomes, spec, o.max_lines);
   }
   // Reports are written whatever happened: a file that could not be read is
@@ -152,7 +207,8 @@ int run(const CheckOptions& o) {
         req.kinds = plot_kinds;
         req.explicit_kinds = false;
         for (std::size_t i = 0; i < outcomes.size(); ++i)
-          for (const auto& p : draw_plots(req, *outcomes[i].result, *recorders[i], &spec, a, o.plot, outcomes.size() > 1))
+          for (const auto& p : draw_plots(req, *outcomes[i].result, *recorders[i], &outcomes[i].spec_or(spec), a, o.plot,
+                                          o.files.size() > 1, signals.size() > 1))
             if (!o.quiet && !json.is_stdout()) std::cout << "plot: " << p << "\n";
       }
       if (html.is_open()) {
@@ -173,8 +229,16 @@ int run(const CheckOptions& o) {
 Run setup_check(CLI::App& app) {
   auto o = std::make_shared<CheckOptions>();
   app.add_option("FILE", o->files, "Captures to check (several are checked in parallel; - reads standard input).")->required();
-  app.add_option("--spec", o->spec, "Spec file (TOML): the servo's timing, see specs/README.md.")->required();
+  app.add_option("--spec", o->spec, "Spec file (TOML): the servo's timing, see specs/README.md.");
   add_capture_options(app, o->capture);
+  // check takes several signals, each with its own spec if need be
+  app.remove_option(app.get_option("--signal"));
+  app.add_option("--signal,-s", o->signals,
+                 "Signal to check (name, path, PORTD[1], id:CODE, or the instrument's number: 3, CH3, 'Channel 3'),\n"
+                 "NAME=SPEC to check it against its own spec. Repeat it for every servo of a robot: all are checked\n"
+                 "in one pass over the file (--signal CH1=specs/steering.toml --signal CH3=specs/pan.toml).\n"
+                 "Default: the only channel, or the only one that looks like a servo signal.")
+      ->allow_extra_args(false);
   app.add_option("--json", o->json, "Write the results as JSON to this file (- for standard output).");
   app.add_option("--junit", o->junit, "Write JUnit XML for the CI's test report (one testcase per file and rule).");
   auto* p = app.add_option_group("plots", "Plots (drawn by gnuplot, Debian package gnuplot-nox):");

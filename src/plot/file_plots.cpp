@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cctype>
 #include <filesystem>
 
 #include "servoscope/read/sensor_log.hpp"
@@ -11,10 +12,14 @@ namespace servoscope {
 namespace fs = std::filesystem;
 
 std::string plot_path(const std::string& out, PlotKind kind, bool several_kinds, const std::string& file,
-                      bool several_files) {
+                      bool several_files, const std::string& signal) {
   fs::path p(out);
   std::string stem = p.stem().string();
   if (several_files) stem += "-" + fs::path(file).stem().string();
+  if (!signal.empty()) {
+    stem += "-";
+    for (char c : signal) stem += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
+  }
   if (several_kinds) stem += "-" + std::string(plot_kind_name(kind));
   return (p.parent_path() / (stem + p.extension().string())).string();
 }
@@ -41,7 +46,8 @@ std::pair<Tick, Tick> zoom_pulse(const PlotRequest& req, const FileResult& r, co
 }  // namespace
 
 std::vector<std::string> draw_plots(const PlotRequest& req, const FileResult& r, const PlotRecorder& rec, const Spec* spec,
-                                    const AnalysisOptions& analysis, const std::string& out, bool several_files) {
+                                    const AnalysisOptions& analysis, const std::string& out, bool several_files,
+                                    bool several_signals) {
   std::vector<std::string> written;
   PlotContext c;
   c.result = &r;
@@ -83,7 +89,7 @@ std::vector<std::string> draw_plots(const PlotRequest& req, const FileResult& r,
       c.trajectory = load_trajectory(analysis.sensors_log, spec->evidence);
       c.trajectory_source = analysis.sensors_log;
     }
-    const std::string path = plot_path(out, k, req.kinds.size() > 1, r.file, several_files);
+    const std::string path = plot_path(out, k, req.kinds.size() > 1, r.file, several_files, several_signals ? r.signal : "");
     render_plot(k, c, path);
     written.push_back(path);
   }

@@ -98,6 +98,7 @@ void write_html_report(std::ostream& out, const std::vector<FileOutcome>& outcom
   int fig = 0;
   for (std::size_t f = 0; f < outcomes.size(); ++f) {
     const FileOutcome& o = outcomes[f];
+    const Spec& file_spec = o.spec_or(spec);
     if (!o.result) {
       out << fmt::format("<h2>{} <span class=\"badge fail\">ERROR</span></h2>\n<pre>{}</pre>\n", esc(o.file), esc(o.error));
       continue;
@@ -133,7 +134,7 @@ void write_html_report(std::ostream& out, const std::vector<FileOutcome>& outcom
       out << fmt::format("<p>states from {}</p>\n", esc(r.state_source));
       out << "<table><tr><th>state</th><th class=\"l\">name</th><th>pulses</th><th>min</th><th>mean</th><th>max</th>"
              "<th>window</th><th>violations</th><th class=\"l\">verdict</th><th>settling, not judged</th></tr>\n";
-      for (const auto& st : spec.states) {
+      for (const auto& st : file_spec.states) {
         const DurationStats& d = r.state_widths[static_cast<std::size_t>(st.id)];
         const DurationStats& settle = r.state_settling[static_cast<std::size_t>(st.id)];
         const auto n = r.violations.count_in_state(st.id);

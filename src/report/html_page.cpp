@@ -43,9 +43,9 @@ std::string html_report_page(const std::vector<FileOutcome>& outcomes, const Spe
     if (!outcomes[i].result) continue;
     PlotRequest req;
     for (auto& [k, caption] : per_file) {
-      if (!plot_applies(k, *outcomes[i].result, &spec)) continue;
+      if (!plot_applies(k, *outcomes[i].result, &outcomes[i].spec_or(spec))) continue;
       req.kinds = {k};
-      for (const auto& p : draw_plots(req, *outcomes[i].result, *recorders[i], &spec, a, (dir / fmt::format("f{}.svg", i)).string(), false))
+      for (const auto& p : draw_plots(req, *outcomes[i].result, *recorders[i], &outcomes[i].spec_or(spec), a, (dir / fmt::format("f{}.svg", i)).string(), false))
         figures[i].push_back({caption, read(p)});
     }
   }

@@ -73,6 +73,7 @@ json result_json(const FileResult& r, const Spec* spec) {
   for (auto& w : r.warnings.list()) warnings.push_back({{"line", w.at.line}, {"message", w.message}});
   j["warnings"] = warnings;
   if (!spec) return j;
+  j["spec"] = valid_utf8(spec->path);
   j["verdict"] = std::string(r.verdict());
   json rules = json::array(), counts = json::object(), list = json::array();
   for (std::size_t i = 0; i < kRuleCount; ++i) {
@@ -160,7 +161,7 @@ std::string json_result(const FileResult& r, const Spec* spec) { return result_j
 std::string json_results(const std::vector<FileOutcome>& outcomes, const Spec* spec) {
   json all = json::array();
   for (auto& o : outcomes) {
-    if (o.result) all.push_back(result_json(*o.result, spec));
+    if (o.result) all.push_back(result_json(*o.result, o.spec ? o.spec : spec));
     else all.push_back({{"file", o.file}, {"error", o.error}, {"verdict", "error"}});
   }
   return (all.size() == 1 ? all[0] : all).dump(2, ' ', false, kReplace);

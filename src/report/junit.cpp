@@ -55,11 +55,11 @@ bool state_listed(const FileResult& r, const Spec& spec, int s) {
 
 }  // namespace
 
-void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& spec) {
+void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& run_spec) {
   struct Counts {
     std::size_t tests = 0, failures = 0, skipped = 0;
   };
-  auto count = [&](const FileResult& r) {
+  auto count = [&](const FileResult& r, const Spec& spec) {
     Counts c;
     for (std::size_t i = 0; i < kRuleCount; ++i) {
       const Rule rule = static_cast<Rule>(i);
@@ -88,7 +88,7 @@ void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, co
       ++errors;
       continue;
     }
-    Counts c = count(*o.result);
+    Counts c = count(*o.result, o.spec_or(run_spec));
     all.tests += c.tests;
     all.failures += c.failures;
   }
@@ -104,7 +104,8 @@ void write_junit(std::ostream& out, const std::vector<FileOutcome>& outcomes, co
       continue;
     }
     const FileResult& r = *o.result;
-    const Counts c = count(r);
+    const Spec& spec = o.spec_or(run_spec);
+    const Counts c = count(r, spec);
     out << fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"0\" skipped=\"{}\">\n",
                        xml_escape(suite_name(r)), c.tests, c.failures, c.skipped);
     out << fmt::format("    <properties><property name=\"spec\" value=\"{}\"/><property name=\"signal\" value=\"{}\"/>"

@@ -136,11 +136,13 @@ void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcome
       continue;
     }
     const FileResult& r = *o.result;
+    const Spec& file_spec = o.spec_or(spec);
     (r.verdict() == "pass" ? passed : r.verdict() == "fail" ? failed : uncertain) += 1;
     out << fmt::format("{}: {}  {}\n", r.file, r.verdict() == "pass" ? "PASS" : r.verdict() == "fail" ? "FAIL" : "UNCERTAIN",
                        header_line(r));
+    if (o.spec) out << fmt::format("  spec \"{}\" ({})\n", o.spec->name, o.spec->path);
     out << fmt::format("  {:<8} {:>8}  {:>14} {:>14} {:>14} {:>14}\n", "", "count", "min", "mean", "max", "stddev");
-    out << stats_row(r, "width", r.width) << stats_row(r, "period", r.period) << resolution_notes(r, spec);
+    out << stats_row(r, "width", r.width) << stats_row(r, "period", r.period) << resolution_notes(r, file_spec);
     for (std::size_t i = 0; i < kRuleCount; ++i) {
       const Rule rule = static_cast<Rule>(i);
       if (!r.not_judged[i].empty()) {
@@ -164,7 +166,7 @@ void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcome
       totals[i] += r.violations.count(rule);
     }
     for (auto& d : r.doubts) out << fmt::format("  {:<18}UNCERTAIN: {}\n", d.figure, d.reason);
-    if (!r.state_source.empty()) write_state_table(out, r, spec);
+    if (!r.state_source.empty()) write_state_table(out, r, file_spec);
     for (auto& w : r.warnings.list()) out << w.to_string() << "\n";
     if (r.warnings.dropped()) out << fmt::format("{}: … {} more warnings\n", r.file, r.warnings.dropped());
     std::array<std::size_t, kRuleCount> shown{};
@@ -192,7 +194,13 @@ void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcome
     counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", rule_name(static_cast<Rule>(i)), totals[i]);
     total += totals[i];
   }
-  out << fmt::format("\n{} file{}: {} passed, {} failed", outcomes.size(), outcomes.size() == 1 ? "" : "s", passed,
+  // several signals of one file are several results: say both counts
+  std::size_t files = 0;
+  for (std::size_t i = 0; i < outcomes.size(); ++i) files += i == 0 || outcomes[i].file != outcomes[i - 1].file;
+  const std::string counted =
+      files == outcomes.size() ? fmt::format("{} file{}", files, files == 1 ? "" : "s")
+                               : fmt::format("{} signals of {} file{}", outcomes.size(), files, files == 1 ? "" : "s");
+  out << fmt::format("\n{}: {} passed, {} failed", counted, passed,
                      failed);
   if (uncertain) out << fmt::format(", {} uncertain", uncertain);
   if (errors) out << fmt::format(", {} unreadable", errors);

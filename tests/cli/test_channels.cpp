@@ -315,3 +315,51 @@ TEST(Channels, TheOneServoChannelIsTheDefault) {
   EXPECT_NE(m.err.find("  Channel 0: 200 pulses of 0.3 ms every 1 ms\n"), std::string::npos) << m.err;
   EXPECT_NE(m.err.find("  Channel 6: 10 pulses of 1.8 ms every 20 ms — a servo signal"), std::string::npos) << m.err;
 }
+
+// Every servo of a robot in one run: four channels of the 8-channel capture
+// against two specs, each with its own section, JUnit testsuite and JSON
+// object; and one pass over the file — shown by standard input, which
+// cannot be read twice.
+TEST(Channels, EveryServoOfARobotInOneRun) {
+  const std::string f = write_file("channels/robot-run.csv", robot_saleae());
+  const std::string pan = write_file("channels/pan.toml",
+                                     "name = \"Pan servo\"\n[pulse]\nmin_ms = 1.2\nmax_ms = 1.6\ntolerance_us = 20\n"
+                                     "[period]\nnominal_ms = 20.0\nmin_ms = 18.0\nmax_ms = 22.0\n");
+  const std::string hobby = source_path("specs/hobby-servo-180.toml");
+  const std::string args = fmt::format("--signal 'Channel 1={0}' --signal 'Channel 2={1}' --signal 'Channel 4={1}' "
+                                       "--signal 'Channel 6={1}' --json - --junit '{2}'",
+                                       hobby, pan, (temp_dir() / "robot.xml").string());
+  auto r = run_servoscope(fmt::format("check '{}' {}", f, args));
+  EXPECT_EQ(r.status, 1) << r.err;  // Channel 6's 1.8 ms is beyond the pan spec's 1.6 ms
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.is_array());
+  ASSERT_EQ(j.size(), 4u);
+  const std::vector<std::pair<std::string, double>> want{{"Channel 1", 1.0}, {"Channel 2", 1.2}, {"Channel 4", 1.5}, {"Channel 6", 1.8}};
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(j[i]["signal"], want[i].first);
+    EXPECT_NEAR(j[i]["width_s"]["mean"].get<double>() * 1e3, want[i].second, 1e-9);
+    EXPECT_EQ(j[i]["spec"], i == 0 ? hobby : pan);
+    EXPECT_EQ(j[i]["verdict"], i == 3 ? "fail" : "pass") << want[i].first;
+  }
+  EXPECT_EQ(j[3]["violation_counts"]["pulse-width"], 10);
+  const std::string junit = read_file((temp_dir() / "robot.xml").string());
+  for (auto& [name, ms] : want) EXPECT_NE(junit.find("<testsuite name=\"" + f + ":" + name + "\""), std::string::npos) << name;
+  EXPECT_NE(junit.find("<property name=\"spec\" value=\"" + pan + "\"/>"), std::string::npos);
+
+  // the text report: a section per signal, its own spec named, both counts
+  auto t = run_servoscope(fmt::format("check '{}' --signal 'Channel 4={}' --signal 'Channel 1' --spec '{}'", f, pan, hobby));
+  EXPECT_EQ(t.status, 0) << t.err;
+  EXPECT_NE(t.out.find("signal Channel 4"), std::string::npos);
+  EXPECT_NE(t.out.find("  spec \"Pan servo\" (" + pan + ")"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("2 signals of 1 file: 2 passed, 0 failed"), std::string::npos) << t.out;
+
+  auto piped = run_servoscope(fmt::format("check - {}", args), SERVOSCOPE_SOURCE_DIR, f);
+  EXPECT_EQ(piped.status, 1) << piped.err;
+  const auto p = nlohmann::json::parse(piped.out);
+  ASSERT_EQ(p.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(p[i]["width_s"], j[i]["width_s"]);
+
+  auto nospec = run_servoscope(fmt::format("check '{}' --signal 'Channel 1={}' --signal 'Channel 2'", f, pan));
+  EXPECT_EQ(nospec.status, 2);
+  EXPECT_NE(nospec.err.find("--spec"), std::string::npos) << nospec.err;
+}

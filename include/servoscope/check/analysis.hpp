@@ -125,4 +125,18 @@ struct FileResult {
 // Throws InputError for input that cannot be read.
 FileResult analyse(const std::string& file, const AnalysisOptions& options);
 
+// One signal of a run over several: its name (as --signal takes it), its
+// spec (nullptr: the options'), and who sees its pulses.
+struct SignalRequest {
+  std::string signal;
+  const Spec* spec = nullptr;
+  PulseListener* listener = nullptr;
+};
+// Several signals of one capture in one pass over the file, each judged
+// against its own spec: a FileResult each, in the order asked. With more
+// than one, a simulator artefact is not re-judged on the chip's pin (that
+// needs a second pass): it stays the signal's register-mismatch.
+std::vector<FileResult> analyse_signals(const std::string& file, const AnalysisOptions& options,
+                                        const std::vector<SignalRequest>& requests);
+
 }  // namespace servoscope

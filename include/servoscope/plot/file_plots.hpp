@@ -18,10 +18,11 @@ struct PlotRequest {
   std::string zoom_at_text;     // as given, for messages
 };
 
-// `out` for one file and one kind, or `out` with "-KIND" (several kinds) and
-// "-FILESTEM" (several files) before its extension.
+// `out` for one file and one kind, or `out` with "-FILESTEM" (several files),
+// "-SIGNAL" (several signals of a file: `signal` given, made safe for a file
+// name) and "-KIND" (several kinds) before its extension.
 std::string plot_path(const std::string& out, PlotKind kind, bool several_kinds, const std::string& file,
-                      bool several_files);
+                      bool several_files, const std::string& signal = "");
 
 // Whether `kind` can be drawn for this file (zoom: a scope capture; lattice:
 // a spec with [[state]]s).
@@ -30,6 +31,7 @@ bool plot_applies(PlotKind kind, const FileResult& r, const Spec* spec);
 // Draws each kind of `req` for one file into plot_path(…); returns the paths
 // written. `analysis` is how the file was analysed (the zoom reads it again).
 std::vector<std::string> draw_plots(const PlotRequest& req, const FileResult& r, const PlotRecorder& rec, const Spec* spec,
-                                    const AnalysisOptions& analysis, const std::string& out, bool several_files);
+                                    const AnalysisOptions& analysis, const std::string& out, bool several_files,
+                                    bool several_signals = false);
 
 }  // namespace servoscope

@@ -19,6 +19,8 @@ struct FileOutcome {
   std::string file;
   std::optional<FileResult> result;
   std::string error;  // "file:line:col: error: …" when result is empty
+  const Spec* spec = nullptr;  // its own spec (a signal checked against another): nullptr, the run's
+  const Spec& spec_or(const Spec& run) const { return spec ? *spec : run; }
 };
 
 // "file:123: violation: pulse-width 2.503 ms > 2.020 ms at 1.900030 s"
