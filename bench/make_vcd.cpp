@@ -1,11 +1,15 @@
 // Writes a benchmark VCD like a busy simavr trace: 21 signals (the servo on
-// OC1A, 12 other pins, 8 eight-bit registers), the servo 5 % of the changes.
-// Deterministic: the same size gives the same file.
+// OC1A, 12 other pins, 8 eight-bit registers), the servo 5 % of the changes
+// — fewer in files so large that 20 ms frames would run past the 9223 s a
+// capture may span: the other changes then crowd into at most 400 000 frames
+// (8000 s). Deterministic: the same size gives the same file.
 //   servoscope-bench-gen OUT.vcd MEGABYTES
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 int main(int argc, char** argv) {
   if (argc != 3) {
@@ -40,20 +44,21 @@ int main(int argc, char** argv) {
   std::uint8_t pin_state[12] = {};
   std::uint64_t t = 0;
   const std::uint64_t frame = 2'000'000;  // 20 ms in 10 ns ticks
+  // about 16 bytes a change: 38 other changes a frame, or as many as keep
+  // the file within 400 000 frames
+  const int others = static_cast<int>(std::max<std::uint64_t>(38, target / (400'000ull * 16) + 1));
+  std::vector<std::uint64_t> when(static_cast<std::size_t>(others));
   char line[64];
   while (written < target) {
-    // one 20 ms frame: a 1.0–2.0 ms pulse and 38 other changes
+    // one 20 ms frame: a 1.0–2.0 ms pulse and the other changes
     const std::uint64_t start = t;
     const std::uint64_t width = 100'000 + next() % 100'000;
-    std::uint64_t when[40];
-    for (int i = 0; i < 38; ++i) when[i] = start + 1 + next() % (frame - 2);
-    // insertion sort of the other changes' times
-    for (int i = 1; i < 38; ++i)
-      for (int j = i; j > 0 && when[j] < when[j - 1]; --j) std::swap(when[j], when[j - 1]);
+    for (auto& w : when) w = start + 1 + next() % (frame - 2);
+    std::sort(when.begin(), when.end());
     bool rose = false, fell = false;
     std::uint64_t last = start;
-    for (int i = 0; i <= 38; ++i) {
-      std::uint64_t other = i < 38 ? when[i] : start + frame;
+    for (int i = 0; i <= others; ++i) {
+      std::uint64_t other = i < others ? when[static_cast<std::size_t>(i)] : start + frame;
       if (!rose && start <= other) {
         written += std::fprintf(f, "#%llu\n1!\n", static_cast<unsigned long long>(start));
         rose = true;
@@ -62,7 +67,7 @@ int main(int argc, char** argv) {
         written += std::fprintf(f, "#%llu\n0!\n", static_cast<unsigned long long>(start + width));
         fell = true;
       }
-      if (i == 38) break;
+      if (i == others) break;
       if (other == last) other += 1;
       last = other;
       std::uint64_t r = next();

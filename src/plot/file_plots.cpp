@@ -15,12 +15,13 @@ std::string plot_path(const std::string& out, PlotKind kind, bool several_kinds,
                       bool several_files, const std::string& signal) {
   fs::path p(out);
   std::string stem = p.stem().string();
-  if (several_files) stem += "-" + fs::path(file).stem().string();
+  // appended piece by piece: GCC 12's -Wrestrict misfires on "-" + string at -O2
+  if (several_files) stem.append("-").append(fs::path(file).stem().string());
   if (!signal.empty()) {
     stem += "-";
     for (char c : signal) stem += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
   }
-  if (several_kinds) stem += "-" + std::string(plot_kind_name(kind));
+  if (several_kinds) stem.append("-").append(plot_kind_name(kind));
   return (p.parent_path() / (stem + p.extension().string())).string();
 }
 

@@ -7,5 +7,5 @@ servoscope_stage(read
           vcd/vcd_reader.cpp
           csv/csv_reader.cpp csv/dialects.cpp csv/fields.cpp
           csv/tek_tds.cpp csv/tek_mdo.cpp csv/rigol.cpp csv/siglent.cpp csv/keysight.cpp
-          csv/picoscope.cpp csv/saleae.cpp csv/sigrok.cpp csv/generic.cpp
+          csv/picoscope.cpp csv/rohde_schwarz.cpp csv/digilent.cpp csv/saleae.cpp csv/sigrok.cpp csv/generic.cpp
   LINKS servoscope_avr servoscope_para servoscope_base PkgConfig::LIBZIP)

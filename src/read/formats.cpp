@@ -18,6 +18,8 @@ const std::vector<FormatInfo>& known_formats() {
       {"siglent", "Siglent SDS1000X-E CSV, from EasyScope or saved on the scope", ".csv"},
       {"keysight", "Keysight/Agilent InfiniiVision CSV and ASCII XY (x-axis,1,2)", ".csv"},
       {"picoscope", "PicoScope 6 CSV, units per column, also ';' with decimal commas", ".csv"},
+      {"rohde-schwarz", "Rohde & Schwarz RTB/RTM/RTA/RTC and Hameg HMO CSV (in s,CH1 in V or [s],CH1[V])", ".csv"},
+      {"digilent", "Digilent WaveForms oscilloscope and logic analyser export (#Digilent WaveForms …)", ".csv .txt"},
       {"saleae", "Saleae Logic 2 and Logic 1.x digital CSV (one row per change)", ".csv"},
       {"sigrok", "sigrok-cli CSV output (; comments, Samplerate, a row per sample)", ".csv"},
       {"dsview", "DSView CSV (; Sample rate, Time(s), change rows)", ".csv"},

@@ -1,6 +1,6 @@
 // Scope and logic-analyser CSV: each dialect in its instrument's layout, the
-// real captures' reference figures, chunking, and bad input. Just over 400
-// lines: eleven dialects, each with its layout quoted and read back.
+// real captures' reference figures, chunking, and bad input: thirteen
+// dialects, each with its layout quoted and read back.
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
@@ -101,6 +101,31 @@ std::string keysight(const Gen& g) {
   for (int i = 0; i < g.n; ++i) s += fmt::format("{:+.6E},{:+.6E},{:+.1E}\n", g.t(i), g.v(i), 0.0);
   return s + fmt::format("{:+.6E},,\n", g.t(g.n));
 }
+// Rohde & Schwarz RTC1000 / Hameg HMO ("in s,CH1 in V") and RTM/RTB
+// ("[s],CH1[V]") as their user manuals' "Waveform file formats" show them:
+// CRLF, scientific notation, time from the trigger.
+std::string rohde_schwarz(const Gen& g, bool brackets) {
+  std::string s = brackets ? "[s],CH1[V]\r\n" : "in s,CH1 in V\r\n";
+  for (int i = 0; i < g.n; ++i) s += fmt::format("{:.4E},{:.3E}\r\n", g.t(i) - 0.05, g.v(i));
+  return s;
+}
+// Digilent WaveForms' oscilloscope export, .csv (commas) or .txt (tabs), and
+// its logic analyser's (0/1, X before the data), as WaveForms writes them.
+std::string digilent(const Gen& g, char sep, bool logic = false) {
+  std::string s = fmt::format(
+      "#Digilent WaveForms {} Acquisition\n#Device Name: Discovery2\n#Serial Number: SN:210321A80B62\n"
+      "#Date Time: 2026-04-15 15:36:06.081.000.000\n#Sample rate: 100000Hz\n#Samples: {}\n"
+      "#Trigger: Source: Channel 1 Type: Edge Condition: Rising Level: 0 V Hyst.: Auto HoldOff: 0 s\n"
+      "#Channel 1: Range: 500 mV/div Offset: 0 V Sample Mode: Average\n\n",
+      logic ? "Logic Analyzer" : "Oscilloscope", g.n);
+  s += logic ? fmt::format("Time (s){}DIO 0\n", sep) : fmt::format("Time (s){0}Channel 1 (V){0}Channel 2 (V)\n", sep);
+  for (int i = 0; i < g.n; ++i) {
+    // the time printed with as many digits as it needs, as WaveForms does
+    if (logic) s += fmt::format("{:.10g}{}{}\n", g.t(i) - 0.05, sep, i < 3 ? "X" : g.v(i) > 1 ? "1" : "0");
+    else s += fmt::format("{:.10g}{}{:.5f}{}{:.5f}\n", g.t(i) - 0.05, sep, g.v(i), sep, 0.01);
+  }
+  return s;
+}
 std::string picoscope(const Gen& g, const char* micro = "\xC2\xB5") {
   std::string s = fmt::format("Time,Channel A\n({}s),(mV)\n\n", micro);
   for (int i = 0; i < g.n; ++i) s += fmt::format("{:.8f},{:.8f}\n", g.t(i) * 1e6, g.v(i) * 1e3);
@@ -198,7 +223,12 @@ INSTANTIATE_TEST_SUITE_P(
                     1e-9},
         DialectCase{"sigrok", "sigrok", sigrok, 1e-9},
         DialectCase{"generic", "generic", generic, 10e-6},
-        DialectCase{"ltspice", "ltspice", ltspice, 10e-6}),
+        DialectCase{"ltspice", "ltspice", ltspice, 10e-6},
+        DialectCase{"rohde_schwarz_rtc", "rohde-schwarz", [](const Gen& g) { return rohde_schwarz(g, false); }, 10e-6},
+        DialectCase{"rohde_schwarz_rtm", "rohde-schwarz", [](const Gen& g) { return rohde_schwarz(g, true); }, 10e-6},
+        DialectCase{"digilent_csv", "digilent", [](const Gen& g) { return digilent(g, ','); }, 10e-6},
+        DialectCase{"digilent_txt", "digilent", [](const Gen& g) { return digilent(g, '\t'); }, 10e-6},
+        DialectCase{"digilent_logic", "digilent", [](const Gen& g) { return digilent(g, '\t', true); }, 10e-6}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(CsvReader, TdsTwoChannelPcSoftwareLayout) {
@@ -378,6 +408,8 @@ TEST(CsvReader, BadInputNamesTheLine) {
   EXPECT_EQ(error("short.csv", "time,a,b\n0.001,1,2\n0.002\n", "generic"),
             ":3: error: 1 fields where 3 are needed (a truncated row?)");  // no --signal: every channel scanned
   EXPECT_EQ(error("headeronly.csv", "x-axis,1\nsecond,Volt\n"), ":2: error: no data rows after the header");
+  EXPECT_EQ(error("rs-fft.csv", "in Hz,FFT in dBm\r\n0.000000E+00,1.03746E+01\r\n"),
+            ":1: error: an FFT export (in Hz), not a time record: save the waveform, not the spectrum");
 }
 
 // ---- real captures ---------------------------------------------------------

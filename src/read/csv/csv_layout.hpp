@@ -30,6 +30,7 @@ struct Layout {
   bool uniform = false;
   Femtos t0 = 0, dt = 0;
   bool t0_from_first_row = false;  // uniform, with t0 from the first row's time column
+  Femtos resolution = 0;           // the sample interval a header states (0: from the data)
   std::vector<Channel> channels;
 };
 

@@ -294,8 +294,9 @@ class CsvReader final : public Reader {
       t = fs >= 0 ? fs / kFsPerTick : -((-fs + kFsPerTick - 1) / kFsPerTick);
       if (rows_ > 0 && t < last_t_) fail(line, starts_[L_.time_col] + 1, "time goes backwards");
       if (rows_ > 0 && t == last_t_ && !L_.digital && repeats_++ == 0) first_repeat_ = line;
-      if (rows_ == 1 && !L_.digital) sink_.on_resolution((t - last_t_) * kFsPerTick);
-      if (rows_ == 0 && L_.digital) sink_.on_resolution(decimals_resolution(fields_[L_.time_col]));
+      if (rows_ == 0 && L_.resolution > 0) sink_.on_resolution(L_.resolution);
+      if (rows_ == 1 && !L_.digital && !L_.resolution) sink_.on_resolution((t - last_t_) * kFsPerTick);
+      if (rows_ == 0 && L_.digital && !L_.resolution) sink_.on_resolution(decimals_resolution(fields_[L_.time_col]));
     }
     if (rows_ == 0) {
       first_t_ = t;

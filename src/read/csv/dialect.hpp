@@ -62,6 +62,10 @@ Layout parse_picoscope(const std::string& file, const std::vector<HeadLine>& hea
 bool detect_picoscope(const HeadView& h);
 Layout parse_ltspice(const std::string& file, const std::vector<HeadLine>& head);
 bool detect_ltspice(const HeadView& h);
+Layout parse_rohde_schwarz(const std::string& file, const std::vector<HeadLine>& head);
+bool detect_rohde_schwarz(const HeadView& h);
+Layout parse_digilent(const std::string& file, const std::vector<HeadLine>& head);
+bool detect_digilent(const HeadView& h);
 Layout parse_generic(const std::string& file, const std::vector<HeadLine>& head);
 bool detect_generic(const HeadView& h);
 

@@ -17,7 +17,8 @@ const std::vector<Dialect>& dialects() {
       {"siglent", detect_siglent, parse_siglent},       {"keysight", detect_keysight, parse_keysight},
       {"rigol", detect_rigol, parse_rigol},             {"dsview", detect_dsview, parse_dsview},
       {"sigrok", detect_sigrok, parse_sigrok},          {"saleae", detect_saleae, parse_saleae},
-      {"picoscope", detect_picoscope, parse_picoscope}, {"ltspice", detect_ltspice, parse_ltspice},
+      {"picoscope", detect_picoscope, parse_picoscope}, {"rohde-schwarz", detect_rohde_schwarz, parse_rohde_schwarz},
+      {"digilent", detect_digilent, parse_digilent},    {"ltspice", detect_ltspice, parse_ltspice},
       {"generic", detect_generic, parse_generic},
   };
   return d;
@@ -37,8 +38,9 @@ Layout parse_header(const std::string& dialect, const std::string& file, const s
 
 const std::vector<std::string_view>& csv_dialects() {
   // as `servoscope formats` lists them
-  static const std::vector<std::string_view> d{"tek-tds", "tek-mdo", "rigol",  "siglent", "keysight", "picoscope",
-                                               "saleae",  "sigrok",  "dsview", "generic", "ltspice"};
+  static const std::vector<std::string_view> d{"tek-tds", "tek-mdo", "rigol",  "siglent",       "keysight", "picoscope",
+                                               "rohde-schwarz", "digilent", "saleae", "sigrok", "dsview", "generic",
+                                               "ltspice"};
   return d;
 }
 
