@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
     std::uint64_t last = start;
     for (int i = 0; i <= others; ++i) {
       std::uint64_t other = i < others ? when[static_cast<std::size_t>(i)] : start + frame;
+      if (i < others && other <= last) other = last + 1;  // times strictly rising, however many share a draw
       if (!rose && start <= other) {
         written += std::fprintf(f, "#%llu\n1!\n", static_cast<unsigned long long>(start));
         rose = true;
@@ -66,9 +67,9 @@ int main(int argc, char** argv) {
       if (!fell && start + width <= other) {
         written += std::fprintf(f, "#%llu\n0!\n", static_cast<unsigned long long>(start + width));
         fell = true;
+        if (other == start + width) ++other;  // not the servo's instant again
       }
       if (i == others) break;
-      if (other == last) other += 1;
       last = other;
       std::uint64_t r = next();
       int n;

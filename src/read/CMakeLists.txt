@@ -3,7 +3,7 @@
 # analog-to-edge conversion, and the logs that travel beside a capture.
 servoscope_stage(read
   SOURCES file_source.cpp firmware_elf.cpp formats.cpp signal_select.cpp analog_edges.cpp
-          timer_trace_reader.cpp sensor_log.cpp sigrok_session.cpp
+          timer_trace_reader.cpp sensor_log.cpp sigrok_session.cpp saleae_binary.cpp
           vcd/vcd_reader.cpp
           csv/csv_reader.cpp csv/dialects.cpp csv/fields.cpp
           csv/tek_tds.cpp csv/tek_mdo.cpp csv/rigol.cpp csv/siglent.cpp csv/keysight.cpp

@@ -1,4 +1,5 @@
 #include "servoscope/read/formats.hpp"
+#include "servoscope/read/saleae_binary.hpp"
 #include "servoscope/read/sigrok_session.hpp"
 
 #include <fmt/format.h>
@@ -27,6 +28,7 @@ const std::vector<FormatInfo>& known_formats() {
       {"ltspice", "LTspice waveform text export (tab separated)", ".txt"},
       {"timer-trace", "firmware Timer1 register writes (docs/timer-trace.md); the OC1A pin is reconstructed", ".txt"},
       {"sigrok-session", "sigrok session (PulseView, sigrok-cli -o): a zip of logic and analog channels", ".sr"},
+      {"saleae-binary", "Saleae Logic 2 binary export, versions 0 and 1 (digital_N.bin, analog_N.bin)", ".bin"},
   };
   return list;
 }
@@ -37,6 +39,7 @@ std::string detect_format(const std::string& file, std::string_view head) {
   while (i < head.size() && (head[i] == ' ' || head[i] == '\t' || head[i] == '\r' || head[i] == '\n')) ++i;
   if (i == head.size()) throw InputError({file, 0, 0}, "empty file: nothing to read");
   if (is_zip(head)) return "sigrok-session";
+  if (is_saleae_binary(head)) return "saleae-binary";
   if (head[i] == '$') return "vcd";
   if (looks_like_timer_trace(head.substr(i))) return "timer-trace";
   std::string csv = detect_csv_dialect(head);
@@ -52,6 +55,7 @@ std::unique_ptr<Reader> make_reader(std::string_view format, const std::string& 
                                     Warnings& warnings, const AnalogOptions& analog) {
   if (format == "vcd") return make_vcd_reader(file, sink, warnings);
   if (format == "timer-trace") return make_timer_trace_reader(file, sink, warnings);
+  if (format == "saleae-binary") return make_saleae_binary_reader(file, sink, warnings, analog);
   if (format == "sigrok-session")
     throw InputError({file, 0, 0}, "a sigrok session (.sr) is a zip archive, read from its file, not from standard input "
                                    "or a pipe: give its path, or convert it (sigrok-cli -i F.sr -O csv | servoscope …)");

@@ -363,3 +363,93 @@ TEST(Channels, EveryServoOfARobotInOneRun) {
   EXPECT_EQ(nospec.status, 2);
   EXPECT_NE(nospec.err.find("--spec"), std::string::npos) << nospec.err;
 }
+
+namespace {
+// A Saleae Logic 2 binary export written by the layout Saleae documents
+// ("Binary Export Format", versions 0 and 1): little endian, doubles.
+struct SaleaeBin {
+  std::string bytes = "<SALEAE>";
+  template <class T>
+  SaleaeBin& put(T v) {
+    bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
+    return *this;
+  }
+};
+// digital: a 1.5 ms pulse every 20 ms from 1 ms, ten frames; version 1 in
+// two chunks with a 100 ms gap between frames 5 and 6 (no data there)
+std::string saleae_digital(int version) {
+  SaleaeBin b;
+  b.put<std::int32_t>(version).put<std::int32_t>(0);
+  auto chunk = [&](int first, int last, double begin, double end) {
+    b.put<std::uint32_t>(0);
+    if (version == 1) b.put<double>(50e6);
+    b.put<double>(begin).put<double>(end).put<std::uint64_t>(2 * static_cast<std::uint64_t>(last - first));
+    for (int f = first; f < last; ++f) b.put<double>(0.001 + 0.02 * f).put<double>(0.0025 + 0.02 * f);
+  };
+  if (version == 0) {
+    chunk(0, 10, 0.0, 0.2);
+  } else {
+    b.put<std::uint64_t>(2);
+    chunk(0, 5, 0.0, 0.1);
+    chunk(10, 15, 0.2, 0.3);
+  }
+  return b.bytes;
+}
+// analog: 1.2 ms of 3.3 V every 20 ms at 100 kS/s, version 0 or 1
+std::string saleae_analog(int version) {
+  SaleaeBin b;
+  b.put<std::int32_t>(version).put<std::int32_t>(1);
+  const std::uint64_t n = 20000;
+  if (version == 0) b.put<double>(0.0).put<std::uint64_t>(100000).put<std::uint64_t>(1).put<std::uint64_t>(n);
+  else b.put<std::uint64_t>(1).put<double>(0.0).put<double>(0.0).put<double>(100000.0).put<std::int64_t>(1).put<std::uint64_t>(n);
+  for (std::uint64_t i = 0; i < n; ++i) {
+    const std::uint64_t t = i % 2000;  // 10 µs samples
+    b.put<float>(t >= 100 && t < 220 ? 3.3f : 0.0f);
+  }
+  return b.bytes;
+}
+}  // namespace
+
+// Saleae Logic 2's binary export: the channel number from the file's name,
+// both versions, digital and analog, a gap between chunks honoured, and
+// standard input as well as a file.
+TEST(Channels, SaleaeBinaryExport) {
+  const std::string d0 = write_file("channels/v0/digital_3.bin", saleae_digital(0));
+  auto r = run_servoscope(fmt::format("measure '{}' --signal 3 --json -", d0));
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["format"], "saleae-binary");
+  EXPECT_EQ(j["signal"], "Channel 3");
+  EXPECT_EQ(j["count"], 10);
+  EXPECT_NEAR(j["width_s"]["mean"].get<double>(), 1.5e-3, 1e-12);
+  EXPECT_NEAR(j["period_s"]["mean"].get<double>(), 20e-3, 1e-12);
+
+  // version 1, two chunks: the 100 ms without data breaks the train — nine
+  // periods, not ten, and a frame gap under the spec
+  const std::string d1 = write_file("channels/v1/digital_5.bin", saleae_digital(1));
+  auto c = run_servoscope(fmt::format("check '{}' --spec specs/hobby-servo-180.toml --json -", d1));
+  auto k = nlohmann::json::parse(c.out);
+  EXPECT_EQ(k["signal"], "Channel 5") << c.err;
+  EXPECT_EQ(k["count"], 10);
+  EXPECT_EQ(k["period_s"]["count"], 8);  // 4 + 4: none across the gap
+  EXPECT_NEAR(k["resolution_s"].get<double>(), 20e-9, 1e-15);  // 50 MS/s, from the chunk
+
+  for (int v : {0, 1}) {
+    const std::string a = write_file(fmt::format("channels/a{}/analog_2.bin", v), saleae_analog(v));
+    auto m = run_servoscope(fmt::format("measure '{}' --json -", a));
+    ASSERT_EQ(m.status, 0) << m.err;
+    auto ja = nlohmann::json::parse(m.out);
+    EXPECT_EQ(ja["signal"], "Channel 2");
+    EXPECT_EQ(ja["count"], 10);
+    EXPECT_NEAR(ja["width_s"]["mean"].get<double>(), 1.2e-3, 1e-9) << "version " << v;
+    auto piped = run_servoscope("measure - --json -", SERVOSCOPE_SOURCE_DIR, a);
+    ASSERT_EQ(piped.status, 0) << piped.err;
+    EXPECT_EQ(nlohmann::json::parse(piped.out)["width_s"], ja["width_s"]);
+  }
+
+  std::string cut = saleae_digital(0);
+  cut.resize(cut.size() - 12);
+  auto t = run_servoscope(fmt::format("measure '{}'", write_file("channels/cut/digital_0.bin", cut)));
+  EXPECT_EQ(t.status, 2);
+  EXPECT_NE(t.err.find("the file ends inside its data: 2 more transitions announced"), std::string::npos) << t.err;
+}
