@@ -415,7 +415,8 @@ TEST(Trust, OC1AIsTheDefaultPinWhenTimer1IsTraced) {
             std::string::npos) << u.out;
   // two pins that both look like servos: neither is picked, each is described
   std::string two;
-  for (std::string_view rest = read_file(source_path("captures/simavr/sweep.vcd")); !rest.empty();) {
+  const std::string sweep = read_file(source_path("captures/simavr/sweep.vcd"));
+  for (std::string_view rest = sweep; !rest.empty();) {
     const std::string_view line = rest.substr(0, rest.find('\n'));
     rest.remove_prefix(std::min(rest.size(), line.size() + 1));
     two += std::string(line) + "\n";
