@@ -426,19 +426,20 @@ class Pipeline final : public CaptureSink, public PulseSink {
 
 namespace {
 
-// "-", standard input, as reports and messages name it
-constexpr const char* kStdin = "<stdin>";
+// The capture through `sink`: from options.source when the caller holds it
+// in memory, else from the file (standard input for "-").
+std::string read_into(const std::string& file, const AnalysisOptions& options, CaptureSink& sink, Warnings& warnings) {
+  return options.source ? read_capture(*options.source, capture_name(file), options.format, sink, warnings, options.analog)
+                        : read_capture(file, options.format, sink, warnings, options.analog);
+}
 
 FileResult analyse_once(const std::string& file, const AnalysisOptions& options) {
-  const std::string name = file == "-" ? kStdin : file;
+  const std::string name = capture_name(file);
   FileResult r;
   r.file = name;
   r.violations = ViolationLog(options.max_violations);
   Pipeline p(name, options, r);
-  std::unique_ptr<ByteSource> stdin_source = file == "-" && !options.source ? open_file_source("-") : nullptr;
-  ByteSource* source = options.source ? options.source : stdin_source.get();
-  r.format = source ? read_capture(*source, name, options.format, p, r.warnings, options.analog)
-                    : read_capture(file, options.format, p, r.warnings, options.analog);
+  r.format = read_into(file, options, p, r.warnings);
   return r;
 }
 
@@ -567,7 +568,7 @@ std::vector<FileResult> analyse_signals(const std::string& file, const AnalysisO
     if (requests[0].listener) o.listener = requests[0].listener;
     return {analyse(file, o)};
   }
-  const std::string name = file == "-" ? kStdin : file;
+  const std::string name = capture_name(file);
   std::vector<AnalysisOptions> opts(requests.size(), options);
   std::vector<FileResult> results(requests.size());
   std::vector<std::unique_ptr<Pipeline>> pipelines;
@@ -575,17 +576,13 @@ std::vector<FileResult> analyse_signals(const std::string& file, const AnalysisO
     opts[i].signal = requests[i].signal;
     if (requests[i].spec) opts[i].spec = requests[i].spec;
     opts[i].listener = requests[i].listener;
-    opts[i].chip_pin = false;  // no re-run here: one pass over the file for every signal
     results[i].file = name;
     results[i].violations = ViolationLog(options.max_violations);
     pipelines.push_back(std::make_unique<Pipeline>(name, opts[i], results[i]));
   }
   Fanout fan(pipelines);
   Warnings warnings;
-  std::unique_ptr<ByteSource> stdin_source = file == "-" && !options.source ? open_file_source("-") : nullptr;
-  ByteSource* source = options.source ? options.source : stdin_source.get();
-  const std::string format = source ? read_capture(*source, name, options.format, fan, warnings, options.analog)
-                                    : read_capture(file, options.format, fan, warnings, options.analog);
+  const std::string format = read_into(file, options, fan, warnings);
   for (FileResult& r : results) {
     r.format = format;
     for (const Warning& w : warnings.list()) r.warnings.add(w.at, w.message);  // the reader's, for every signal

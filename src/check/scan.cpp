@@ -78,7 +78,7 @@ bool servo_like(const ChannelScan& c, Timescale ts, const Spec* spec) {
 
 ScanResult scan_capture(const std::string& file, const AnalysisOptions& options) {
   ScanResult r;
-  r.file = file == "-" ? "<stdin>" : file;
+  r.file = capture_name(file);
   ScanSink sink(options, r);
   Warnings warnings;
   r.format = read_capture(file, options.format, sink, warnings, options.analog);

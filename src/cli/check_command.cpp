@@ -19,6 +19,7 @@
 #include "output_file.hpp"
 #include "plots.hpp"
 #include "servoscope/report/report.hpp"
+#include "servoscope/read/formats.hpp"
 #include "servoscope/report/report_html.hpp"
 
 namespace servoscope::cli {
@@ -70,7 +71,7 @@ std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions&
   std::atomic<std::size_t> next{0};
   auto work = [&] {
     for (std::size_t i; (i = next++) < o.files.size();) {
-      const std::string name = o.files[i] == "-" ? "<stdin>" : o.files[i];
+      const std::string name = capture_name(o.files[i]);
       std::vector<SignalRequest> req;
       for (std::size_t j = 0; j < signals.size(); ++j)
         req.push_back({signals[j].first, signals[j].second, recorders.empty() ? nullptr : recorders[i * per_file + j].get()});
@@ -105,7 +106,7 @@ std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions&
 
 int run(const CheckOptions& o) {
   if (std::count(o.files.begin(), o.files.end(), "-") > 1)
-    throw InputError({"<stdin>", 0, 0}, "standard input (-) is given twice: it can be read once");
+    throw InputError({capture_name("-"), 0, 0}, "standard input (-) is given twice: it can be read once");
   // each signal's own spec, loaded once each; the run's spec is --spec, or
   // the first signal's when every signal names its own
   std::vector<SignalSpec> wanted;

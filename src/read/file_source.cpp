@@ -142,7 +142,7 @@ std::string read_capture(const std::string& file, std::string_view format, Captu
     PrefixedSource rest(first, *source);
     return read_capture(rest, file, format, sink, warnings, analog);
   }
-  return read_capture(*source, file, format, sink, warnings, analog);
+  return read_capture(*source, capture_name(file), format, sink, warnings, analog);
 }
 
 }  // namespace servoscope

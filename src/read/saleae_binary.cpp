@@ -120,7 +120,6 @@ class SaleaeBinaryReader final : public Reader {
       return;
     }
     if (analog_data_) {
-      out_.r = this;
       edges_.emplace(analog_, h.timescale, out_, sink_.analog_tap(0));
     }
   }
@@ -234,15 +233,6 @@ class SaleaeBinaryReader final : public Reader {
     done_ = true;
   }
 
-  struct Out final : AnalogEdges::Output {
-    SaleaeBinaryReader* r = nullptr;
-    void edge(Tick t, int level, std::uint32_t line) override {
-      r->sink_.on_value(0, t, level < 0 ? Value{0, false} : Value{static_cast<std::uint64_t>(level), true}, line);
-    }
-    void metrics(const EdgeMetrics& m) override { r->sink_.on_edge_metrics(0, m); }
-    void levels(const AnalogLevels& l) override { r->sink_.on_levels(0, l); }
-  };
-
   std::string file_;
   CaptureSink& sink_;
   const AnalogOptions& analog_;
@@ -256,7 +246,7 @@ class SaleaeBinaryReader final : public Reader {
   double period_s_ = 0, begin_s_ = 0;
   Tick start_ = 0, last_ = 0, chunk_end_ = 0;
   int level_ = 0;
-  Out out_;
+  ProbeOutput out_{sink_, 0};
   std::optional<AnalogEdges> edges_;
 };
 

@@ -12,7 +12,7 @@
 #include <optional>
 #include <vector>
 
-#include "servoscope/base/text.hpp"
+#include "servoscope/base/units.hpp"
 
 namespace servoscope {
 namespace {
@@ -32,23 +32,11 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-// "24 MHz", "200 kHz", "1 GHz", "500 Hz", "24000000": whole hertz, 0 if not
+// "24 MHz", "200 kHz", "24000000" (base/units' parser): whole hertz, 0 if not
 std::uint64_t rate_hz(std::string_view s) {
-  s = trim(s);
-  std::size_t n = 0;
-  while (n < s.size() && ((s[n] >= '0' && s[n] <= '9') || s[n] == '.')) ++n;
-  double v = 0;
-  auto r = std::from_chars(s.data(), s.data() + n, v);
-  if (r.ec != std::errc() || r.ptr != s.data() + n) return 0;
-  const std::string_view u = trim(s.substr(n));
-  double k = 1;
-  if (iequals(u, "GHz")) k = 1e9;
-  else if (iequals(u, "MHz")) k = 1e6;
-  else if (iequals(u, "kHz")) k = 1e3;
-  else if (!u.empty() && !iequals(u, "Hz")) return 0;
-  const double hz = v * k;
-  if (!(hz >= 1 && hz <= 1e15) || std::fabs(hz - std::round(hz)) > 1e-6) return 0;
-  return static_cast<std::uint64_t>(std::llround(hz));
+  const std::optional<double> hz = parse_frequency(s);
+  if (!hz || *hz < 1 || *hz > 1e15 || std::fabs(*hz - std::round(*hz)) > 1e-6) return 0;
+  return static_cast<std::uint64_t>(std::llround(*hz));
 }
 
 bool whole(std::string_view s, std::uint32_t& v) {
@@ -257,28 +245,19 @@ class SessionReader {
       std::uint32_t n;
     };
     std::vector<Chan> chans;
-    for (auto& [n, p] : probes_) {
+    auto declare = [&](bool analog, std::uint32_t n, const std::pair<std::string, std::uint32_t>& p) {
       VarInfo v;
-      v.id = fmt::format("probe{}", n);
-      v.type = "logic";
+      v.id = fmt::format("{}{}", analog ? "analog" : "probe", n);  // the metadata's key
+      v.type = analog ? "analog" : "logic";
       v.name = v.path = p.first;
       v.number = static_cast<int>(n) - 1;
       v.signal = static_cast<std::uint32_t>(h.vars.size());
       v.line = p.second;
       h.vars.push_back(v);
-      chans.push_back({false, n});
-    }
-    for (auto& [n, p] : analogs_) {
-      VarInfo v;
-      v.id = fmt::format("analog{}", n);
-      v.type = "analog";
-      v.name = v.path = p.first;
-      v.number = static_cast<int>(n) - 1;
-      v.signal = static_cast<std::uint32_t>(h.vars.size());
-      v.line = p.second;
-      h.vars.push_back(v);
-      chans.push_back({true, n});
-    }
+      chans.push_back({analog, n});
+    };
+    for (auto& [n, p] : probes_) declare(false, n, p);
+    for (auto& [n, p] : analogs_) declare(true, n, p);
     h.signal_count = static_cast<std::uint32_t>(h.vars.size());
     const std::vector<Probe> probes = sink_.on_header(h);
     if (probes.empty()) return;
@@ -290,10 +269,9 @@ class SessionReader {
       if (probes[k].bit > 0) fail(file_, 0, "a sigrok session's channels are one bit each");
       if (c.analog) {
         auto a = std::make_unique<Analog>();
-        a->out.r = this;
-        a->out.probe = k;
+        a->out = std::make_unique<ProbeOutput>(sink_, k);
         a->samples.emplace(EntryStream(z_, file_, chunks(fmt::format("analog-1-{}", c.n))), 4);
-        a->edges = std::make_unique<AnalogEdges>(analog_, h.timescale, a->out, sink_.analog_tap(k));
+        a->edges = std::make_unique<AnalogEdges>(analog_, h.timescale, *a->out, sink_.analog_tap(k));
         analog_chans_.push_back(std::move(a));
       } else {
         logic.emplace_back(k, static_cast<int>(c.n - 1));
@@ -366,17 +344,8 @@ class SessionReader {
     return static_cast<Tick>(static_cast<unsigned __int128>(i) * 1'000'000'000'000'000ull / rate_);
   }
 
-  struct Out final : AnalogEdges::Output {
-    SessionReader* r = nullptr;
-    std::size_t probe = 0;
-    void edge(Tick t, int level, std::uint32_t line) override {
-      r->sink_.on_value(probe, t, level < 0 ? Value{0, false} : Value{static_cast<std::uint64_t>(level), true}, line);
-    }
-    void metrics(const EdgeMetrics& m) override { r->sink_.on_edge_metrics(probe, m); }
-    void levels(const AnalogLevels& l) override { r->sink_.on_levels(probe, l); }
-  };
   struct Analog {
-    Out out;
+    std::unique_ptr<ProbeOutput> out;
     std::optional<Samples> samples;
     std::unique_ptr<AnalogEdges> edges;
     std::int64_t end = -1;

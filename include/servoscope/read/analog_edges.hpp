@@ -146,4 +146,21 @@ class AnalogEdges {
   std::uint32_t held_line_ = 0;
 };
 
+// The Output every reader gives an analog channel: its edges, transition
+// metrics and levels go to `sink` as probe `probe`'s (level −1, an invalid
+// sample, as an unknown value).
+class ProbeOutput final : public AnalogEdges::Output {
+ public:
+  ProbeOutput(CaptureSink& sink, std::size_t probe) : sink_(sink), probe_(probe) {}
+  void edge(Tick t, int level, std::uint32_t line) override {
+    sink_.on_value(probe_, t, level < 0 ? Value{0, false} : Value{static_cast<std::uint64_t>(level), true}, line);
+  }
+  void metrics(const EdgeMetrics& m) override { sink_.on_edge_metrics(probe_, m); }
+  void levels(const AnalogLevels& l) override { sink_.on_levels(probe_, l); }
+
+ private:
+  CaptureSink& sink_;
+  std::size_t probe_;
+};
+
 }  // namespace servoscope

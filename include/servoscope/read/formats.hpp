@@ -30,8 +30,12 @@ std::string detect_format(const std::string& file, std::string_view head);
 std::unique_ptr<Reader> make_reader(std::string_view format, const std::string& file, CaptureSink& sink,
                                     Warnings& warnings, const AnalogOptions& analog = {});
 
-// Reads `file` in chunks through the reader of `format` ("" = detect) and
-// returns the format used. Throws InputError for unreadable files.
+// How reports and messages name a capture: "-" (standard input) is "<stdin>".
+inline std::string capture_name(const std::string& file) { return file == "-" ? "<stdin>" : file; }
+
+// Reads `file` ("-": standard input, named <stdin>) in chunks through the
+// reader of `format` ("" = detect) and returns the format used. Throws
+// InputError for unreadable files.
 std::string read_capture(const std::string& file, std::string_view format, CaptureSink& sink, Warnings& warnings,
                          const AnalogOptions& analog = {});
 

@@ -97,19 +97,10 @@ class CsvReader final : public Reader {
   bool done() const override { return done_; }
 
  private:
-  struct Out final : AnalogEdges::Output {
-    CsvReader* r;
-    std::size_t probe;
-    void edge(Tick t, int level, std::uint32_t line) override {
-      r->sink_.on_value(probe, t, level < 0 ? Value{0, false} : Value{static_cast<std::uint64_t>(level), true}, line);
-    }
-    void metrics(const EdgeMetrics& m) override { r->sink_.on_edge_metrics(probe, m); }
-    void levels(const AnalogLevels& l) override { r->sink_.on_levels(probe, l); }
-  };
   struct Chan {
     std::size_t col = 0;
     double scale = 1;
-    std::unique_ptr<Out> out;
+    std::unique_ptr<ProbeOutput> out;
     std::unique_ptr<AnalogEdges> edges;  // analog channels
     int last_level = -2;                 // digital channels
     std::uint64_t invalid = 0;           // NaN, ±Inf, overrange samples
@@ -198,9 +189,7 @@ class CsvReader final : public Reader {
       Chan ch;
       ch.col = c.col;
       ch.scale = c.scale;
-      ch.out = std::make_unique<Out>();
-      ch.out->r = this;
-      ch.out->probe = k;
+      ch.out = std::make_unique<ProbeOutput>(sink_, k);
       if (!L_.digital) ch.edges = std::make_unique<AnalogEdges>(analog_, Timescale{kFsPerTick}, *ch.out, sink_.analog_tap(k));
       need_cols_ = std::max(need_cols_, c.col + 1);
       chans_.push_back(std::move(ch));

@@ -7,6 +7,7 @@
 // for the logic analyser, whose values are 0/1 (X before the trigger's data)
 // — and a row a sample.
 #include "dialect.hpp"
+#include "servoscope/base/units.hpp"
 
 namespace servoscope::csv {
 
@@ -20,10 +21,8 @@ Layout parse_digilent(const std::string& file, const std::vector<HeadLine>& head
     // likes (-2.4999515), so the interval comes from here
     const std::string_view key = "#Sample rate:";
     if (!head[i].text.starts_with(key)) continue;
-    std::string_view r = trim(head[i].text.substr(key.size()));
-    if (r.ends_with("Hz")) r.remove_suffix(2);
-    double hz = 0;
-    if (number(trim(r), hz) && hz > 0 && hz < 1e15) L.resolution = femtos_from_seconds(1 / hz);
+    if (auto hz = parse_frequency(head[i].text.substr(key.size())); hz && *hz < 1e15)
+      L.resolution = femtos_from_seconds(1 / *hz);
   }
   if (i == head.size()) fail(file, head.back().line, "no column names after the # lines");
   L.sep = head[i].text.find('\t') != std::string_view::npos ? '\t' : ',';
