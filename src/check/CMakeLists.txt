@@ -1,6 +1,6 @@
 # The spec, the rules, the per-state checks, the register rule,
 # the pipeline that wires one capture to them, and the scan of every channel.
 servoscope_stage(check
-  SOURCES spec.cpp checker.cpp states.cpp register_check.cpp pipeline.cpp scan.cpp
+  SOURCES spec.cpp bench.cpp checker.cpp states.cpp register_check.cpp pipeline.cpp scan.cpp
   LINKS servoscope_measure servoscope_read servoscope_avr servoscope_para servoscope_base)
 target_link_libraries(servoscope_check PRIVATE tomlplusplus::tomlplusplus)

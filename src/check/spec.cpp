@@ -90,33 +90,10 @@ class SpecReader {
 
 }  // namespace
 
-Spec load_spec(const std::string& path) {
-  std::string text;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError({path, 0, 0}, std::string("cannot read spec: ") + std::strerror(errno));
-    in.seekg(0, std::ios::end);
-    const auto size = in.tellg();
-    if (size > static_cast<std::streamoff>(kMaxSpecBytes))
-      throw InputError({path, 0, 0}, "a spec file larger than 1 MiB: not a spec");
-    in.seekg(0);
-    text.assign(std::istreambuf_iterator<char>(in), {});
-  }
-  return parse_spec(text, path);
-}
+Spec load_spec(const std::string& path) { return parse_spec(read_toml_file(path, "spec"), path); }
 
 Spec parse_spec(const std::string& text, const std::string& path) {
-  if (text.size() > kMaxSpecBytes) throw InputError({path, 0, 0}, "a spec file larger than 1 MiB: not a spec");
-  toml::table root;
-  guard_toml(path, text);
-  try {
-    root = toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    std::string d(e.description());
-    if (b.line == 0) throw InputError({path, 0, 0}, "cannot read spec: " + d);
-    throw InputError({path, static_cast<std::uint32_t>(b.line), static_cast<std::uint32_t>(b.column)}, d);
-  }
+  const toml::table root = parse_toml(text, path, "spec");
   SpecReader r(path);
   Spec s;
   s.path = path;

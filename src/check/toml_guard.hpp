@@ -6,10 +6,16 @@
 // those is refused here with its line and column, so the parser only ever
 // sees text it handles. The scan knows strings and comments, nothing more.
 #pragma once
+#include <cerrno>
 #include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <toml++/toml.h>
 
 #include "servoscope/base/diagnostic.hpp"
 
@@ -82,6 +88,33 @@ inline void guard_toml(const std::string& path, std::string_view text) {
         fail(std::string("'") + c + "' closes a '" + open.back() + "'");
       open.pop_back();
     }
+  }
+}
+
+// A TOML file's text, at most 1 MiB; `what` names it in the errors ("spec").
+inline std::string read_toml_file(const std::string& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({path, 0, 0}, std::string("cannot read ") + what + ": " + std::strerror(errno));
+  in.seekg(0, std::ios::end);
+  const auto size = in.tellg();
+  if (size > static_cast<std::streamoff>(kMaxSpecBytes))
+    throw InputError({path, 0, 0}, std::string("a ") + what + " file larger than 1 MiB: not a " + what);
+  in.seekg(0);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// The text guarded, then parsed; toml++'s errors as file:line:col.
+inline toml::table parse_toml(const std::string& text, const std::string& path, const char* what) {
+  if (text.size() > kMaxSpecBytes)
+    throw InputError({path, 0, 0}, std::string("a ") + what + " file larger than 1 MiB: not a " + what);
+  guard_toml(path, text);
+  try {
+    return toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    std::string d(e.description());
+    if (b.line == 0) throw InputError({path, 0, 0}, std::string("cannot read ") + what + ": " + d);
+    throw InputError({path, static_cast<std::uint32_t>(b.line), static_cast<std::uint32_t>(b.column)}, d);
   }
 }
 

@@ -18,6 +18,7 @@
 #include "common.hpp"
 #include "output_file.hpp"
 #include "plots.hpp"
+#include "servoscope/check/bench.hpp"
 #include "servoscope/report/report.hpp"
 #include "servoscope/read/formats.hpp"
 #include "servoscope/report/report_html.hpp"
@@ -29,6 +30,7 @@ struct CheckOptions {
   std::vector<std::string> files;
   std::string spec;
   std::vector<std::string> signals;  // NAME or NAME=SPEC, each checked in the same pass
+  std::string bench;                 // a bench file: the same list, one line per servo
   CaptureOptions capture;
   std::string json, junit;
   unsigned jobs = 0;
@@ -112,10 +114,22 @@ int run(const CheckOptions& o) {
   std::vector<SignalSpec> wanted;
   for (const auto& arg : o.signals) wanted.push_back(parse_signal_spec(arg));
   std::map<std::string, Spec> own;
+  if (!o.bench.empty()) {
+    for (const auto& b : load_bench(o.bench)) {
+      wanted.push_back({b.signal, b.spec});
+      // a spec that cannot be opened is the bench line's error
+      if (!own.count(b.spec)) try {
+          own.emplace(b.spec, load_spec(b.spec));
+        } catch (const InputError& e) {
+          if (e.where().file != b.spec || e.where().line != 0) throw;
+          throw InputError(b.where, fmt::format("spec '{}' of signal '{}': {}", b.spec, b.signal, e.message()));
+        }
+    }
+  }
   for (const auto& w : wanted)
     if (!w.spec.empty() && !own.count(w.spec)) own.emplace(w.spec, load_spec(w.spec));
   if (o.spec.empty() && (wanted.empty() || std::any_of(wanted.begin(), wanted.end(), [](auto& w) { return w.spec.empty(); })))
-    throw CLI::RequiredError("--spec (or a spec for every --signal: --signal CH1=steering.toml)");
+    throw CLI::RequiredError("--spec (or a spec for every --signal: --signal CH1=steering.toml, or --bench)");
   const Spec spec = o.spec.empty() ? own.at(wanted[0].spec) : load_spec(o.spec);
   std::vector<std::pair<std::string, const Spec*>> signals;
   for (const auto& w : wanted) signals.emplace_back(w.signal, w.spec.empty() ? nullptr : &own.at(w.spec));
@@ -240,6 +254,10 @@ Run setup_check(CLI::App& app) {
                  "in one pass over the file (--signal CH1=specs/steering.toml --signal CH3=specs/pan.toml).\n"
                  "Default: the only channel, or the only one that looks like a servo signal.")
       ->allow_extra_args(false);
+  app.add_option("--bench", o->bench,
+                 "A bench file naming which signal is which servo, each with its spec: a [signals] table of\n"
+                 "\"SIGNAL\" = \"spec.toml\" lines, checked in that order in one pass (specs/README.md).")
+      ->excludes("--signal");
   app.add_option("--json", o->json, "Write the results as JSON to this file (- for standard output).");
   app.add_option("--junit", o->junit, "Write JUnit XML for the CI's test report (one testcase per file and rule).");
   auto* p = app.add_option_group("plots", "Plots (drawn by gnuplot, Debian package gnuplot-nox):");
@@ -284,6 +302,7 @@ Run setup_check(CLI::App& app) {
       "(see specs/README.md).\n"
       "Examples:\n  servoscope check captures/simavr/sweep.vcd --spec specs/hobby-servo-180.toml --junit servo.xml\n"
       "  servoscope check F0000CH1.CSV --spec specs/hobby-servo-180.toml --plot tds.svg --html report.html\n"
+      "  servoscope check robot.sr --bench hexapod.toml --junit servos.xml\n"
       "A verdict on unsound figures (no two clear levels, slow edges, a coarse time column, a state signal\n"
       "above 12) is UNCERTAIN, never PASS.\n"
       "Exit status: 0 every file passes on sound evidence, 1 a violation was found or a verdict is uncertain,\n"

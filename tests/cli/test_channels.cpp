@@ -364,6 +364,68 @@ TEST(Channels, EveryServoOfARobotInOneRun) {
   EXPECT_NE(nospec.err.find("--spec"), std::string::npos) << nospec.err;
 }
 
+// A bench file is the --signal NAME=SPEC list written once: its spec paths
+// are its own folder's, its order is the report's, and its mistakes are
+// located on its lines.
+TEST(Channels, ABenchFileMapsEveryServoToItsSpec) {
+  const std::string f = write_file("channels/bench-run.csv", robot_saleae());
+  write_file("channels/bench/specs/pan.toml",
+             "name = \"Pan servo\"\n[pulse]\nmin_ms = 1.2\nmax_ms = 1.6\ntolerance_us = 20\n"
+             "[period]\nnominal_ms = 20.0\nmin_ms = 18.0\nmax_ms = 22.0\n");
+  const std::string hobby = source_path("specs/hobby-servo-180.toml");
+  const std::string bench = write_file("channels/bench/robot.toml",
+                                       fmt::format("description = \"four servos of the robot\"\n"
+                                                   "[signals]\n"
+                                                   "\"Channel 6\" = \"specs/pan.toml\"   # the pan servo\n"
+                                                   "\"Channel 1\" = \"{}\"\n"
+                                                   "\"Channel 4\" = \"specs/pan.toml\"\n"
+                                                   "\"Channel 2\" = \"./specs/../specs/pan.toml\"\n",
+                                                   hobby));
+  // run from another folder: the relative paths are the bench file's
+  auto r = run_servoscope(fmt::format("check '{}' --bench '{}' --json -", f, bench), temp_dir().string());
+  EXPECT_EQ(r.status, 1) << r.err;  // Channel 6's 1.8 ms is beyond the pan spec's 1.6 ms
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.size(), 4u);
+  const std::vector<std::pair<std::string, double>> want{{"Channel 6", 1.8}, {"Channel 1", 1.0}, {"Channel 4", 1.5}, {"Channel 2", 1.2}};
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(j[i]["signal"], want[i].first);
+    EXPECT_NEAR(j[i]["width_s"]["mean"].get<double>() * 1e3, want[i].second, 1e-9);
+    EXPECT_EQ(j[i]["verdict"], i == 0 ? "fail" : "pass") << want[i].first;
+  }
+  EXPECT_EQ(j[1]["spec"], hobby);
+  EXPECT_EQ(j[2]["spec"], j[3]["spec"]);  // one spec, however its path is spelled
+  // the same figures as the command line's --signal list
+  auto cli = run_servoscope(fmt::format("check '{0}' --signal 'Channel 6={1}' --signal 'Channel 1={2}' "
+                                        "--signal 'Channel 4={1}' --signal 'Channel 2={1}' --json -",
+                                        f, (temp_dir() / "channels/bench/specs/pan.toml").string(), hobby));
+  const auto c = nlohmann::json::parse(cli.out);
+  ASSERT_EQ(c.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(c[i]["width_s"], j[i]["width_s"]) << i;
+
+  struct Bad {
+    std::string text, where, says;
+  };
+  const std::vector<Bad> bad{
+      {"[signals]\n\"Channel 1\" = 3\n", ":2:15: error: ", "must be a spec file's path"},
+      {"[signal]\n\"Channel 1\" = \"x.toml\"\n", ":1:1: error: ", "unknown key 'signal'"},
+      {"[signals]\n", ":1:1: error: ", "lists no signal"},
+      {"spec = \"a.toml\"\n", ":1:8: error: ", "unknown key 'spec'"},
+      {"[signals]\n\"Channel 1\" = \"specs/pan.toml\"\n\"Channel 2\" = \"missing.toml\"\n", ":3:15: error: ",
+       "spec '"},
+      {"[signals]\n\"Channel 9\" = \"specs/pan.toml\"\n", "", "Channel 9"},
+  };
+  for (const auto& b : bad) {
+    const std::string p = write_file("channels/bench/bad.toml", b.text);
+    auto e = run_servoscope(fmt::format("check '{}' --bench '{}'", f, p));
+    EXPECT_EQ(e.status, 2) << b.text;
+    EXPECT_NE(e.err.find(b.where.empty() ? b.says : p + b.where), std::string::npos) << b.text << e.err;
+    EXPECT_NE(e.err.find(b.says), std::string::npos) << b.text << e.err;
+  }
+  auto both = run_servoscope(fmt::format("check '{}' --bench '{}' --signal 'Channel 1'", f, bench));
+  EXPECT_EQ(both.status, 2);
+  EXPECT_NE(both.err.find("excludes"), std::string::npos) << both.err;
+}
+
 namespace {
 // A Saleae Logic 2 binary export written by the layout Saleae documents
 // ("Binary Export Format", versions 0 and 1): little endian, doubles.
