@@ -50,12 +50,15 @@ std::optional<Femtos> time_unit_femtos(std::string_view unit) {
   return std::nullopt;
 }
 
-std::optional<Femtos> parse_duration(std::string_view text) {
+namespace {
+// A decimal and a time unit (seconds when none and `unit_needed` is false).
+std::optional<Femtos> decimal_with_unit(std::string_view text, bool negative_ok, bool unit_needed) {
   text = trim_blanks(text);
   const std::size_t cut = number_end(text);
   Decimal d;
-  if (!parse_decimal(text.substr(0, cut), '.', d) || (d.negative && d.mantissa != 0)) return std::nullopt;
+  if (!parse_decimal(text.substr(0, cut), '.', d) || (!negative_ok && d.negative && d.mantissa != 0)) return std::nullopt;
   const std::string_view unit = trim_blanks(text.substr(cut));
+  if (unit.empty() && unit_needed) return std::nullopt;
   const auto per_unit = unit.empty() ? std::optional<Femtos>(1'000'000'000'000'000) : time_unit_femtos(unit);
   if (!per_unit) return std::nullopt;
   // the unit as m × 10^k fs (a minute is 6 × 10^16): the decimal × 10^k
@@ -67,6 +70,11 @@ std::optional<Femtos> parse_duration(std::string_view text) {
   if (!femtos_of(d, k - 15, out) || __builtin_mul_overflow(out, m, &out)) return std::nullopt;
   return out;
 }
+}  // namespace
+
+std::optional<Femtos> parse_duration(std::string_view text) { return decimal_with_unit(text, false, false); }
+
+std::optional<Femtos> parse_time_with_unit(std::string_view text) { return decimal_with_unit(text, true, true); }
 
 std::optional<double> parse_frequency(std::string_view text) {
   text = trim_blanks(text);

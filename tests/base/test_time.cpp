@@ -63,6 +63,16 @@ TEST(Units, DurationsInEveryUnitSpellingAreExact) {
     EXPECT_FALSE(parse_duration(bad)) << bad;
 }
 
+// An instant printed with its unit: signed, exact, the unit required.
+TEST(Units, TimesWithTheirUnit) {
+  EXPECT_EQ(*parse_time_with_unit("0 ns"), 0);
+  EXPECT_EQ(*parse_time_with_unit("-1.25 us"), -1'250'000'000);
+  EXPECT_EQ(*parse_time_with_unit("20.5ms"), 20'500'000'000'000);
+  EXPECT_EQ(*parse_time_with_unit(" 3 s "), 3'000'000'000'000'000);
+  for (const char* bad : {"", "12", "-3", "ns", "1 h", "1e400 s", "10000 s", "1 n s"})
+    EXPECT_FALSE(parse_time_with_unit(bad)) << bad;
+}
+
 TEST(Units, TimeUnitsAndFrequencies) {
   EXPECT_EQ(*time_unit_femtos("ps"), 1000);
   EXPECT_EQ(*time_unit_femtos("Seconds"), 1'000'000'000'000'000);

@@ -167,6 +167,16 @@ std::string ltspice(const Gen& g) {
   for (int i = 0; i < g.n; ++i) s += fmt::format("{:.9e}\t{:.6e}\n", g.t(i), g.v(i));
   return s;
 }
+// a time column whose every cell carries its unit ("1003 us"), as the report
+// of an Ikalogic ScanaStudio export shows (time '0 ns'); the unit changes from
+// row to row here, so that each cell's own is seen to count
+std::string time_with_units(const Gen& g) {
+  std::string s = "Time,CH1\n";
+  const char* units[3] = {"ns", "us", "ms"};
+  const double scale[3] = {1e9, 1e6, 1e3};
+  for (int i = 0; i < g.n; ++i) s += fmt::format("{:.6f} {},{}\n", g.t(i) * scale[i % 3], units[i % 3], g.v(i) > 2.5 ? 1 : 0);
+  return s;
+}
 
 struct DialectCase {
   const char* name;
@@ -224,6 +234,7 @@ INSTANTIATE_TEST_SUITE_P(
         DialectCase{"sigrok", "sigrok", sigrok, 1e-9},
         DialectCase{"generic", "generic", generic, 10e-6},
         DialectCase{"ltspice", "ltspice", ltspice, 10e-6},
+        DialectCase{"time_with_units", "generic", time_with_units, 10e-6},
         DialectCase{"rohde_schwarz_rtc", "rohde-schwarz", [](const Gen& g) { return rohde_schwarz(g, false); }, 10e-6},
         DialectCase{"rohde_schwarz_rtm", "rohde-schwarz", [](const Gen& g) { return rohde_schwarz(g, true); }, 10e-6},
         DialectCase{"digilent_csv", "digilent", [](const Gen& g) { return digilent(g, ','); }, 10e-6},

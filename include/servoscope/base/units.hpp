@@ -25,6 +25,11 @@ inline constexpr std::string_view kTimeUnits = "s, ms, us (µs, usec), ns, ps, f
 // when it is not one, or does not fit (±9223 s).
 std::optional<Femtos> parse_duration(std::string_view text);
 
+// An instant that carries its unit, as some exports print their time column
+// ("0 ns", "-1.25 us", "20.5ms"): signed, exact to the femtosecond. nullopt
+// without a unit, or when it does not fit (±9223 s).
+std::optional<Femtos> parse_time_with_unit(std::string_view text);
+
 // A frequency: "16MHz", "8 MHz", "250 kHz", "16e6" (Hz when no unit).
 // nullopt when it is not a positive finite one.
 std::optional<double> parse_frequency(std::string_view text);

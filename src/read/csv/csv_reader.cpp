@@ -5,6 +5,7 @@
 
 #include "csv_fast_row.hpp"
 #include "csv_layout.hpp"
+#include "servoscope/base/units.hpp"
 #include "servoscope/read/csv_reader.hpp"
 #include "servoscope/read/signal_select.hpp"
 
@@ -351,8 +352,13 @@ class CsvReader final : public Reader {
       }
     }
     double v = 0;
-    if (!parse_number(f, L_.decimal_comma, v) || !std::isfinite(v))
+    if (!parse_number(f, L_.decimal_comma, v) || !std::isfinite(v)) {
+      // a time printed with its unit ("0 ns", "20.5 us": Ikalogic
+      // ScanaStudio's export) is that instant, whatever the header's unit
+      if (!L_.decimal_comma && !offset_)
+        if (auto t = parse_time_with_unit(f); t && std::llabs(*t) < kMaxAbsoluteFs) return *t;
       fail(line, starts_[L_.time_col] + 1, fmt::format("time '{}' is not a number", f.substr(0, 40)));
+    }
     if (!(std::fabs(v * L_.time_scale) < 9.2e3))
       fail(line, starts_[L_.time_col] + 1,
            fmt::format("time '{}' is beyond ±9200 s, the longest span servoscope times exactly", f.substr(0, 40)));
@@ -361,10 +367,18 @@ class CsvReader final : public Reader {
 
   // The precision a time column is printed with: 10^-decimals seconds.
   Femtos decimals_resolution(std::string_view f) const {
+    // "12.5 us": the last digit's place in the cell's own unit
+    double scale = L_.time_scale;
+    if (const auto digits = f.find_last_of("0123456789"); digits != std::string_view::npos && digits + 1 < f.size()) {
+      const auto unit = time_unit_femtos(f.substr(digits + 1));
+      if (!unit) return 0;
+      scale = static_cast<double>(*unit) * 1e-15;
+      f = f.substr(0, digits + 1);
+    }
     auto dot = f.find(L_.decimal_comma ? ',' : '.');
     if (dot == std::string_view::npos || f.find_first_of("eE") != std::string_view::npos) return 0;
     std::size_t d = f.size() - dot - 1;
-    return femtos_from_seconds(std::pow(10.0, -static_cast<double>(d)) * L_.time_scale);
+    return femtos_from_seconds(std::pow(10.0, -static_cast<double>(d)) * scale);
   }
 
   // Where a header's sample interval rebuilt the time, the data's own time
