@@ -237,8 +237,10 @@ class CsvReader final : public Reader {
     const char sep = L_.sep;  // a local: the compiler cannot keep a member in a register across char stores
     const std::size_t need = need_cols_;
     while (n < need) {
-      const char* q = static_cast<const char*>(std::memchr(p, sep, static_cast<std::size_t>(end - p)));
-      if (!q) q = end;
+      // a plain loop: the fields are short (a logic level is one character),
+      // and a call to memchr per field costs more than the scan
+      const char* q = p;
+      while (q != end && *q != sep) ++q;
       starts_[n] = static_cast<std::size_t>(p - text.data());
       std::string_view f(p, static_cast<std::size_t>(q - p));
       // most fields need no trimming: test the ends before calling trim
@@ -254,9 +256,17 @@ class CsvReader final : public Reader {
       std::string_view f = fields_[c.col];
       double v = 0;
       if (f.empty()) return skip_row(line, starts_[c.col] + 1);
-      if (L_.digital && (f == "X" || f == "x")) {
-        values_[k] = NAN;
-        continue;
+      if (L_.digital && f.size() == 1) {
+        // a logic analyser's 0, 1 or X (unknown): the common cell, read
+        // without the number parser, so that each further channel costs little
+        if (f[0] == '0' || f[0] == '1') {
+          values_[k] = (f[0] - '0') * c.scale;
+          continue;
+        }
+        if (f[0] == 'X' || f[0] == 'x') {
+          values_[k] = NAN;
+          continue;
+        }
       }
       if (!parse_number(f, L_.decimal_comma, v))
         fail(line, starts_[c.col] + 1, fmt::format("'{}' is not a number", f.substr(0, 40)));
