@@ -40,6 +40,8 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 
+include(GNUInstallDirs)
+
 # The library, one target per pipeline stage (README: Layout). A stage links
 # only the stages below it, and its headers refuse to be included from a
 # stage below theirs (include/servoscope/base/stage.hpp), so a wrong include
@@ -51,7 +53,9 @@ function(servoscope_stage name)
   cmake_parse_arguments(PARSE_ARGV 1 S "" "" "SOURCES;LINKS")
   string(TOUPPER "${name}" upper)
   add_library(servoscope_${name} STATIC ${S_SOURCES})
-  target_include_directories(servoscope_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_include_directories(servoscope_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  set_target_properties(servoscope_${name} PROPERTIES EXPORT_NAME ${name})
   target_compile_definitions(servoscope_${name} PRIVATE SERVOSCOPE_STAGE=SERVOSCOPE_STAGE_${upper})
   target_link_libraries(servoscope_${name} PUBLIC fmt::fmt ${S_LINKS})
 endfunction()
@@ -72,7 +76,55 @@ add_library(servoscope_core INTERFACE)
 target_link_libraries(servoscope_core INTERFACE servoscope_report servoscope_plot servoscope_generate
                       servoscope_check servoscope_measure servoscope_read servoscope_avr servoscope_para servoscope_base)
 
+set_target_properties(servoscope_core PROPERTIES EXPORT_NAME core)
+
 add_subdirectory(src/cli)
+
+# Installed: the tool (bin, man page, bash completion, the example specs) and,
+# for C++ programs, the library as a CMake package: find_package(servoscope)
+# gives servoscope::core with the public headers (component dev).
+install(FILES specs/hobby-servo-180.toml specs/corridor-robot.toml specs/README.md
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/servoscope/specs COMPONENT tool)
+install(DIRECTORY include/servoscope DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
+set(servoscope_libraries servoscope_core)
+foreach(stage IN LISTS SERVOSCOPE_STAGES)
+  if(TARGET servoscope_${stage})
+    list(APPEND servoscope_libraries servoscope_${stage})
+  endif()
+endforeach()
+install(TARGETS ${servoscope_libraries} EXPORT servoscopeTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
+install(EXPORT servoscopeTargets NAMESPACE servoscope:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/servoscope
+        COMPONENT dev)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/servoscopeConfig.cmake.in ${CMAKE_BINARY_DIR}/servoscopeConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/servoscope)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/servoscopeConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/servoscopeConfig.cmake ${CMAKE_BINARY_DIR}/servoscopeConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/servoscope COMPONENT dev)
+
+# A Debian package of the tool (scripts/package): its Depends are computed by
+# dpkg-shlibdeps from the libraries the binary links, not listed by hand.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME servoscope)
+set(CPACK_PACKAGE_VENDOR "servoscope")
+set(CPACK_PACKAGE_CONTACT "servoscope developers <servoscope@users.noreply.github.com>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "checks servo signals against their manufacturer's timing")
+set(CPACK_PACKAGE_DESCRIPTION
+    "servoscope reads simavr VCD dumps, oscilloscope and logic-analyser exports and firmware timer-register\n"
+    "traces, measures every servo pulse, and checks it against a spec file: pulse width, frame period,\n"
+    "lost signal, end-angle dwell, and the Para-analyzer state each pulse should command.")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEB_COMPONENT_INSTALL ON)
+set(CPACK_COMPONENTS_ALL tool)
+set(CPACK_DEBIAN_TOOL_PACKAGE_NAME servoscope)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "simavr, sigrok-cli")
+set(CPACK_DEBIAN_PACKAGE_SECTION electronics)
+include(CPack)
 
 # Benchmark input generator (scripts/bench); never part of the tool.
 add_executable(servoscope-bench-gen bench/make_vcd.cpp)

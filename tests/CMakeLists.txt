@@ -25,6 +25,8 @@ servoscope_test(cli test_trust)
 servoscope_test(cli test_regress)
 servoscope_test(cli test_limits)
 servoscope_test(cli test_channels)
+servoscope_test(cli test_manual)
+add_dependencies(test_manual servoscope servoscope-manual)
 add_dependencies(test_channels servoscope)
 add_dependencies(test_limits servoscope)
 add_dependencies(test_regress servoscope)
@@ -61,3 +63,19 @@ add_dependencies(test_plot servoscope)
 add_test(NAME generate.vcd_read_by_other_tools
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/generate/generated_vcd_tools.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
 set_tests_properties(generate.vcd_read_by_other_tools PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# Installed like any tool: the tree `cmake --install` writes, the CMake
+# package a C++ rig links, and the Debian package cpack builds.
+set(install_flags "")
+if(SERVOSCOPE_SANITIZE)
+  set(install_flags "-fsanitize=address,undefined")
+endif()
+add_test(NAME install.tree_works_from_its_prefix
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/installed_tree.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+add_test(NAME install.cmake_package_links_a_rig
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/cmake_package.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+                 ${CMAKE_CXX_COMPILER} "${install_flags}")
+add_test(NAME install.debian_package
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/debian_package.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(install.tree_works_from_its_prefix install.cmake_package_links_a_rig install.debian_package
+                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS install)

@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "commands.hpp"
+#include "manual.hpp"
 #include "servoscope/base/diagnostic.hpp"
 #include "servoscope/plot/plot.hpp"
 
@@ -25,7 +26,8 @@ int main(int argc, char** argv) {
       "servoscope"};
   // gnuplot runs behind a pipe: a gnuplot that dies must give an error, not a SIGPIPE.
   std::signal(SIGPIPE, SIG_IGN);
-  app.set_version_flag("--version", "servoscope 0.1.0");
+  const char* const version = "servoscope " SERVOSCOPE_VERSION;
+  app.set_version_flag("--version", version);
   app.require_subcommand(1);
   app.fallthrough();
   std::map<CLI::App*, Run> runs;
@@ -42,6 +44,18 @@ int main(int argc, char** argv) {
   add("signals", "List the signals a capture declares, with the names --signal accepts.", setup_signals);
   add("scan", "Measure every channel of a capture in one pass and say which look like a servo signal.", setup_scan);
   add("formats", "List the capture formats servoscope reads.", setup_formats);
+  // the manual page and the shell completion, from the definitions above;
+  // hidden (group ""): the build writes them, a user reads `man servoscope`
+  CLI::App* manual = app.add_subcommand("manual", "Print servoscope(1) as roff, or the bash completion script.");
+  manual->group("");
+  bool man = false, completion = false;
+  manual->add_flag("--man", man, "servoscope(1), roff");
+  manual->add_flag("--bash-completion", completion, "the bash completion script");
+  runs[manual] = [&] {
+    if (man == completion) throw CLI::ValidationError("manual", "give --man or --bash-completion");
+    std::fputs((man ? man_page(app, version) : bash_completion(app)).c_str(), stdout);
+    return 0;
+  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
