@@ -70,14 +70,16 @@ struct RunResult {
 
 // Runs the servoscope binary with `args` (a shell word list) in `cwd`, its
 // standard input `input` (a file; /dev/null by default; "" leaves it to
-// `args`, which may pipe into it).
+// `args`, which may pipe into it), in an environment without GITHUB_ACTIONS
+// (which turns annotations on; a CI job on GitHub sets it) plus `env`
+// (VAR=value words).
 inline RunResult run_servoscope(const std::string& args, const std::string& cwd = SERVOSCOPE_SOURCE_DIR,
-                                const std::string& input = "/dev/null") {
+                                const std::string& input = "/dev/null", const std::string& env = "") {
   static int n = 0;
   auto out = temp_dir() / ("run" + std::to_string(++n) + ".out");
   auto err = temp_dir() / ("run" + std::to_string(n) + ".err");
-  std::string cmd = "cd '" + cwd + "' && '" SERVOSCOPE_BINARY "' " + args + " >'" + out.string() + "' 2>'" +
-                    err.string() + "'" + (input.empty() ? std::string() : " <'" + input + "'");
+  std::string cmd = "cd '" + cwd + "' && env -u GITHUB_ACTIONS " + env + " '" SERVOSCOPE_BINARY "' " + args + " >'" +
+                    out.string() + "' 2>'" + err.string() + "'" + (input.empty() ? std::string() : " <'" + input + "'");
   int rc = std::system(cmd.c_str());
   RunResult r;
   r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;

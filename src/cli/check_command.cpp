@@ -1,6 +1,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
+#include <ctime>
 #include <charconv>
 #include <atomic>
 #include <iostream>
@@ -13,12 +15,15 @@
 #include <memory>
 #include <optional>
 #include <cstdlib>
+#include <cstring>
+#include <cerrno>
 
 #include "commands.hpp"
 #include "common.hpp"
 #include "output_file.hpp"
 #include "plots.hpp"
 #include "servoscope/check/bench.hpp"
+#include "servoscope/report/ci.hpp"
 #include "servoscope/report/report.hpp"
 #include "servoscope/read/formats.hpp"
 #include "servoscope/report/report_html.hpp"
@@ -46,6 +51,7 @@ struct CheckOptions {
   std::string register_pin;
   bool chip_pin = false;
   std::string plot, plot_kind = "timeline", html;
+  std::string annotations = "auto", summary;
 };
 
 // A signal to check and the spec it is checked against ("" = --spec).
@@ -62,6 +68,16 @@ SignalSpec parse_signal_spec(const std::string& arg) {
   return {arg, ""};
 }
 
+// Now, UTC, as JUnit's timestamp: 2026-12-17T08:35:12.
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+  return buf;
+}
+
 // Checks every file, several at once, each signal of a file in one pass over
 // it; outcomes are file by file, the signals of a file in the order given.
 // `recorders`, when not empty, gather each outcome's plot data.
@@ -73,6 +89,8 @@ std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions&
   std::atomic<std::size_t> next{0};
   auto work = [&] {
     for (std::size_t i; (i = next++) < o.files.size();) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const std::string started = utc_now();
       const std::string name = capture_name(o.files[i]);
       std::vector<SignalRequest> req;
       for (std::size_t j = 0; j < signals.size(); ++j)
@@ -91,9 +109,23 @@ std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions&
           for (std::size_t j = 0; j < results.size(); ++j) out[i * per_file + j].result = std::move(results[j]);
         }
       } catch (const InputError& e) {
-        for (std::size_t j = 0; j < per_file; ++j) out[i * per_file + j].error = e.what();
+        for (std::size_t j = 0; j < per_file; ++j) {
+          out[i * per_file + j].error = e.what();
+          out[i * per_file + j].error_at = e.where();
+          out[i * per_file + j].error_message = e.message();
+        }
       } catch (const std::exception& e) {
-        for (std::size_t j = 0; j < per_file; ++j) out[i * per_file + j].error = fmt::format("{}: error: {}", o.files[i], e.what());
+        for (std::size_t j = 0; j < per_file; ++j) {
+          out[i * per_file + j].error = fmt::format("{}: error: {}", o.files[i], e.what());
+          out[i * per_file + j].error_at = {name, 0, 0};
+          out[i * per_file + j].error_message = e.what();
+        }
+      }
+      // one pass for every signal of the file: its time shared evenly
+      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      for (std::size_t j = 0; j < per_file; ++j) {
+        out[i * per_file + j].seconds = secs / static_cast<double>(per_file);
+        out[i * per_file + j].started = started;
       }
     }
   };
@@ -106,7 +138,37 @@ std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions&
   return out;
 }
 
+// --annotations github, or auto in a GitHub Actions job: workflow commands
+// on standard output, where the runner reads them.
+bool github_annotations(const CheckOptions& o) {
+  if (o.annotations == "github") {
+    if (o.json == "-") throw CLI::ValidationError("--annotations", "github annotations and --json - cannot share standard output");
+    return true;
+  }
+  const char* gha = std::getenv("GITHUB_ACTIONS");
+  return o.annotations == "auto" && gha && std::string_view(gha) == "true" && !o.quiet && o.json != "-";
+}
+
+AnnotationOptions annotation_options() {
+  AnnotationOptions a;
+  if (const char* ws = std::getenv("GITHUB_WORKSPACE")) a.workspace = ws;
+  return a;
+}
+
+int run_checks(const CheckOptions& o, bool annotate);
+
 int run(const CheckOptions& o) {
+  const bool annotate = github_annotations(o);
+  try {
+    return run_checks(o, annotate);
+  } catch (const InputError& e) {
+    // a spec or bench file that cannot be read: annotated at its line too
+    if (annotate) std::cout << github_command("error", e.where(), "servoscope: cannot read", e.message(), annotation_options().workspace);
+    throw;
+  }
+}
+
+int run_checks(const CheckOptions& o, bool annotate) {
   if (std::count(o.files.begin(), o.files.end(), "-") > 1)
     throw InputError({capture_name("-"), 0, 0}, "standard input (-) is given twice: it can be read once");
   // each signal's own spec, loaded once each; the run's spec is --spec, or
@@ -143,6 +205,13 @@ int run(const CheckOptions& o) {
   OutputFile json, junit;
   if (!o.json.empty()) json = OutputFile(o.json);
   if (!o.junit.empty()) junit = OutputFile(o.junit);
+  // the step summary is appended to, as $GITHUB_STEP_SUMMARY asks: every
+  // step of a job adds its own; opened now, so a bad path fails before the work
+  std::ofstream summary;
+  if (!o.summary.empty()) {
+    summary.open(o.summary, std::ios::app);
+    if (!summary) throw InputError({o.summary, 0, 0}, std::string("cannot write the summary: ") + std::strerror(errno));
+  }
   // the plots' and the HTML report's paths fail now too, not after the work
   OutputFile html;
   if (!o.html.empty()) html = OutputFile(o.html);
@@ -202,39 +271,55 @@ int run(const CheckOptions& o) {
   }
   // Reports are written whatever happened: a file that could not be read is
   // an error in them (JSON "error", JUnit <error>), so CI keeps its report.
-  {
-    if (json.is_open()) {
-      json.write(json_results(outcomes, &spec) + "\n");
-      json.commit();
-    }
-    if (junit.is_open()) {
-      std::ostringstream x;
-      write_junit(x, outcomes, spec);
-      junit.write(x.str());
-      junit.commit();
+  if (json.is_open()) {
+    json.write(json_results(outcomes, &spec) + "\n");
+    json.commit();
+  }
+  // Plots before the JUnit, which attaches them; a missing gnuplot costs the
+  // plots (exit 2 at the end), never the reports.
+  std::string plot_error;
+  if (!recorders.empty() && !errors && !o.plot.empty()) {
+    try {
+      PlotRequest req;
+      req.kinds = plot_kinds;
+      req.explicit_kinds = false;
+      for (std::size_t i = 0; i < outcomes.size(); ++i)
+        for (const auto& p : draw_plots(req, *outcomes[i].result, *recorders[i], &outcomes[i].spec_or(spec), a, o.plot,
+                                        o.files.size() > 1, signals.size() > 1)) {
+          outcomes[i].attachments.push_back(p);
+          if (!o.quiet && !json.is_stdout()) std::cout << "plot: " << p << "\n";
+        }
+    } catch (const PlotError& e) {
+      plot_error = e.what();
     }
   }
-  // Plots after the reports: a missing gnuplot costs the plots, not the verdict.
-  if (!recorders.empty() && !errors) {
+  if (junit.is_open()) {
+    std::ostringstream x;
+    write_junit(x, outcomes, spec);
+    junit.write(x.str());
+    junit.commit();
+  }
+  if (annotate) {
+    std::cout.flush();
+    write_github_annotations(std::cout, outcomes, spec, annotation_options());
+  }
+  if (summary.is_open()) {
+    write_markdown_summary(summary, outcomes, spec);
+    summary.close();
+    if (!summary) print_error(fmt::format("servoscope: error: {}: the summary could not be written", o.summary));
+  }
+  if (!recorders.empty() && !errors && plot_error.empty() && html.is_open()) {
     try {
-      if (!o.plot.empty()) {
-        PlotRequest req;
-        req.kinds = plot_kinds;
-        req.explicit_kinds = false;
-        for (std::size_t i = 0; i < outcomes.size(); ++i)
-          for (const auto& p : draw_plots(req, *outcomes[i].result, *recorders[i], &outcomes[i].spec_or(spec), a, o.plot,
-                                          o.files.size() > 1, signals.size() > 1))
-            if (!o.quiet && !json.is_stdout()) std::cout << "plot: " << p << "\n";
-      }
-      if (html.is_open()) {
-        html.write(html_report_page(outcomes, spec, recorders, a));
-        html.commit();
-        if (!o.quiet && !json.is_stdout()) std::cout << "html report: " << o.html << "\n";
-      }
+      html.write(html_report_page(outcomes, spec, recorders, a));
+      html.commit();
+      if (!o.quiet && !json.is_stdout()) std::cout << "html report: " << o.html << "\n";
     } catch (const PlotError& e) {
-      print_error(std::string("servoscope: error: ") + e.what());
-      return 2;
+      plot_error = e.what();
     }
+  }
+  if (!plot_error.empty()) {
+    print_error("servoscope: error: " + plot_error);
+    return 2;
   }
   return errors ? 2 : failed ? 1 : 0;
 }
@@ -260,6 +345,14 @@ Run setup_check(CLI::App& app) {
       ->excludes("--signal");
   app.add_option("--json", o->json, "Write the results as JSON to this file (- for standard output).");
   app.add_option("--junit", o->junit, "Write JUnit XML for the CI's test report (one testcase per file and rule).");
+  app.add_option("--annotations", o->annotations,
+                 "github: GitHub Actions workflow commands on standard output, each violation an annotation on its\n"
+                 "capture line (the 10 GitHub shows: the first of each rule, the largest excess first, and a summary);\n"
+                 "auto (default): github when GITHUB_ACTIONS=true, unless --quiet or --json -; none.")
+      ->check(CLI::IsMember({"auto", "github", "none"}))
+      ->capture_default_str();
+  app.add_option("--summary", o->summary,
+                 "Append a Markdown verdict table (per signal, rule and state) to this file: --summary \"$GITHUB_STEP_SUMMARY\".");
   auto* p = app.add_option_group("plots", "Plots (drawn by gnuplot, Debian package gnuplot-nox):");
   p->add_option("--plot", o->plot, "Plot each file: .svg, .png or .pdf (-FILESTEM added for several files, -KIND for several kinds).");
   p->add_option("--plot-kind", o->plot_kind, "Kinds for --plot: timeline, histogram, period, lattice, zoom (comma-separated).")

@@ -109,7 +109,7 @@ class SaleaeBinaryReader final : public Reader {
       n = std::stoi(stem.substr(prefix.size()));
     v.name = v.path = n >= 0 ? fmt::format("Channel {}", n) : std::string(analog_data_ ? "analog" : "digital");
     v.number = n;
-    v.id = "0";
+    v.id.assign(1, '0');  // not = "0": GCC 12 at -O3 warns of a false -Wrestrict overlap there
     v.type = analog_data_ ? "analog" : "logic";
     v.line = 1;
     h.vars.push_back(v);

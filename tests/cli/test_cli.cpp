@@ -59,7 +59,14 @@ struct Fixture : ::testing::Test {
   static std::string file(const std::string& name) { return test::read_file(dir + "/" + name); }
 };
 
-void golden(const std::string& name, const std::string& actual) {
+// A run's own time and clock, which JUnit records, as placeholders.
+std::string without_clock(const std::string& xml) {
+  static const std::regex time(R"( time="[0-9]+\.[0-9]+")"), stamp(R"( timestamp="[0-9T:-]+")");
+  return std::regex_replace(std::regex_replace(xml, time, " time=\"T\""), stamp, " timestamp=\"STAMP\"");
+}
+
+void golden(const std::string& name, const std::string& raw) {
+  const std::string actual = name.ends_with(".xml") ? without_clock(raw) : raw;
   const std::string path = test::source_path("tests/golden/" + name);
   if (std::getenv("SERVOSCOPE_UPDATE_GOLDEN")) {
     test::write_file("golden-tmp", actual);

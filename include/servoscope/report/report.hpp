@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "servoscope/base/diagnostic.hpp"
 #include "servoscope/check/analysis.hpp"
 #include "servoscope/check/scan.hpp"
 
@@ -19,6 +20,11 @@ struct FileOutcome {
   std::string file;
   std::optional<FileResult> result;
   std::string error;  // "file:line:col: error: …" when result is empty
+  Location error_at;          // … and where, and what, apart
+  std::string error_message;
+  double seconds = 0;         // the pass over the file, shared evenly by the signals checked in it
+  std::string started;        // when it began, UTC, ISO 8601 (JUnit's timestamp)
+  std::vector<std::string> attachments;  // plot files drawn for it (JUnit [[ATTACHMENT|path]])
   const Spec* spec = nullptr;  // its own spec (a signal checked against another): nullptr, the run's
   const Spec& spec_or(const Spec& run) const { return spec ? *spec : run; }
 };
