@@ -81,3 +81,13 @@ add_test(NAME install.debian_package
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/debian_package.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(install.tree_works_from_its_prefix install.cmake_package_links_a_rig install.debian_package
                      PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS install)
+
+# The JSON reports against their schema (docs/schema/), the contract for scripts.
+add_test(NAME report.json_matches_its_schema
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/json_schema.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
+set_tests_properties(report.json_matches_its_schema PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The CI job of ci/ (GitHub Actions and GitLab), run as GitHub would.
+add_test(NAME ci.firmware_job
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ci/firmware_job.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(ci.firmware_job PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS install)

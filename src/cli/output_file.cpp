@@ -18,7 +18,25 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
     if (!f_) throw std::runtime_error(fmt::format("cannot buffer standard output: {}", std::strerror(errno)));
     return;
   }
-  tmp_ = path_ + ".tmp-XXXXXX";
+  // Not a regular file — /dev/null, a FIFO, a terminal: written as it is.
+  // A temporary renamed over it would replace the device with a file (and
+  // as root it can: `-o /dev/null` once left the machine without one).
+  struct stat st{};
+  if (::stat(path_.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    if (S_ISDIR(st.st_mode)) throw std::runtime_error(fmt::format("{}: error: cannot write: it is a directory", path_));
+    f_ = std::fopen(path_.c_str(), "w");
+    if (!f_) throw std::runtime_error(fmt::format("{}: error: cannot write: {}", path_, std::strerror(errno)));
+    direct_ = true;
+    return;
+  }
+  // A symbolic link keeps pointing where it did: the file it names is replaced.
+  std::error_code ec;
+  if (std::filesystem::is_symlink(path_, ec)) {
+    const auto real = std::filesystem::canonical(path_, ec);
+    if (!ec) target_ = real.string();
+  }
+  if (target_.empty()) target_ = path_;
+  tmp_ = target_ + ".tmp-XXXXXX";
   int fd = ::mkstemp(tmp_.data());
   if (fd < 0) throw std::runtime_error(fmt::format("{}: error: cannot write: {}", path_, std::strerror(errno)));
   // mkstemp makes the file 0600; a report should get the usual permissions.
@@ -28,7 +46,8 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
   f_ = ::fdopen(fd, "w");
 }
 
-OutputFile::OutputFile(OutputFile&& o) noexcept : path_(std::move(o.path_)), tmp_(std::move(o.tmp_)), f_(o.f_) {
+OutputFile::OutputFile(OutputFile&& o) noexcept
+    : path_(std::move(o.path_)), target_(std::move(o.target_)), tmp_(std::move(o.tmp_)), f_(o.f_), direct_(o.direct_) {
   o.f_ = nullptr;
 }
 
@@ -36,8 +55,10 @@ OutputFile& OutputFile::operator=(OutputFile&& o) noexcept {
   if (this != &o) {
     discard();
     path_ = std::move(o.path_);
+    target_ = std::move(o.target_);
     tmp_ = std::move(o.tmp_);
     f_ = o.f_;
+    direct_ = o.direct_;
     o.f_ = nullptr;
   }
   return *this;
@@ -70,7 +91,11 @@ void OutputFile::commit() {
   bool ok = std::fflush(f_) == 0 && std::ferror(f_) == 0;
   ok = (std::fclose(f_) == 0) && ok;
   f_ = nullptr;
-  if (!ok || std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+  if (direct_) {
+    if (!ok) throw std::runtime_error(fmt::format("{}: error: cannot write: {}", path_, std::strerror(errno)));
+    return;
+  }
+  if (!ok || std::rename(tmp_.c_str(), target_.c_str()) != 0) {
     std::string why = std::strerror(errno);
     ::unlink(tmp_.c_str());
     throw std::runtime_error(fmt::format("{}: error: cannot write: {}", path_, why));

@@ -1,8 +1,9 @@
 // An output the CLI writes only when the run has succeeded: a temporary file
 // beside the target, renamed into place on commit and removed otherwise, so
 // no report is ever left half-written. "-" is standard output (buffered in a
-// temporary file until commit). Opening early makes a bad path fail before
-// any work is done.
+// temporary file until commit). A device or FIFO (/dev/null) is written in
+// place, never replaced; a symbolic link's target is. Opening early makes a
+// bad path fail before any work is done.
 #pragma once
 #include <cstdio>
 #include <string>
@@ -27,8 +28,9 @@ class OutputFile {
 
  private:
   void discard();
-  std::string path_, tmp_;
+  std::string path_, target_, tmp_;  // target_: the file renamed onto (a symlink's target)
   std::FILE* f_ = nullptr;
+  bool direct_ = false;  // a device or FIFO: written in place, nothing renamed
 };
 
 // The directory a plot (or a family of plots named after it) goes into must

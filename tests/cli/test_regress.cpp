@@ -6,6 +6,10 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include <sys/stat.h>
 
 #include "support.hpp"
 
@@ -137,4 +141,38 @@ TEST(Regress, OverlongLinesAndFilesAreRefusedEarly) {
   auto d = run_servoscope(fmt::format("spec '{}'", big));
   EXPECT_EQ(d.status, 2);
   EXPECT_NE(d.err.find("a spec file larger than 1 MiB"), std::string::npos) << d.err;
+}
+
+// A report written to a device, a FIFO or through a symbolic link: the
+// device stays a device (a temporary renamed over /dev/null once replaced it
+// with a regular file when the suite ran as root), the FIFO's reader gets the
+// report, the link still points where it did.
+TEST(Regress, OutputsToDevicesFifosAndLinksKeepThem) {
+  namespace fs = std::filesystem;
+  auto r = run_servoscope("check captures/simavr/sweep.vcd --spec specs/hobby-servo-180.toml --json /dev/null --junit /dev/null");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  EXPECT_TRUE(fs::is_character_file(fs::symlink_status("/dev/null")));
+
+  const fs::path fifo = temp_dir() / "regress-fifo", got = temp_dir() / "regress-fifo.out";
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string cmd = fmt::format("cd '{}' && (cat '{}' > '{}' &) && '{}' measure captures/simavr/sweep.vcd --json '{}'",
+                                      SERVOSCOPE_SOURCE_DIR, fifo.string(), got.string(), SERVOSCOPE_BINARY, fifo.string());
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  for (int i = 0; i < 100 && read_file(got.string()).find("\"width_s\"") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_NE(read_file(got.string()).find("\"count\": 170"), std::string::npos) << read_file(got.string());
+  EXPECT_TRUE(fs::is_fifo(fifo));
+
+  const fs::path real = temp_dir() / "regress-real.json", link = temp_dir() / "regress-link.json";
+  write_file("regress-real.json", "old");
+  fs::remove(link);
+  fs::create_symlink(real, link);
+  EXPECT_EQ(run_servoscope(fmt::format("measure captures/simavr/sweep.vcd --json '{}'", link.string())).status, 0);
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_NE(read_file(real.string()).find("\"count\": 170"), std::string::npos);
+  auto dir = run_servoscope(fmt::format("measure captures/simavr/sweep.vcd --json '{}'", temp_dir().string()));
+  EXPECT_EQ(dir.status, 2);
+  EXPECT_NE(dir.err.find("it is a directory"), std::string::npos) << dir.err;
 }

@@ -20,7 +20,7 @@ read -r _ n _ min _ max _ verdict <<<"$out"
 awk -v a="$min" -v b="$max" 'BEGIN { exit !(a > 0.00099 && a < 0.00101 && b > 0.00199 && b < 0.00201) }' ||
   fail "the rig's widths $min–$max s are not the firmware's 1.0–2.0 ms"
 cli=$("$p/bin/servoscope" measure "$src/captures/simavr/sweep.vcd" --signal OC1A --json -)
-python3 - "$cli" "$min" "$max" <<'PY' || fail "the rig and the command line disagree"
+/usr/bin/python3 - "$cli" "$min" "$max" <<'PY' || fail "the rig and the command line disagree"
 import json, sys
 w = json.loads(sys.argv[1])["width_s"]
 assert abs(w["min"] - float(sys.argv[2])) < 1e-9 and abs(w["max"] - float(sys.argv[3])) < 1e-9, w

@@ -15,7 +15,7 @@ done
 # the installed binary on the firmware's capture: 170 pulses, it passes
 out=$("$p/bin/servoscope" check "$src/captures/simavr/sweep.vcd" --signal OC1A \
         --spec "$p/share/servoscope/specs/hobby-servo-180.toml" --json -) || fail "the installed binary's check failed"
-python3 - "$out" <<'PY' || fail "the installed binary's figures"
+/usr/bin/python3 - "$out" <<'PY' || fail "the installed binary's figures"
 import json, sys
 r = json.loads(sys.argv[1])
 r = r[0] if isinstance(r, list) else r

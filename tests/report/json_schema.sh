@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# The JSON reports against their contract (docs/schema/): the golden JSON
+# files, and the JSON of every kind of run the suite makes — measure, measure
+# --pulses, check passing, failing, uncertain, with states, of a timer
+# trace, of several files (one unreadable) and of several signals, and scan. The schema is strict (no unknown key), so a report that
+# grows a key fails here until the schema says what it means.
+#   json_schema.sh SRC BINARY
+set -euo pipefail
+src=$1 bin=$2
+/usr/bin/python3 -c 'import jsonschema' 2>/dev/null || { echo "python3-jsonschema is not installed"; exit 77; }
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/servoscope-schema-XXXXXX")
+trap 'rm -rf "$tmp"' EXIT
+cd "$src"
+spec=specs/hobby-servo-180.toml
+run() {  # run NAME ARGS…: the JSON of `servoscope ARGS… --json FILE`, whatever the verdict
+  local name=$1
+  shift
+  "$bin" "$@" --json "$tmp/$name.json" >/dev/null 2>&1 || [ $? -le 2 ]
+  [ -s "$tmp/$name.json" ] || { echo "FAIL: servoscope $* wrote no JSON" >&2; exit 1; }
+}
+run measure measure captures/simavr/sweep.vcd
+run measure-pulses measure captures/simavr/sweep.vcd --pulses
+run check-pass check captures/simavr/sweep.vcd --spec $spec
+run check-states check captures/simavr/corridor.vcd --spec specs/corridor-robot.toml --state-signal PORTD \
+    --sensors captures/simavr/corridor-sensors.csv
+run check-timer-trace check captures/timer-trace/corridor.txt --spec specs/corridor-robot.toml --infer-states
+"$bin" generate --spec $spec --schedule '0.5s angle=90; 0.3s angle=200; 0.2s off' --to tek-tds --noise 0.05 \
+    -o "$tmp/faulty.csv" >/dev/null 2>&1
+run check-scope-fail check "$tmp/faulty.csv" --spec $spec
+"$bin" generate --spec $spec --schedule '0.5s angle=90' --to tek-tds --rise-time 400us -o "$tmp/slow.csv" >/dev/null 2>&1
+run check-uncertain check "$tmp/slow.csv" --spec $spec
+printf 'not a capture\n' > "$tmp/bad.vcd"
+run check-several check captures/simavr/sweep.vcd "$tmp/bad.vcd" "$tmp/faulty.csv" --spec $spec
+"$bin" generate --spec $spec --schedule '0.4s angle=0; 0.4s angle=180' --to saleae -o "$tmp/logic.csv" >/dev/null 2>&1
+run check-signals check "$tmp/logic.csv" --signal "Channel 0=$spec" --signal "Channel 0=specs/corridor-robot.toml"
+"$bin" scan captures/simavr/corridor.vcd --json "$tmp/scan.json" >/dev/null
+for f in "$src"/tests/golden/*.json; do cp "$f" "$tmp/golden-$(basename "$f")"; done
+
+/usr/bin/python3 - "$src/docs/schema" "$tmp" <<'PY'
+import glob, json, os, sys
+from jsonschema import Draft202012Validator
+schemas, tmp = sys.argv[1], sys.argv[2]
+results = Draft202012Validator(json.load(open(os.path.join(schemas, "results.schema.json"))))
+scan = Draft202012Validator(json.load(open(os.path.join(schemas, "scan.schema.json"))))
+for v in (results, scan):
+    Draft202012Validator.check_schema(v.schema)
+bad, n = 0, 0
+seen = {"uncertain": False, "states": False, "error": False, "pulses": False, "array": False}
+for path in sorted(glob.glob(os.path.join(tmp, "*.json"))):
+    doc = json.load(open(path))
+    v = scan if os.path.basename(path) == "scan.json" else results
+    errors = sorted(v.iter_errors(doc), key=lambda e: list(e.path))
+    n += 1
+    for e in errors[:5]:
+        bad += 1
+        print(f"FAIL: {os.path.basename(path)}: {'/'.join(map(str, e.path))}: {e.message}", file=sys.stderr)
+    items = doc if isinstance(doc, list) else [doc]
+    seen["array"] |= isinstance(doc, list)
+    for d in items:
+        seen["uncertain"] |= "uncertain" in d
+        seen["states"] |= "states" in d
+        seen["error"] |= d.get("verdict") == "error"
+        seen["pulses"] |= "pulses" in d
+# the runs cover what they are meant to, and the schema can say no
+missing = [k for k, s in seen.items() if not s]
+if missing:
+    print(f"FAIL: no JSON had: {missing}", file=sys.stderr); bad += 1
+probe = json.load(open(os.path.join(tmp, "check-pass.json")))
+probe["unknown_key"] = 1
+if results.is_valid(probe):
+    print("FAIL: the schema accepts an unknown key", file=sys.stderr); bad += 1
+probe = json.load(open(os.path.join(tmp, "check-pass.json")))
+probe["verdict"] = "maybe"
+if results.is_valid(probe):
+    print("FAIL: the schema accepts the verdict 'maybe'", file=sys.stderr); bad += 1
+print(f"{n} JSON reports checked against docs/schema/: {'all valid' if not bad else f'{bad} problems'}")
+sys.exit(1 if bad else 0)
+PY
