@@ -21,6 +21,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "output_file.hpp"
+#include "progress.hpp"
 #include "plots.hpp"
 #include "servoscope/check/bench.hpp"
 #include "servoscope/report/ci.hpp"
@@ -253,7 +254,10 @@ int run_checks(const CheckOptions& o, bool annotate) {
       const Spec* own_spec = signals.empty() ? nullptr : signals[i % per_file].second;
       recorders.push_back(std::make_unique<PlotRecorder>(own_spec ? own_spec : &spec));
     }
+  auto progress = TerminalProgress::make(o.files, o.quiet);
+  a.progress = progress.get();
   std::vector<FileOutcome> outcomes = check_all(o, a, signals, recorders);
+  progress.reset();  // the line erased before the report
   bool errors = false, failed = false;
   for (auto& oc : outcomes) {
     if (!oc.result) {

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "output_file.hpp"
+#include "progress.hpp"
 #include "servoscope/report/report.hpp"
 
 namespace servoscope::cli {
@@ -50,7 +51,10 @@ int run(const MeasureOptions& o) {
       a.listener = &tp;
     }
   }
+  auto progress = TerminalProgress::make({o.file}, o.pulses && !json.is_open());  // pulses on the terminal: no line among them
+  a.progress = progress.get();
   FileResult r = analyse(o.file, a);
+  progress.reset();
   if (json.is_open()) {
     if (jp) jp->finish(r);
     else json.write(json_result(r, nullptr) + "\n");

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "output_file.hpp"
+#include "progress.hpp"
 #include "servoscope/check/scan.hpp"
 #include "servoscope/check/spec.hpp"
 #include "servoscope/report/report.hpp"
@@ -36,7 +37,10 @@ Run setup_scan(CLI::App& app) {
     a.spec = spec ? &*spec : nullptr;
     OutputFile json;
     if (!o->json.empty()) json = OutputFile(o->json);
+    auto progress = TerminalProgress::make({o->file}, false);
+    a.progress = progress.get();
     const ScanResult r = scan_capture(o->file, a);
+    progress.reset();
     if (json.is_open()) {
       json.write(json_scan(r) + "\n");
       json.commit();

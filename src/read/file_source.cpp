@@ -127,9 +127,27 @@ std::string read_capture(ByteSource& source, const std::string& file, std::strin
   return fmt_id;
 }
 
+namespace {
+// Passes chunks through, telling `progress` of each.
+class CountingSource : public ByteSource {
+ public:
+  CountingSource(std::unique_ptr<ByteSource> inner, ReadProgress& progress) : inner_(std::move(inner)), progress_(progress) {}
+  std::string_view next() override {
+    const std::string_view chunk = inner_->next();
+    if (!chunk.empty()) progress_.on_read(chunk.size());
+    return chunk;
+  }
+
+ private:
+  std::unique_ptr<ByteSource> inner_;
+  ReadProgress& progress_;
+};
+}  // namespace
+
 std::string read_capture(const std::string& file, std::string_view format, CaptureSink& sink, Warnings& warnings,
-                         const AnalogOptions& analog) {
-  auto source = open_file_source(file);
+                         const AnalogOptions& analog, ReadProgress* progress) {
+  std::unique_ptr<ByteSource> source = open_file_source(file);
+  if (progress) source = std::make_unique<CountingSource>(std::move(source), *progress);
   // a zip (a sigrok session) is read by libzip from the file, not as a stream
   if (file != "-" && (format == "sigrok-session" || format.empty())) {
     std::string_view first = source->next();

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -202,4 +203,38 @@ TEST(JUnit, TimesFiguresAndAttachedPlots) {
   const std::regex clock(R"( time="[0-9.]+"| timestamp="[0-9T:-]+"|<system-out>[^<]*</system-out>)");
   const std::string again = read_file(xml);
   EXPECT_EQ(std::regex_replace(again, clock, ""), std::regex_replace(x, clock, ""));
+}
+
+// The progress line: on a terminal (a pseudo-terminal from script(1) here),
+// erased before the report; never in a pipe, with --quiet, or in CI.
+TEST(Progress, OnlyOnATerminalAndErased) {
+  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "script(1) is not installed";
+  const std::string typescript = (temp_dir() / "ci/typescript").string();
+  std::filesystem::create_directories(temp_dir() / "ci");
+  auto on_tty = [&](const std::string& env, const std::string& args) {
+    const std::string cmd = fmt::format("cd '{}' && env -u CI -u GITHUB_ACTIONS -u GITLAB_CI SERVOSCOPE_PROGRESS_AFTER=0 {} "
+                                        "script -qfec \"'{}' {}\" '{}' >/dev/null 2>&1",
+                                        SERVOSCOPE_SOURCE_DIR, env, SERVOSCOPE_BINARY, args, typescript);
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    return read_file(typescript);
+  };
+  const std::string measure = "measure captures/simavr/sweep.vcd";
+  const std::string shown = on_tty("", measure);
+  const auto line = shown.find("\rservoscope: ");
+  ASSERT_NE(line, std::string::npos) << shown;
+  EXPECT_NE(shown.find(" read (100 %)", line), std::string::npos) << shown;
+  // erased (carriage return, clear to the end of the line) before the figures
+  const auto erased = shown.find("\r\033[K", line + 1);
+  ASSERT_NE(erased, std::string::npos) << shown;
+  EXPECT_LT(erased, shown.find("sweep.vcd: signal"));
+  // standard error's: JSON on standard output does not stop it
+  EXPECT_NE(on_tty("", measure + " --json -").find("\rservoscope: "), std::string::npos);
+  EXPECT_EQ(on_tty("CI=true", measure).find("\rservoscope: "), std::string::npos);
+  EXPECT_EQ(on_tty("", "check captures/simavr/sweep.vcd --spec specs/hobby-servo-180.toml --quiet").find("\rservoscope: "),
+            std::string::npos);
+  EXPECT_NE(on_tty("", "check captures/simavr/sweep.vcd --spec specs/hobby-servo-180.toml").find("\rservoscope: "),
+            std::string::npos);
+  // a pipe: never
+  auto piped = run_servoscope(measure, SERVOSCOPE_SOURCE_DIR, "/dev/null", "SERVOSCOPE_PROGRESS_AFTER=0");
+  EXPECT_EQ(piped.err.find("read ("), std::string::npos) << piped.err;
 }

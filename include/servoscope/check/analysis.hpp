@@ -42,6 +42,7 @@ struct AnalysisOptions {
   TapWindow tap;                       // sees an analog signal's samples (a zoom plot's second pass)
   Femtos until = -1;                   // the recording ran this long (from time 0): its true end, ≥ the file's
   ByteSource* source = nullptr;        // read from here, not from the file (which then only names it)
+  ReadProgress* progress = nullptr;    // told of each chunk as the file is read (a progress line)
 
   // Where the Para-analyzer state comes from (at most one of the first three;
   // sensors may also come with a state signal or log, to check para-state):

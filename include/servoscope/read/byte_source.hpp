@@ -21,6 +21,14 @@ class ByteSource {
   virtual std::string_view next() = 0;
 };
 
+// Told of every chunk as a file is read (the command line's progress line on
+// a terminal): the library counts, it never prints.
+class ReadProgress {
+ public:
+  virtual ~ReadProgress() = default;
+  virtual void on_read(std::size_t bytes) = 0;  // called from the thread reading the file
+};
+
 // Opens `file` for reading in 1 MiB chunks ("-": standard input, read as it
 // arrives); throws InputError when it cannot.
 std::unique_ptr<ByteSource> open_file_source(const std::string& file);

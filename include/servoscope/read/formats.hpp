@@ -36,8 +36,9 @@ inline std::string capture_name(const std::string& file) { return file == "-" ? 
 // Reads `file` ("-": standard input, named <stdin>) in chunks through the
 // reader of `format` ("" = detect) and returns the format used. Throws
 // InputError for unreadable files.
+// `progress`, when given, is told of each chunk of a file read as a stream.
 std::string read_capture(const std::string& file, std::string_view format, CaptureSink& sink, Warnings& warnings,
-                         const AnalogOptions& analog = {});
+                         const AnalogOptions& analog = {}, ReadProgress* progress = nullptr);
 
 // The same from `source`; `file` names the input in messages. Detection sees
 // at least the first 64 KiB (or all of a shorter input), however small the
