@@ -29,6 +29,11 @@ static inline uint16_t corridor_ticks_of(uint8_t state) {
 #ifdef FAULT_END_DWELL
   if (state >= 7 && state <= 10) t = 2000;
 #endif
+#ifdef TABLE_SHIFT_STATE
+  /* A timing change, not a fault: one table entry moved by TABLE_SHIFT_TICKS
+   * timer ticks of 0.5 us, for `servoscope diff`'s test (simavr_diff.sh). */
+  if (state == TABLE_SHIFT_STATE) t = (uint16_t)(t + TABLE_SHIFT_TICKS);
+#endif
   return t;
 }
 

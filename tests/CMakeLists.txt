@@ -50,6 +50,8 @@ set_tests_properties(simavr.captures_reproduce_and_pass simavr.firmware_faults_a
                      PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 servoscope_test(para test_para)
 servoscope_test(check test_states)
+servoscope_test(check test_diff)
+add_dependencies(test_diff servoscope)
 servoscope_test(check test_sources)
 servoscope_test(read test_csv_reader)
 servoscope_test(read test_firmware_elf)
@@ -91,3 +93,8 @@ set_tests_properties(report.json_matches_its_schema PROPERTIES SKIP_RETURN_CODE 
 add_test(NAME ci.firmware_job
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ci/firmware_job.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(ci.firmware_job PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS install)
+
+# servoscope diff on two builds of the corridor firmware.
+add_test(NAME simavr.diff_finds_a_moved_table_entry
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/simavr_diff.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
+set_tests_properties(simavr.diff_finds_a_moved_table_entry PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

@@ -97,7 +97,7 @@ Spec parse_spec(const std::string& text, const std::string& path) {
   SpecReader r(path);
   Spec s;
   s.path = path;
-  r.only(root, "", {"name", "description", "manufacturer", "pulse", "period", "angle", "end_angle", "para", "evidence",
+  r.only(root, "", {"name", "description", "manufacturer", "pulse", "period", "angle", "end_angle", "para", "evidence", "regression",
                     "state"});
   if (auto* n = root.get("name")) {
     if (!n->is_string()) r.fail(n, "name must be a string");
@@ -154,6 +154,12 @@ Spec parse_spec(const std::string& text, const std::string& path) {
     s.has_end_dwell = true;
   }
 
+  if (auto* rg = r.section(root, "regression", false)) {
+    r.only(*rg, "regression", {"mean_shift_us", "extreme_shift_us", "jitter_increase_us"});
+    if (auto v = r.duration(*rg, "regression", "mean_shift_us", 1e-6, false, true)) s.max_mean_shift = *v;
+    if (auto v = r.duration(*rg, "regression", "extreme_shift_us", 1e-6, false, true)) s.max_extreme_shift = *v;
+    if (auto v = r.duration(*rg, "regression", "jitter_increase_us", 1e-6, false, true)) s.max_jitter_increase = *v;
+  }
   if (auto* pa = r.section(root, "para", false)) {
     r.only(*pa, "para", {"upper_certainty", "lower_certainty", "upper_contradiction", "lower_contradiction", "chain",
                          "latency_periods"});

@@ -17,6 +17,7 @@ Run setup_para(CLI::App& app);
 Run setup_spec(CLI::App& app);
 Run setup_generate(CLI::App& app);
 Run setup_plot(CLI::App& app);
+Run setup_diff(CLI::App& app);
 
 // Prints a library error (already "file:line:col: error: …") to stderr.
 void print_error(const std::string& message);

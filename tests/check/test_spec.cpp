@@ -32,6 +32,19 @@ TEST(Spec, OnlyPulseIsRequired) {
   EXPECT_EQ(s.tolerance, 0);
 }
 
+// [regression]: diff's limits, exact in µs, 2/5/1 µs when absent.
+TEST(Spec, RegressionLimits) {
+  const Spec d = load_spec(test::write_file("minimal.toml", "[pulse]\nmin_ms = 1\nmax_ms = 2\n"));
+  EXPECT_EQ(d.max_mean_shift, 2'000'000'000);
+  EXPECT_EQ(d.max_extreme_shift, 5'000'000'000);
+  EXPECT_EQ(d.max_jitter_increase, 1'000'000'000);
+  const Spec s = load_spec(test::write_file(
+      "regression.toml", "[pulse]\nmin_ms = 1\nmax_ms = 2\n[regression]\nmean_shift_us = 0.5\njitter_increase_us = 0\n"));
+  EXPECT_EQ(s.max_mean_shift, 500'000'000);
+  EXPECT_EQ(s.max_extreme_shift, 5'000'000'000);
+  EXPECT_EQ(s.max_jitter_increase, 0);
+}
+
 struct SpecCase {
   const char* name;
   const char* text;
@@ -68,7 +81,11 @@ INSTANTIATE_TEST_SUITE_P(
         SpecCase{"zone_big", "[pulse]\nmin_ms = 1\nmax_ms = 2\n[end_angle]\nzone_deg = 90\nmax_dwell_s = 1\n",
                  ":5:12: error: end_angle.zone_deg must be ≥ 0 and less than half the angle range"},
         SpecCase{"unknown_section", "[pulse]\nmin_ms = 1\nmax_ms = 2\n[servo]\nx = 1\n",
-                 ":4:1: error: unknown key 'servo'; expected one of: name, description, manufacturer, pulse, period, angle, end_angle, para, evidence, state"}),
+                 ":4:1: error: unknown key 'servo'; expected one of: name, description, manufacturer, pulse, period, angle, end_angle, para, evidence, regression, state"},
+        SpecCase{"regression_key", "[pulse]\nmin_ms = 1\nmax_ms = 2\n[regression]\njitter_us = 1\n",
+                 ":5:13: error: unknown key 'jitter_us' in [regression]; expected one of: mean_shift_us, extreme_shift_us, jitter_increase_us"},
+        SpecCase{"regression_negative", "[pulse]\nmin_ms = 1\nmax_ms = 2\n[regression]\nmean_shift_us = -1\n",
+                 ":5:17: error: regression.mean_shift_us = -1 is out of range (must be ≥ 0 and below 9000 s)"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Spec, MissingFileIsAnError) {

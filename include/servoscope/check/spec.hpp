@@ -58,6 +58,12 @@ struct Spec {
   std::vector<StateSpec> states;  // sorted by id
   EvidenceSpec evidence;
 
+  // [regression]: how far `servoscope diff` lets a new run of the same
+  // firmware move from an earlier one before it is a regression
+  Femtos max_mean_shift = 2'000'000'000;      // mean width, per signal (per state when states are known): 2 µs
+  Femtos max_extreme_shift = 5'000'000'000;   // shortest and longest width: 5 µs
+  Femtos max_jitter_increase = 1'000'000'000; // standard deviation of the period: 1 µs
+
   const StateSpec* state(int id) const;
   double angle_of(double width_s) const;
   // The end zone as a pulse-width distance from pulse_min / pulse_max.

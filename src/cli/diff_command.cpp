@@ -1,0 +1,145 @@
+// servoscope diff BASE NEW: did this change move the timing?
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "commands.hpp"
+#include "common.hpp"
+#include "output_file.hpp"
+#include "servoscope/check/diff.hpp"
+#include "servoscope/report/ci.hpp"
+#include "servoscope/report/diff_report.hpp"
+
+namespace servoscope::cli {
+namespace {
+
+struct DiffOptions {
+  std::string base, now, spec;
+  CaptureOptions capture;
+  std::string state_signal, states, sensors;
+  bool infer_states = false;
+  std::string clock = "16MHz";
+  std::string json, junit, annotations = "auto";
+  bool all = false, quiet = false;
+};
+
+// A run's JSON (check --json) or a capture: JSON when its first non-blank
+// byte opens an object or an array, as no capture format does.
+bool is_run_json(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char c = 0;
+  while (in.get(c))
+    if (c != ' ' && c != '\t' && c != '\r' && c != '\n') return c == '{' || c == '[';
+  return false;
+}
+
+std::vector<RunFigures> figures_of(const std::string& path, const AnalysisOptions& a) {
+  if (path != "-" && is_run_json(path)) return load_run_json(path);
+  return {run_figures(analyse(path, a))};
+}
+
+int run(const DiffOptions& o) {
+  if (o.base == "-" && o.now == "-") throw CLI::ValidationError("diff", "standard input (-) can be read once: give one of the runs as a file");
+  std::optional<Spec> spec;
+  if (!o.spec.empty()) spec = load_spec(o.spec);
+  const Spec limits = spec ? *spec : Spec{};  // no spec: the [regression] defaults
+  AnalysisOptions a = analysis_options(o.capture);
+  a.spec = spec ? &*spec : nullptr;
+  a.state_signal = o.state_signal;
+  a.states_log = o.states;
+  a.sensors_log = o.sensors;
+  a.infer_states = o.infer_states;
+  a.clock_hz = parse_clock(o.clock, "--clock");
+  OutputFile json, junit;
+  if (!o.json.empty()) json = OutputFile(o.json);
+  if (!o.junit.empty()) junit = OutputFile(o.junit);
+  const std::vector<RunFigures> base = figures_of(o.base, a), now = figures_of(o.now, a);
+
+  // one signal each: compared whatever their names; else signal by signal
+  std::vector<SignalDiff> diffs;
+  if (base.size() == 1 && now.size() == 1) {
+    diffs.push_back(diff_runs(base[0], now[0], limits));
+  } else {
+    for (const auto& n : now) {
+      const RunFigures* b = nullptr;
+      for (const auto& c : base)
+        if (c.signal == n.signal && (!b || c.file == n.file)) b = &c;
+      if (!b)
+        throw InputError({o.base, 0, 0}, fmt::format("holds no signal '{}' of {} to compare it with", n.signal, o.now));
+      diffs.push_back(diff_runs(*b, n, limits));
+    }
+    if (base.size() != now.size())
+      std::fprintf(stderr, "servoscope: warning: %s holds %zu signals, %s %zu: the signals of %s are compared\n", o.base.c_str(),
+                   base.size(), o.now.c_str(), now.size(), o.now.c_str());
+  }
+  bool regression = false;
+  for (const auto& d : diffs) regression = regression || d.regression;
+  if (!o.quiet && !json.is_stdout()) {
+    std::cout << fmt::format("limits{}: mean width ±{:g} µs, shortest and longest ±{:g} µs, period jitter +{:g} µs\n",
+                             spec ? " (" + o.spec + " [regression])" : " (defaults; a spec's [regression] sets them)",
+                             seconds_from_femtos(limits.max_mean_shift) * 1e6, seconds_from_femtos(limits.max_extreme_shift) * 1e6,
+                             seconds_from_femtos(limits.max_jitter_increase) * 1e6);
+    write_diff_text(std::cout, diffs, o.all);
+  }
+  if (json.is_open()) {
+    json.write(json_diff(diffs) + "\n");
+    json.commit();
+  }
+  if (junit.is_open()) {
+    std::ostringstream x;
+    write_diff_junit(x, diffs);
+    junit.write(x.str());
+    junit.commit();
+  }
+  const char* gha = std::getenv("GITHUB_ACTIONS");
+  const bool annotate = o.annotations == "github" ||
+                        (o.annotations == "auto" && gha && std::string_view(gha) == "true" && !o.quiet && !json.is_stdout());
+  if (annotate) {
+    const char* ws = std::getenv("GITHUB_WORKSPACE");
+    write_diff_annotations(std::cout, diffs, ws ? ws : "");
+  }
+  return regression ? 1 : 0;
+}
+
+}  // namespace
+
+Run setup_diff(CLI::App& app) {
+  auto o = std::make_shared<DiffOptions>();
+  app.add_option("BASE", o->base, "The earlier run: a capture, or the JSON `servoscope check --json` wrote for it.")->required();
+  app.add_option("NEW", o->now, "The run to judge against it: a capture or such a JSON (- reads standard input).")->required();
+  app.add_option("--spec", o->spec,
+                 "Spec: its [regression] table sets the limits (default: mean width ±2 µs, shortest and longest\n"
+                 "±5 µs, period jitter +1 µs), and captures are checked against it (the states' windows, violations).");
+  add_capture_options(app, o->capture);
+  auto* g = app.add_option_group("states", "The Para-analyzer state of each pulse, for captures (as check takes it):");
+  g->add_option("--state-signal", o->state_signal, "A signal of the capture holding the state number (PORTD).");
+  g->add_option("--states", o->states, "A log of time_s,state rows.");
+  g->add_option("--sensors", o->sensors, "A log of the six ultrasonic distances: the states are computed from it.");
+  g->add_flag("--infer-states", o->infer_states, "Classify each pulse to the state whose window holds it.");
+  app.add_option("--clock", o->clock, "The MCU clock, for timer registers traced in a VCD (default 16MHz).");
+  app.add_option("--json", o->json, "Write the comparison as JSON to this file (- for standard output).");
+  app.add_option("--junit", o->junit, "Write JUnit XML: a testcase per judged figure, per signal and state.");
+  app.add_option("--annotations", o->annotations, "github: a GitHub error annotation per regression; auto (default): in GitHub Actions; none.")
+      ->check(CLI::IsMember({"auto", "github", "none"}))
+      ->capture_default_str();
+  app.add_flag("--all", o->all, "Print every figure of every state, not only the mean widths and the regressions.");
+  app.add_flag("--quiet,-q", o->quiet, "Print nothing but errors; the exit status tells.");
+  app.footer(
+      "Compares two runs of the same firmware: per signal and, when the states are known in both, per\n"
+      "Para-analyzer state, the shift of the mean, shortest and longest width, the change of the period's\n"
+      "jitter, and violations that appeared or vanished. With states, widths are judged per state: a moved\n"
+      "table entry is that state's regression. A state one run shows and the other does not is a regression\n"
+      "too: its timing can no longer be shown unchanged.\n"
+      "Examples:\n"
+      "  servoscope check old.vcd --spec specs/corridor-robot.toml --state-signal PORTD --json base.json\n"
+      "  servoscope diff base.json new.vcd --spec specs/corridor-robot.toml --state-signal PORTD\n"
+      "Exit status: 0 no regression, 1 a regression, 2 a run that cannot be read.");
+  return [o] { return run(*o); };
+}
+
+}  // namespace servoscope::cli

@@ -1,0 +1,122 @@
+// The comparison of two runs (check/diff.hpp) on figures written here, so
+// each rule of a regression can be seen to fire, and not to fire.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include "servoscope/base/diagnostic.hpp"
+#include "servoscope/check/diff.hpp"
+#include "support.hpp"
+
+using namespace servoscope;
+
+namespace {
+
+constexpr Femtos us = 1'000'000'000;
+
+RunFigures run(Femtos mean, std::initializer_list<std::pair<int, Femtos>> states = {}) {
+  RunFigures f;
+  f.file = "run.vcd";
+  f.signal = "OC1A";
+  f.pulses = 100;
+  f.width_mean = mean;
+  f.width_min = mean - 500 * us;
+  f.width_max = mean + 500 * us;
+  f.period_jitter = 1 * us;
+  f.states_known = states.size() > 0;
+  for (auto [id, m] : states) f.states.push_back({id, 10, m, m - us / 10, m + us / 10, 0});
+  return f;
+}
+
+const FigureChange* find(const SignalDiff& d, const std::string& scope, const std::string& figure) {
+  for (const auto& c : d.changes)
+    if (c.scope.starts_with(scope) && c.figure == figure) return &c;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST(Diff, TheSameRunIsNoRegression) {
+  const RunFigures a = run(1500 * us, {{1, 1500 * us}, {5, 1889 * us}});
+  const SignalDiff d = diff_runs(a, a, Spec{});
+  EXPECT_FALSE(d.regression);
+  for (const auto& c : d.changes) {
+    if (c.base && c.now) {
+      EXPECT_EQ(*c.base, *c.now) << c.scope << " " << c.figure;
+    }
+  }
+}
+
+// With states, widths are the states' to judge: a state's moved mean is its
+// regression, while the signal's mean, which moved too, is not judged.
+TEST(Diff, AMovedStateIsThatStatesRegression) {
+  const RunFigures a = run(1500 * us, {{1, 1500 * us}, {5, 1889 * us}});
+  const RunFigures b = run(1500 * us + us, {{1, 1500 * us}, {5, 1897 * us}});
+  const SignalDiff d = diff_runs(a, b, Spec{});
+  EXPECT_TRUE(d.regression);
+  ASSERT_NE(find(d, "state 5", "mean width"), nullptr);
+  EXPECT_TRUE(find(d, "state 5", "mean width")->regression);
+  EXPECT_EQ(*find(d, "state 5", "mean width")->now - *find(d, "state 5", "mean width")->base, 8 * us);
+  EXPECT_FALSE(find(d, "state 1", "mean width")->regression);
+  EXPECT_FALSE(find(d, "signal", "mean width")->judged);
+  // within the limit (2 µs by default; 1.5 µs moved): no regression
+  EXPECT_FALSE(diff_runs(a, run(1500 * us, {{1, 1500 * us}, {5, 1889 * us + 3 * us / 2}}), Spec{}).regression);
+  // the limit is the spec's
+  Spec tight;
+  tight.max_mean_shift = us;
+  EXPECT_TRUE(diff_runs(a, run(1500 * us, {{1, 1500 * us}, {5, 1889 * us + 3 * us / 2}}), tight).regression);
+}
+
+TEST(Diff, WithoutStatesTheSignalIsJudged) {
+  EXPECT_TRUE(diff_runs(run(1500 * us), run(1503 * us), Spec{}).regression);
+  EXPECT_FALSE(diff_runs(run(1500 * us), run(1501 * us), Spec{}).regression);
+  const SignalDiff d = diff_runs(run(1500 * us), run(1503 * us), Spec{});
+  EXPECT_TRUE(find(d, "signal", "mean width")->regression);
+}
+
+TEST(Diff, JitterNewViolationsAndLostStates) {
+  RunFigures a = run(1500 * us), b = run(1500 * us);
+  b.period_jitter = 2 * us + 1;  // grew by just over 1 µs
+  EXPECT_TRUE(diff_runs(a, b, Spec{}).regression);
+  b.period_jitter = us / 2;      // shrank: better, not a regression
+  EXPECT_FALSE(diff_runs(a, b, Spec{}).regression);
+  b = run(1500 * us);
+  b.violations[static_cast<std::size_t>(Rule::period)] = 3;
+  const SignalDiff v = diff_runs(a, b, Spec{});
+  EXPECT_TRUE(v.regression);
+  EXPECT_EQ(v.violation_change[static_cast<std::size_t>(Rule::period)], 3);
+  EXPECT_FALSE(diff_runs(b, a, Spec{}).regression);  // vanished violations are an improvement
+  const SignalDiff lost = diff_runs(run(1500 * us, {{1, 1500 * us}, {5, 1889 * us}}), run(1500 * us, {{1, 1500 * us}}), Spec{});
+  EXPECT_TRUE(lost.regression);
+  EXPECT_TRUE(find(lost, "state 5", "seen")->regression);
+}
+
+TEST(Diff, RunJsonIsReadOrRefusedWithItsPlace) {
+  const auto runs = parse_run_json(test::read_file(test::source_path("tests/golden/check-sweep.json")), "sweep.json");
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].signal, "logic.OC1A");
+  EXPECT_EQ(runs[0].pulses, 170u);
+  EXPECT_EQ(*runs[0].width_min, 999'940'000'000);  // 0.00099994 s, as the file says
+  try {
+    parse_run_json("{\n  \"file\": \"x\",\n  \"signal\": oops\n}", "bad.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().line, 3u);
+    EXPECT_NE(e.message().find("not JSON"), std::string::npos) << e.message();
+  }
+  for (const char* bad : {"[]", "42", "{\"file\":\"x\"}", "[{\"file\":\"x\",\"error\":\"x: error: no\",\"verdict\":\"error\"}]",
+                          "{\"file\":\"x\",\"signal\":\"s\",\"width_s\":{\"mean\":1e300},\"period_s\":{}}", "[1e400]"})
+    EXPECT_THROW(parse_run_json(bad, "bad.json"), InputError) << bad;
+}
+
+// The command: a run against itself passes; a JSON that is no run is exit 2
+// at its place.
+TEST(Diff, TheCommand) {
+  auto same = test::run_servoscope("diff tests/golden/check-sweep.json captures/simavr/sweep.vcd --spec specs/hobby-servo-180.toml --signal OC1A");
+  EXPECT_EQ(same.status, 0) << same.out << same.err;
+  EXPECT_NE(same.out.find("1 signal compared: 0 regressed"), std::string::npos) << same.out;
+  const std::string bad = test::write_file("diff/bad.json", "{\n \"file\": 1\n}");
+  auto e = test::run_servoscope(fmt::format("diff '{}' captures/simavr/sweep.vcd", bad));
+  EXPECT_EQ(e.status, 2);
+  EXPECT_NE(e.err.find(bad + ": error: entry 1 has no string 'file'"), std::string::npos) << e.err;
+}
