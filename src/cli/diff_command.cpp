@@ -12,6 +12,8 @@
 #include "common.hpp"
 #include "output_file.hpp"
 #include "servoscope/check/diff.hpp"
+#include "servoscope/plot/file_plots.hpp"
+#include "servoscope/plot/plot_data.hpp"
 #include "servoscope/report/ci.hpp"
 #include "servoscope/report/diff_report.hpp"
 
@@ -24,7 +26,7 @@ struct DiffOptions {
   std::string state_signal, states, sensors;
   bool infer_states = false;
   std::string clock = "16MHz";
-  std::string json, junit, annotations = "auto";
+  std::string json, junit, annotations = "auto", plot;
   bool all = false, quiet = false;
 };
 
@@ -38,9 +40,27 @@ bool is_run_json(const std::string& path) {
   return false;
 }
 
-std::vector<RunFigures> figures_of(const std::string& path, const AnalysisOptions& a) {
-  if (path != "-" && is_run_json(path)) return load_run_json(path);
-  return {run_figures(analyse(path, a))};
+// A run's figures; a capture's result and plot data too, for --plot.
+struct RunRead {
+  std::vector<RunFigures> figures;
+  std::optional<FileResult> result;
+  std::unique_ptr<PlotRecorder> recorder;
+};
+
+RunRead read_run(const std::string& path, AnalysisOptions a, bool plot) {
+  RunRead r;
+  if (path != "-" && is_run_json(path)) {
+    if (plot) throw InputError({path, 0, 0}, "--plot needs both runs as captures: the JSON of a run holds no pulses to draw");
+    r.figures = load_run_json(path);
+    return r;
+  }
+  if (plot) {
+    r.recorder = std::make_unique<PlotRecorder>(a.spec);
+    a.listener = r.recorder.get();
+  }
+  r.result = analyse(path, a);
+  r.figures = {run_figures(*r.result)};
+  return r;
 }
 
 int run(const DiffOptions& o) {
@@ -58,7 +78,10 @@ int run(const DiffOptions& o) {
   OutputFile json, junit;
   if (!o.json.empty()) json = OutputFile(o.json);
   if (!o.junit.empty()) junit = OutputFile(o.junit);
-  const std::vector<RunFigures> base = figures_of(o.base, a), now = figures_of(o.now, a);
+  if (!o.plot.empty()) check_plot_directory(o.plot);
+  const RunRead base_run = read_run(o.base, a, !o.plot.empty()), now_run = read_run(o.now, a, !o.plot.empty());
+  const std::vector<RunFigures>& base = base_run.figures;
+  const std::vector<RunFigures>& now = now_run.figures;
 
   // one signal each: compared whatever their names; else signal by signal
   std::vector<SignalDiff> diffs;
@@ -103,6 +126,10 @@ int run(const DiffOptions& o) {
     const char* ws = std::getenv("GITHUB_WORKSPACE");
     write_diff_annotations(std::cout, diffs, ws ? ws : "");
   }
+  if (!o.plot.empty()) {
+    draw_width_overlay(*base_run.result, *base_run.recorder, *now_run.result, *now_run.recorder, a.spec, o.plot);
+    if (!o.quiet && !json.is_stdout()) std::cout << "plot: " << o.plot << "\n";
+  }
   return regression ? 1 : 0;
 }
 
@@ -127,6 +154,7 @@ Run setup_diff(CLI::App& app) {
   app.add_option("--annotations", o->annotations, "github: a GitHub error annotation per regression; auto (default): in GitHub Actions; none.")
       ->check(CLI::IsMember({"auto", "github", "none"}))
       ->capture_default_str();
+  app.add_option("--plot", o->plot, "Overlay the two runs' width timelines (.svg, .png or .pdf; both runs captures; gnuplot).");
   app.add_flag("--all", o->all, "Print every figure of every state, not only the mean widths and the regressions.");
   app.add_flag("--quiet,-q", o->quiet, "Print nothing but errors; the exit status tells.");
   app.footer(

@@ -51,4 +51,12 @@ assert others and all(abs(c["shift_s"]) < 1e-7 for c in others), others
 print(f"state 5 moved {mean['shift_s'] * 1e6:.4f} µs; {len(others)} other states within 0.1 µs")
 PY
 grep -q 'failures="[1-9]' "$tmp/moved.xml" || fail "the JUnit of the regression has no failure"
+# the two captures' width timelines overlaid: both series drawn
+if command -v gnuplot >/dev/null; then
+  "$bin" diff "$tmp/a/corridor.vcd" "$tmp/b/corridor-shift5.vcd" --spec "$spec" "${states[@]}" --plot "$tmp/overlay.svg" \
+    --quiet || [ $? = 1 ] || fail "diff --plot"
+  grep -q "base: $tmp/a/corridor.vcd" "$tmp/overlay.svg" && grep -q "new: $tmp/b/corridor-shift5.vcd" "$tmp/overlay.svg" ||
+    fail "the overlay does not name both runs"
+  [ "$(grep -c '<path' "$tmp/overlay.svg")" -gt 10 ] || fail "the overlay draws nothing"
+fi
 echo "servoscope diff: same build no regression; state 5 moved by 8 µs is state 5's regression only"

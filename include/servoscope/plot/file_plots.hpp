@@ -34,4 +34,9 @@ std::vector<std::string> draw_plots(const PlotRequest& req, const FileResult& r,
                                     const AnalysisOptions& analysis, const std::string& out, bool several_files,
                                     bool several_signals = false);
 
+// `servoscope diff --plot`: the width timelines of two runs on one time
+// axis, the base's grey under the new run's, the spec's band behind.
+void draw_width_overlay(const FileResult& base, const PlotRecorder& base_rec, const FileResult& now,
+                        const PlotRecorder& now_rec, const Spec* spec, const std::string& out);
+
 }  // namespace servoscope
