@@ -13,6 +13,7 @@ option(SERVOSCOPE_WERROR "Treat warnings as errors" OFF)
 option(SERVOSCOPE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SERVOSCOPE_TESTS "Build the tests" ON)
 option(SERVOSCOPE_FUZZ "Build the fuzz harnesses as libFuzzer fuzzers (clang; scripts/fuzz)" OFF)
+option(SERVOSCOPE_UNITY "Compile each stage's sources in batches (faster builds)" ON)
 
 add_compile_options(-Wall -Wextra)
 if(SERVOSCOPE_WERROR)
@@ -53,6 +54,10 @@ function(servoscope_stage name)
   cmake_parse_arguments(PARSE_ARGV 1 S "" "" "SOURCES;LINKS")
   string(TOUPPER "${name}" upper)
   add_library(servoscope_${name} STATIC ${S_SOURCES})
+  # a stage's sources compiled a few at a time: the headers every file
+  # includes (fmt, the standard library) are parsed once per batch, which
+  # halves the build (SERVOSCOPE_UNITY=OFF for one file at a time)
+  set_target_properties(servoscope_${name} PROPERTIES UNITY_BUILD ${SERVOSCOPE_UNITY} UNITY_BUILD_BATCH_SIZE 8)
   target_include_directories(servoscope_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                                        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   set_target_properties(servoscope_${name} PROPERTIES EXPORT_NAME ${name})

@@ -3,6 +3,9 @@ include(GoogleTest)
 
 # One executable per module; all share the helpers in support.hpp.
 # The suites mirror the stages: tests/STAGE/test_*.cpp.
+# GoogleTest, fmt and nlohmann-json are parsed once for all of them: a
+# precompiled header made with the first suite and reused by the others.
+set(servoscope_pch_owner "")
 function(servoscope_test stage name)
   add_executable(${name} ${stage}/${name}.cpp)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -10,6 +13,17 @@ function(servoscope_test stage name)
   target_compile_definitions(${name} PRIVATE
     SERVOSCOPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SERVOSCOPE_BINARY="$<TARGET_FILE:servoscope>")
+  # GCC 12's false alarms on std::string concatenation (GCC bugs 105329,
+  # 105651), which the precompiled header's inlining brings out in the tests
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${name} PRIVATE -Wno-array-bounds -Wno-restrict -Wno-stringop-overflow)
+  endif()
+  if(servoscope_pch_owner STREQUAL "")
+    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <fmt/format.h> <nlohmann/json.hpp> <filesystem> <string> <vector>)
+    set(servoscope_pch_owner ${name} PARENT_SCOPE)
+  else()
+    target_precompile_headers(${name} REUSE_FROM ${servoscope_pch_owner})
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -47,7 +61,7 @@ add_test(NAME simavr.probes_pin_simavr_behaviour
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/simavr_probes.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
 set_tests_properties(simavr.captures_reproduce_and_pass simavr.firmware_faults_are_caught
                      simavr.firmware_styles_judged_for_the_right_reason simavr.probes_pin_simavr_behaviour
-                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS firmware)
 servoscope_test(para test_para)
 servoscope_test(check test_states)
 servoscope_test(check test_diff)
@@ -97,4 +111,4 @@ set_tests_properties(ci.firmware_job PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 
 # servoscope diff on two builds of the corridor firmware.
 add_test(NAME simavr.diff_finds_a_moved_table_entry
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/simavr_diff.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
-set_tests_properties(simavr.diff_finds_a_moved_table_entry PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+set_tests_properties(simavr.diff_finds_a_moved_table_entry PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS firmware)

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <unistd.h>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -68,6 +69,20 @@ struct RunResult {
   std::string out, err;
 };
 
+// With SERVOSCOPE_JSON_SINK=DIR (scripts/test sets it), the JSON every
+// `--json -` run prints is kept there as SUBCOMMAND-PID-N.json, so that all
+// the JSON the suite makes is held to docs/schema/ afterwards.
+inline void keep_json(const std::string& args, const RunResult& r) {
+  const char* sink = std::getenv("SERVOSCOPE_JSON_SINK");
+  if (!sink || r.status == 2 || args.find("--json -") == std::string::npos || r.out.empty() || (r.out[0] != '{' && r.out[0] != '['))
+    return;
+  static int n = 0;
+  const std::string sub = args.substr(0, args.find(' '));
+  std::ofstream(std::filesystem::path(sink) / (sub + "-" + std::to_string(::getpid()) + "-" + std::to_string(++n) + ".json"),
+                std::ios::binary)
+      << r.out;
+}
+
 // Runs the servoscope binary with `args` (a shell word list) in `cwd`, its
 // standard input `input` (a file; /dev/null by default; "" leaves it to
 // `args`, which may pipe into it), in an environment without GITHUB_ACTIONS
@@ -85,6 +100,7 @@ inline RunResult run_servoscope(const std::string& args, const std::string& cwd 
   r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
   r.out = read_file(out.string());
   r.err = read_file(err.string());
+  keep_json(args, r);
   return r;
 }
 

@@ -9,3 +9,6 @@ servoscope_stage(read
           csv/tek_tds.cpp csv/tek_mdo.cpp csv/rigol.cpp csv/siglent.cpp csv/keysight.cpp
           csv/picoscope.cpp csv/rohde_schwarz.cpp csv/digilent.cpp csv/saleae.cpp csv/sigrok.cpp csv/generic.cpp
   LINKS servoscope_avr servoscope_para servoscope_base PkgConfig::LIBZIP)
+# compiled alone in a unity build: their file-local names (kFsPerTick, trim…)
+# are also other files' of this stage
+set_source_files_properties(csv/csv_reader.cpp sigrok_session.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

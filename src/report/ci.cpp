@@ -56,10 +56,6 @@ std::string violation_text(const FileResult& r, const Violation& v) {
   return at == std::string::npos ? line : line.substr(at + 13);
 }
 
-std::string verdict_word(const FileResult& r) {
-  return r.verdict() == "pass" ? "PASS" : r.verdict() == "fail" ? "FAIL" : "UNCERTAIN";
-}
-
 std::string rule_counts(const FileResult& r) {
   std::string s;
   for (std::size_t i = 0; i < kRuleCount; ++i)

@@ -35,6 +35,10 @@ namespace {
 std::string timer_of(const std::string& pin) { return pin.size() > 2 ? "Timer" + pin.substr(2, 1) : "timer"; }
 }  // namespace
 
+std::string verdict_word(const FileResult& r) {
+  return r.verdict() == "pass" ? "PASS" : r.verdict() == "fail" ? "FAIL" : "UNCERTAIN";
+}
+
 std::string violation_line(const FileResult& r, const Violation& v) {
   const double res = shown_time_resolution(r);
   const std::string where = v.line ? fmt::format("{}:{}", r.file, v.line) : r.file;

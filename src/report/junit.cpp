@@ -18,9 +18,6 @@ constexpr std::size_t kFirst = 10;  // violations quoted in a failure
 // several pins of one capture stay apart in a CI's test history.
 std::string suite_name(const FileResult& r) { return r.signal.empty() ? r.file : r.file + ":" + r.signal; }
 
-std::string verdict_word(const FileResult& r) {
-  return r.verdict() == "pass" ? "PASS" : r.verdict() == "fail" ? "FAIL" : "UNCERTAIN";
-}
 
 // Seconds as JUnit has them. Every rule of a signal is judged in the same
 // pass, so a testcase's time is its suite's shared evenly, not measured apart.

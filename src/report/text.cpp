@@ -138,8 +138,7 @@ void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcome
     const FileResult& r = *o.result;
     const Spec& file_spec = o.spec_or(spec);
     (r.verdict() == "pass" ? passed : r.verdict() == "fail" ? failed : uncertain) += 1;
-    out << fmt::format("{}: {}  {}\n", r.file, r.verdict() == "pass" ? "PASS" : r.verdict() == "fail" ? "FAIL" : "UNCERTAIN",
-                       header_line(r));
+    out << fmt::format("{}: {}  {}\n", r.file, verdict_word(r), header_line(r));
     if (o.spec) out << fmt::format("  spec \"{}\" ({})\n", o.spec->name, o.spec->path);
     out << fmt::format("  {:<8} {:>8}  {:>14} {:>14} {:>14} {:>14}\n", "", "count", "min", "mean", "max", "stddev");
     out << stats_row(r, "width", r.width) << stats_row(r, "period", r.period) << resolution_notes(r, file_spec);

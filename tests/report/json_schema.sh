@@ -4,13 +4,20 @@
 # --pulses, check passing, failing, uncertain, with states, of a timer
 # trace, of several files (one unreadable) and of several signals, and scan. The schema is strict (no unknown key), so a report that
 # grows a key fails here until the schema says what it means.
-#   json_schema.sh SRC BINARY
+#   json_schema.sh SRC BINARY          the runs above
+#   json_schema.sh SRC BINARY DIR      every JSON in DIR: what the whole suite
+#                                      printed (scripts/test collects it there)
+# A file's schema is its name's: scan*, diff*, para* (no schema yet), else
+# the results of check and measure.
 set -euo pipefail
-src=$1 bin=$2
+src=$1 bin=$2 sink=${3:-}
 /usr/bin/python3 -c 'import jsonschema' 2>/dev/null || { echo "python3-jsonschema is not installed"; exit 77; }
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/servoscope-schema-XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
 cd "$src"
+if [ -n "$sink" ]; then
+  cp "$sink"/*.json "$tmp/" 2>/dev/null || { echo "no JSON in $sink"; exit 1; }
+else
 spec=specs/hobby-servo-180.toml
 run() {  # run NAME ARGS…: the JSON of `servoscope ARGS… --json FILE`, whatever the verdict
   local name=$1
@@ -34,23 +41,36 @@ run check-several check captures/simavr/sweep.vcd "$tmp/bad.vcd" "$tmp/faulty.cs
 "$bin" generate --spec $spec --schedule '0.4s angle=0; 0.4s angle=180' --to saleae -o "$tmp/logic.csv" >/dev/null 2>&1
 run check-signals check "$tmp/logic.csv" --signal "Channel 0=$spec" --signal "Channel 0=specs/corridor-robot.toml"
 "$bin" scan captures/simavr/corridor.vcd --json "$tmp/scan.json" >/dev/null
+"$bin" diff captures/simavr/sweep.vcd "$tmp/check-pass.json" --json "$tmp/diff.json" >/dev/null
+"$bin" diff captures/simavr/corridor.vcd "$tmp/check-states.json" --spec specs/corridor-robot.toml --state-signal PORTD \
+    --json "$tmp/diff-states.json" >/dev/null
 for f in "$src"/tests/golden/*.json; do cp "$f" "$tmp/golden-$(basename "$f")"; done
+fi
 
-/usr/bin/python3 - "$src/docs/schema" "$tmp" <<'PY'
+/usr/bin/python3 - "$src/docs/schema" "$tmp" "$sink" <<'PY'
 import glob, json, os, sys
 from jsonschema import Draft202012Validator
-schemas, tmp = sys.argv[1], sys.argv[2]
-results = Draft202012Validator(json.load(open(os.path.join(schemas, "results.schema.json"))))
-scan = Draft202012Validator(json.load(open(os.path.join(schemas, "scan.schema.json"))))
-for v in (results, scan):
+schemas, tmp, sink = sys.argv[1], sys.argv[2], sys.argv[3]
+load = lambda name: Draft202012Validator(json.load(open(os.path.join(schemas, name))))
+results, scan, diff = load("results.schema.json"), load("scan.schema.json"), load("diff.schema.json")
+for v in (results, scan, diff):
     Draft202012Validator.check_schema(v.schema)
-bad, n = 0, 0
+bad, n, unschema = 0, 0, 0
 seen = {"uncertain": False, "states": False, "error": False, "pulses": False, "array": False}
 for path in sorted(glob.glob(os.path.join(tmp, "*.json"))):
+    name = os.path.basename(path)
     doc = json.load(open(path))
-    v = scan if os.path.basename(path) == "scan.json" else results
+    if name.startswith("para"):
+        unschema += 1
+        continue
+    v = scan if name.startswith("scan") else diff if name.startswith("diff") else results
     errors = sorted(v.iter_errors(doc), key=lambda e: list(e.path))
     n += 1
+    if v is not results:
+        for e in errors[:5]:
+            bad += 1
+            print(f"FAIL: {name}: {'/'.join(map(str, e.path))}: {e.message}", file=sys.stderr)
+        continue
     for e in errors[:5]:
         bad += 1
         print(f"FAIL: {os.path.basename(path)}: {'/'.join(map(str, e.path))}: {e.message}", file=sys.stderr)
@@ -61,6 +81,10 @@ for path in sorted(glob.glob(os.path.join(tmp, "*.json"))):
         seen["states"] |= "states" in d
         seen["error"] |= d.get("verdict") == "error"
         seen["pulses"] |= "pulses" in d
+if sink:
+    print(f"{n} JSON reports the suite printed checked against docs/schema/ ({unschema} of para, which has no schema): "
+          f"{'all valid' if not bad else f'{bad} problems'}")
+    sys.exit(1 if bad else 0)
 # the runs cover what they are meant to, and the schema can say no
 missing = [k for k, s in seen.items() if not s]
 if missing:

@@ -29,6 +29,9 @@ struct FileOutcome {
   const Spec& spec_or(const Spec& run) const { return spec ? *spec : run; }
 };
 
+// PASS, FAIL or UNCERTAIN, as the reports print a verdict.
+std::string verdict_word(const FileResult& r);
+
 // "file:123: violation: pulse-width 2.503 ms > 2.020 ms at 1.900030 s"
 std::string violation_line(const FileResult& r, const Violation& v);
 // A limit violated by no more than the capture's resolution (a scope's
