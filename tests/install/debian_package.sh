@@ -6,8 +6,9 @@
 . "$(dirname "$0")/lib.sh"
 command -v dpkg-deb >/dev/null && command -v dpkg-shlibdeps >/dev/null || { echo "dpkg-dev is not installed"; exit 77; }
 cpack --config "$build/CPackConfig.cmake" -B "$tmp/pkg" >"$tmp/cpack.log" 2>&1 || { cat "$tmp/cpack.log" >&2; fail "cpack"; }
-deb=$(ls "$tmp"/pkg/servoscope_*.deb 2>/dev/null | head -1)
-[ -n "$deb" ] || fail "cpack wrote no servoscope_*.deb: $(ls "$tmp/pkg")"
+debs=("$tmp"/pkg/servoscope_*.deb)
+deb=${debs[0]}
+[ -e "$deb" ] || fail "cpack wrote no servoscope_*.deb: $(ls "$tmp/pkg")"
 depends=$(dpkg-deb -f "$deb" Depends)
 echo "Depends: $depends"
 # the package names alone, a line each: "libc6 (>= 2.35), libzip4 (>= 1.0)" → libc6, libzip4
@@ -17,7 +18,9 @@ dpkg-deb -x "$deb" "$tmp/root"
 bin=$tmp/root/usr/bin/servoscope
 [ -x "$bin" ] || fail "the package holds no /usr/bin/servoscope"
 for lib in $(objdump -p "$bin" | awk '$1 == "NEEDED" { print $2 }'); do
-  path=$(ldconfig -p | awk -v l="$lib" '$1 == l && /x86-64/ { print $NF; exit }')
+  # (awk reads to the end: exiting early would kill ldconfig with SIGPIPE,
+  # which pipefail turns into a silent failure of the whole test)
+  path=$(ldconfig -p | awk -v l="$lib" '$1 == l && /x86-64/ && !found { print $NF; found = 1 }')
   [ -n "$path" ] || fail "$lib is not on this machine"
   # dpkg knows a library by the path its package installed (merged /usr:
   # /lib or /usr/lib), so both the link and its target are asked
