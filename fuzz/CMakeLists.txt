@@ -9,7 +9,7 @@
 # here into the build tree.
 set(SERVOSCOPE_FUZZ_TARGETS vcd csv timer_trace logs spec schedule elf sr saleae run_json)
 
-add_library(servoscope_fuzz_support STATIC harness.cpp capture_harness.cpp)
+add_library(servoscope_fuzz_support STATIC harness.cpp capture_harness.cpp pieces_check.cpp)
 target_link_libraries(servoscope_fuzz_support PUBLIC servoscope_core)
 target_compile_definitions(servoscope_fuzz_support PRIVATE SERVOSCOPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

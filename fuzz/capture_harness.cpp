@@ -1,8 +1,11 @@
 #include "capture_harness.hpp"
 
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "harness.hpp"
+#include "pieces_check.hpp"
 #include "servoscope/check/analysis.hpp"
 #include "servoscope/check/spec.hpp"
 #include "servoscope/report/report.hpp"
@@ -43,6 +46,17 @@ void check_capture(std::string_view input, std::string_view format) {
     outcomes[0].error = e.what();  // the reports still carry the error, as the CLI's do
   }
   write_reports(outcomes, o.spec, chunks.draw());
+}
+
+void check_pieces(std::string_view input, std::string_view format) {
+  Chunks draw(input);
+  const unsigned jobs = 2 + static_cast<unsigned>(draw.draw() % 3);
+  const std::size_t piece = 1 + draw.draw() % 512;
+  const std::string m = pieces_mismatch(input, format, jobs, piece, 1 + draw.draw() % 4096);
+  if (!m.empty()) {
+    std::fprintf(stderr, "reading in pieces differs from one pass:\n%s\n", m.c_str());
+    std::abort();
+  }
 }
 
 void write_reports(const std::vector<servoscope::FileOutcome>& outcomes, const servoscope::Spec* spec,

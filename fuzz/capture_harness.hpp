@@ -13,6 +13,11 @@ namespace fuzz {
 // `format`: a --format id, or "" to detect it as the CLI does.
 void check_capture(std::string_view input, std::string_view format);
 
+// Reads `input` in pieces on 2–4 threads, cut every 1–512 bytes (both drawn
+// from the input), and aborts when the sink hears anything the one-pass
+// read does not tell it.
+void check_pieces(std::string_view input, std::string_view format);
+
 // One of the report formats for `outcomes` (text, JSON, JUnit), chosen by
 // `choice`; without a spec, the measure report.
 void write_reports(const std::vector<servoscope::FileOutcome>& outcomes, const servoscope::Spec* spec,

@@ -1,6 +1,7 @@
 // libFuzzer harness: scope and logic-analyser CSV — dialect detection, the
 // dialect's header parser, the rows and, for analog channels, the level
-// estimation and edge finding — through check.
+// estimation and edge finding — through check; and read in pieces on
+// several threads against one pass.
 #include <string>
 
 #include "capture_harness.hpp"
@@ -15,6 +16,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string f = servoscope::detect_format("fuzz-input", input.substr(0, 64u << 10));
     csv = f != "vcd" && f != "timer-trace";
   });
-  if (csv) fuzz::check_capture(input, "");
+  if (csv) {
+    fuzz::check_capture(input, "");
+    fuzz::check_pieces(input, "");
+  }
   return 0;
 }

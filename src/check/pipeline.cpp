@@ -430,7 +430,7 @@ namespace {
 // in memory, else from the file (standard input for "-").
 std::string read_into(const std::string& file, const AnalysisOptions& options, CaptureSink& sink, Warnings& warnings) {
   return options.source ? read_capture(*options.source, capture_name(file), options.format, sink, warnings, options.analog)
-                        : read_capture(file, options.format, sink, warnings, options.analog, options.progress);
+                        : read_capture(file, options.format, sink, warnings, options.analog, options.progress, options.pieces);
 }
 
 FileResult analyse_once(const std::string& file, const AnalysisOptions& options) {

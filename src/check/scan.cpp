@@ -81,7 +81,7 @@ ScanResult scan_capture(const std::string& file, const AnalysisOptions& options)
   r.file = capture_name(file);
   ScanSink sink(options, r);
   Warnings warnings;
-  r.format = read_capture(file, options.format, sink, warnings, options.analog, options.progress);
+  r.format = read_capture(file, options.format, sink, warnings, options.analog, options.progress, options.pieces);
   for (std::size_t i = 0; i < r.channels.size(); ++i) {
     ChannelScan& c = r.channels[i];
     if (i >= kMaxScanned) {

@@ -39,7 +39,6 @@ struct CheckOptions {
   std::string bench;                 // a bench file: the same list, one line per servo
   CaptureOptions capture;
   std::string json, junit;
-  unsigned jobs = 0;
   std::size_t max_violations = 1000;
   std::size_t max_lines = 10;
   bool quiet = false;
@@ -87,6 +86,11 @@ std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions&
                                    std::vector<std::unique_ptr<PlotRecorder>>& recorders) {
   const std::size_t per_file = std::max<std::size_t>(1, signals.size());
   std::vector<FileOutcome> out(o.files.size() * per_file);
+  // the threads go to files first, and what is left over to each file's pieces
+  const unsigned jobs = o.capture.jobs ? o.capture.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned n = static_cast<unsigned>(std::min<std::size_t>(jobs, o.files.size()));
+  AnalysisOptions a_file = a;
+  a_file.pieces.jobs = std::max(1u, jobs / std::max(1u, n));
   std::atomic<std::size_t> next{0};
   auto work = [&] {
     for (std::size_t i; (i = next++) < o.files.size();) {
@@ -102,11 +106,11 @@ std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions&
       }
       try {
         if (req.empty()) {
-          AnalysisOptions ai = a;
+          AnalysisOptions ai = a_file;
           if (!recorders.empty()) ai.listener = recorders[i].get();
           out[i].result = analyse(o.files[i], ai);
         } else {
-          std::vector<FileResult> results = analyse_signals(o.files[i], a, req);
+          std::vector<FileResult> results = analyse_signals(o.files[i], a_file, req);
           for (std::size_t j = 0; j < results.size(); ++j) out[i * per_file + j].result = std::move(results[j]);
         }
       } catch (const InputError& e) {
@@ -130,8 +134,6 @@ std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions&
       }
     }
   };
-  unsigned n = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
-  n = static_cast<unsigned>(std::min<std::size_t>(n, o.files.size()));
   std::vector<std::thread> pool;
   for (unsigned k = 1; k < n; ++k) pool.emplace_back(work);
   work();
@@ -362,7 +364,6 @@ Run setup_check(CLI::App& app) {
   p->add_option("--plot-kind", o->plot_kind, "Kinds for --plot: timeline, histogram, period, lattice, zoom (comma-separated).")
       ->capture_default_str();
   p->add_option("--html", o->html, "Write a one-file HTML report: verdict, tables, violations and the plots as inline SVG.");
-  app.add_option("--jobs,-j", o->jobs, "Files checked at once (default: all cores).");
   app.add_option("--max-violations", o->max_violations,
                  "Violations kept per file for the reports; all are counted (0 = keep all).")
       ->capture_default_str();

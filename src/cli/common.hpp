@@ -2,6 +2,7 @@
 #pragma once
 #include <CLI/CLI.hpp>
 #include <charconv>
+#include <cstdlib>
 #include <cmath>
 #include <string>
 
@@ -15,6 +16,7 @@ struct CaptureOptions {
   std::string levels, min_width;
   double mid = 50, hysteresis = 10;
   std::string until;
+  unsigned jobs = 0;  // threads; 0 = all cores
 };
 
 // "50us", "0.05 ms", "50 µs", "2e-5" (seconds) → femtoseconds (base/units);
@@ -62,6 +64,9 @@ inline void add_capture_options(CLI::App& app, CaptureOptions& o) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 90.0));
   g->add_option("--min-width", o.min_width, "Drop glitches: edges closer than this (e.g. 50us).");
+  app.add_option("--jobs,-j", o.jobs,
+                 "Threads (default: all cores). A VCD or scope CSV file of 32 MB or more is read in pieces on\n"
+                 "them, with the same result as one thread; check also spreads several files over them.");
 }
 
 inline AnalysisOptions analysis_options(const CaptureOptions& o) {
@@ -74,6 +79,14 @@ inline AnalysisOptions analysis_options(const CaptureOptions& o) {
   if (!o.min_width.empty()) a.analog.min_width = parse_duration(o.min_width, "--min-width");
   if (!o.levels.empty()) a.analog.levels = parse_levels(o.levels);
   if (!o.until.empty()) a.until = parse_duration(o.until, "--until");
+  a.pieces.jobs = o.jobs;
+  // SERVOSCOPE_PIECES=MIN_BYTES,PIECE_BYTES: the tests cut small files
+  if (const char* p = std::getenv("SERVOSCOPE_PIECES")) {
+    const std::string_view v(p);
+    const auto comma = v.find(',');
+    std::from_chars(v.data(), v.data() + v.size(), a.pieces.min_bytes);
+    if (comma != std::string_view::npos) std::from_chars(v.data() + comma + 1, v.data() + v.size(), a.pieces.piece_bytes);
+  }
   return a;
 }
 

@@ -2,7 +2,7 @@
 # interface, format detection, signal selection, one reader per format, the
 # analog-to-edge conversion, and the logs that travel beside a capture.
 servoscope_stage(read
-  SOURCES file_source.cpp firmware_elf.cpp formats.cpp signal_select.cpp analog_edges.cpp
+  SOURCES file_source.cpp pieces.cpp firmware_elf.cpp formats.cpp signal_select.cpp analog_edges.cpp
           timer_trace_reader.cpp sensor_log.cpp sigrok_session.cpp saleae_binary.cpp
           vcd/vcd_reader.cpp
           csv/csv_reader.cpp csv/dialects.cpp csv/fields.cpp

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "servoscope/read/formats.hpp"
+#include "servoscope/read/pieces.hpp"
 #include "servoscope/read/sigrok_session.hpp"
 
 namespace servoscope {
@@ -82,6 +83,47 @@ class PrefixedSource : public ByteSource {
   bool given_ = false;
 };
 
+// A regular file read at offsets, for the pieces driver.
+class FileAccess final : public RandomAccess {
+ public:
+  FileAccess(std::string file, int fd, std::uint64_t size) : file_(std::move(file)), fd_(fd), size_(size) {}
+  ~FileAccess() override { ::close(fd_); }
+  FileAccess(const FileAccess&) = delete;
+  FileAccess& operator=(const FileAccess&) = delete;
+  std::uint64_t size() const override { return size_; }
+  std::size_t read_at(char* to, std::size_t n, std::uint64_t offset) const override {
+    std::size_t got = 0;
+    while (got < n && offset + got < size_) {
+      const ssize_t r = ::pread(fd_, to + got, n - got, static_cast<off_t>(offset + got));
+      if (r == 0) break;  // the file shrank while read
+      if (r < 0) {
+        if (errno == EINTR) continue;
+        os_error(file_, "cannot read");
+      }
+      got += static_cast<std::size_t>(r);
+    }
+    return got;
+  }
+
+ private:
+  std::string file_;
+  int fd_;
+  std::uint64_t size_;
+};
+
+// The file as a RandomAccess when it is a regular file of at least
+// `min_bytes`; else none (it is read as a stream).
+std::unique_ptr<FileAccess> open_for_pieces(const std::string& file, std::uint64_t min_bytes) {
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return nullptr;  // the stream's open says why
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || static_cast<std::uint64_t>(st.st_size) < min_bytes) {
+    ::close(fd);
+    return nullptr;
+  }
+  return std::make_unique<FileAccess>(file, fd, static_cast<std::uint64_t>(st.st_size));
+}
+
 }  // namespace
 
 std::unique_ptr<ByteSource> open_file_source(const std::string& file) { return std::make_unique<FileSource>(file); }
@@ -145,7 +187,19 @@ class CountingSource : public ByteSource {
 }  // namespace
 
 std::string read_capture(const std::string& file, std::string_view format, CaptureSink& sink, Warnings& warnings,
-                         const AnalogOptions& analog, ReadProgress* progress) {
+                         const AnalogOptions& analog, ReadProgress* progress, const PieceOptions& pieces) {
+  // a big regular file on several threads, where its reader can be cut
+  if (file != "-" && pieces.jobs != 1 && format != "sigrok-session")
+    if (auto in = open_for_pieces(file, pieces.min_bytes)) {
+      std::string head(kDetectHead, '\0');
+      head.resize(in->read_at(head.data(), head.size(), 0));
+      if (!is_zip(head)) {
+        std::string fmt_id = format.empty() ? detect_format(file, head) : std::string(format);
+        auto reader = make_reader(fmt_id, file, sink, warnings, analog);
+        read_in_pieces(*in, 0, *reader, pieces, progress);
+        return fmt_id;
+      }
+    }
   std::unique_ptr<ByteSource> source = open_file_source(file);
   if (progress) source = std::make_unique<CountingSource>(std::move(source), *progress);
   // a zip (a sigrok session) is read by libzip from the file, not as a stream

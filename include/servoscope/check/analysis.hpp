@@ -13,6 +13,7 @@
 
 #include "servoscope/read/analog_edges.hpp"
 #include "servoscope/read/byte_source.hpp"
+#include "servoscope/read/pieces.hpp"
 #include "servoscope/read/firmware_elf.hpp"
 #include "servoscope/check/checker.hpp"
 #include "servoscope/base/diagnostic.hpp"
@@ -43,6 +44,7 @@ struct AnalysisOptions {
   Femtos until = -1;                   // the recording ran this long (from time 0): its true end, ≥ the file's
   ByteSource* source = nullptr;        // read from here, not from the file (which then only names it)
   ReadProgress* progress = nullptr;    // told of each chunk as the file is read (a progress line)
+  PieceOptions pieces;                 // a big file read on several threads (read/pieces.hpp); one by default
 
   // Where the Para-analyzer state comes from (at most one of the first three;
   // sensors may also come with a state signal or log, to check para-state):

@@ -112,9 +112,13 @@ class CaptureSink {
   virtual void on_end(Tick start, Tick end) = 0;
 };
 
+class Splittable;  // pieces.hpp
+
 class Reader {
  public:
   virtual ~Reader() = default;
+  // A reader whose body several threads may read in pieces; most cannot.
+  virtual Splittable* splittable() { return nullptr; }
   virtual void feed(std::string_view chunk) = 0;  // any size, even one byte
   virtual void finish() = 0;                      // end of input
   virtual bool done() const { return false; }     // nothing more is wanted

@@ -11,6 +11,7 @@
 #include "servoscope/read/analog_edges.hpp"
 #include "servoscope/read/byte_source.hpp"
 #include "servoscope/read/capture.hpp"
+#include "servoscope/read/pieces.hpp"
 #include "servoscope/base/diagnostic.hpp"
 
 namespace servoscope {
@@ -37,8 +38,11 @@ inline std::string capture_name(const std::string& file) { return file == "-" ? 
 // reader of `format` ("" = detect) and returns the format used. Throws
 // InputError for unreadable files.
 // `progress`, when given, is told of each chunk of a file read as a stream.
+// A regular file of at least `pieces.min_bytes` is read on `pieces.jobs`
+// threads where its format allows (pieces.hpp), with the same result.
 std::string read_capture(const std::string& file, std::string_view format, CaptureSink& sink, Warnings& warnings,
-                         const AnalogOptions& analog = {}, ReadProgress* progress = nullptr);
+                         const AnalogOptions& analog = {}, ReadProgress* progress = nullptr,
+                         const PieceOptions& pieces = {});
 
 // The same from `source`; `file` names the input in messages. Detection sees
 // at least the first 64 KiB (or all of a shorter input), however small the

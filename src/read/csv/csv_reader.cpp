@@ -5,6 +5,7 @@
 
 #include "csv_fast_row.hpp"
 #include "csv_layout.hpp"
+#include "servoscope/read/pieces.hpp"
 #include "servoscope/base/units.hpp"
 #include "servoscope/read/csv_reader.hpp"
 #include "servoscope/read/signal_select.hpp"
@@ -17,7 +18,17 @@ constexpr std::size_t kMaxLine = 1u << 20;
 constexpr std::size_t kMaxChannels = 4096;  // instruments have 1 to 64; a data logger a few hundred
 constexpr Femtos kFsPerTick = 1000;        // CSV times are picoseconds
 
-class CsvReader final : public Reader {
+// The fast path's rows of one piece, as a worker read them.
+struct CsvPiece final : ParsedPiece {
+  struct Row {
+    Tick t;
+    double v;  // scaled
+  };
+  std::vector<Row> rows;
+  std::size_t parsed = 0;  // bytes they span
+};
+
+class CsvReader final : public Reader, public Splittable {
  public:
   CsvReader(std::string dialect, std::string file, CaptureSink& sink, Warnings& w, const AnalogOptions& a)
       : dialect_(std::move(dialect)), file_(std::move(file)), sink_(sink), warnings_(w), analog_(a) {}
@@ -117,32 +128,84 @@ class CsvReader final : public Reader {
     const char sep = L_.sep;
     const int exp10 = static_cast<int>(time_exp10_);
     while (p < e) {
-      Decimal dt, dv;
-      const char* q = csv::scan_decimal(p, e, sep, dt);
-      if (!q || q == e || *q != sep) return p;
-      q = csv::scan_decimal(q + 1, e, sep, dv);
-      if (!q) return p;
-      if (q < e && *q == '\r') ++q;
-      if (q == e) return p;
-      if (*q != '\n') {
-        if (*q != sep) return p;
-        q = static_cast<const char*>(std::memchr(q, '\n', static_cast<std::size_t>(e - q)));
-        if (!q) return p;
-      }
-      Femtos fs;
+      Tick t;
       double v;
-      if (!femtos_of(dt, exp10, fs) || !decimal_to_double(dv, v)) return p;
-      const Tick t = fs >= 0 ? fs / kFsPerTick : -((-fs + kFsPerTick - 1) / kFsPerTick);
-      if (t < last_t_) return p;
+      const char* q = fast_row(p, e, sep, exp10, t, v);
+      if (!q || t < last_t_) return p;
       ++line_;
       last_t_ = t;
       ++rows_;
       edges.sample(t, v * scale, line_);
-      p = q + 1;
+      p = q;
     }
     return p;
   }
 
+  // One row `time,value[,…]\n` at p: its time and value, and the next row's
+  // start; null when the row is cut by `e` or is one for the general path.
+  static const char* fast_row(const char* p, const char* const e, char sep, int exp10, Tick& t, double& v) {
+    Decimal dt, dv;
+    const char* q = csv::scan_decimal(p, e, sep, dt);
+    if (!q || q == e || *q != sep) return nullptr;
+    q = csv::scan_decimal(q + 1, e, sep, dv);
+    if (!q) return nullptr;
+    if (q < e && *q == '\r') ++q;
+    if (q == e) return nullptr;
+    if (*q != '\n') {
+      if (*q != sep) return nullptr;
+      q = static_cast<const char*>(std::memchr(q, '\n', static_cast<std::size_t>(e - q)));
+      if (!q) return nullptr;
+    }
+    Femtos fs;
+    if (!femtos_of(dt, exp10, fs) || !decimal_to_double(dv, v)) return nullptr;
+    t = fs >= 0 ? fs / kFsPerTick : -((-fs + kFsPerTick - 1) / kFsPerTick);
+    return q + 1;
+  }
+
+ public:
+  // ---- pieces (read/pieces.hpp): the fast path's rows, from any row -------
+  Splittable* splittable() override { return this; }
+  bool can_split() const override { return fast_ && tail_.empty() && rows_ >= 2 && !done_ && !in_head_; }
+  bool starts_piece(const char*, const char*) const override { return true; }
+
+  void parse(std::string_view piece, std::unique_ptr<ParsedPiece>& parsed) const override {
+    if (!parsed) parsed = std::make_unique<CsvPiece>();
+    auto* out = static_cast<CsvPiece*>(parsed.get());
+    out->rows.clear();
+    const double scale = chans_[0].scale;
+    const char* p = piece.data();
+    const char* const e = p + piece.size();
+    Tick last = INT64_MIN;
+    for (Tick t; p < e; last = t) {
+      double v;
+      const char* q = fast_row(p, e, L_.sep, static_cast<int>(time_exp10_), t, v);
+      if (!q || t < last) break;
+      out->rows.push_back({t, v * scale});
+      p = q;
+    }
+    out->parsed = static_cast<std::size_t>(p - piece.data());
+  }
+
+  std::size_t replay(ParsedPiece& parsed, std::string_view piece) override {
+    auto& p = static_cast<CsvPiece&>(parsed);
+    if (!can_split() || (!p.rows.empty() && p.rows.front().t < last_t_)) {
+      feed(piece);
+      return 0;
+    }
+    AnalogEdges& edges = *chans_[0].edges;
+    for (const CsvPiece::Row& r : p.rows) {
+      ++line_;
+      last_t_ = r.t;
+      ++rows_;
+      edges.sample(r.t, r.v, line_);
+    }
+    // the rest (a row the fast path declines, or a last row without a
+    // newline) as the one-pass reader reads it
+    if (p.parsed < piece.size()) feed(piece.substr(p.parsed));
+    return p.parsed;
+  }
+
+ private:
   void line(std::string_view text) {
     ++line_;
     if (!text.empty() && text.back() == '\r') text.remove_suffix(1);

@@ -11,8 +11,11 @@
 #include <array>
 #include <charconv>
 #include <cstring>
+#include <optional>
 #include <string_view>
 #include <unordered_map>
+
+#include "servoscope/read/pieces.hpp"
 
 namespace servoscope {
 namespace {
@@ -57,12 +60,110 @@ Value decode_bits(const char* b, const char* e, int bit) {
   return v;
 }
 
-class VcdReader final : public Reader {
+// Where the body's scan stands between tokens.
+enum class Body : std::uint8_t { normal, comment, vector_id, real_id };
+
+using IdMap = std::unordered_map<std::string, std::int32_t, StringHash, std::equal_to<>>;
+
+// A piece of the body as a worker thread read it: the value changes it
+// found, with lines counted from the piece's first, and the state it ended in.
+struct VcdEvent {
+  Tick t;
+  std::uint64_t bits;
+  std::uint32_t probe, line;
+  bool known;
+};
+class VcdPiece final : public ParsedPiece, public CaptureSink {
+ public:
+  std::vector<Probe> on_header(const CaptureHeader&) override { return {}; }
+  void on_value(std::size_t probe, Tick t, Value v, std::uint32_t line) override {
+    events.push_back({t, v.bits, static_cast<std::uint32_t>(probe), line, v.known});
+  }
+  void on_start(Tick) override { odd = true; }
+  void reset() {  // for the next piece, keeping the buffer
+    events.clear();
+    error.reset();
+    warnings = {};
+    odd = false;
+  }
+  void on_end(Tick, Tick) override { odd = true; }
+
+  std::vector<VcdEvent> events;
+  std::optional<InputError> error;
+  Body body = Body::normal;
+  std::string_view section;  // a literal's view
+  std::string pending, tail;
+  Tick time = 0;
+  std::uint32_t lines = 1;
+  Warnings warnings;
+  bool odd = false;  // it did what a piece cannot (told a start): the piece is read again in one pass
+};
+
+class VcdReader final : public Reader, public Splittable {
  public:
   VcdReader(std::string file, CaptureSink& sink, Warnings& warnings)
-      : file_(std::move(file)), sink_(sink), warnings_(warnings) {
+      : file_(std::move(file)), sink_(&sink), warnings_(&warnings) {
     header_.format = "vcd";
     id1_.fill(-1);
+  }
+  VcdReader(const VcdReader&) = delete;
+  VcdReader& operator=(const VcdReader&) = delete;
+
+  Splittable* splittable() override { return this; }
+
+  // ---- pieces (read/pieces.hpp) ----------------------------------------------
+  // A piece starts at a `#time` line: the time is then its own, and a piece
+  // assumes nothing else open (no $comment, section or half-read change).
+  bool can_split() const override {
+    return mode_ == Mode::body && body_ == Body::normal && section_.empty() && tail_.empty() && have_time_ && !done_;
+  }
+  bool starts_piece(const char* line, const char* end) const override { return line < end && *line == '#'; }
+
+  void parse(std::string_view piece, std::unique_ptr<ParsedPiece>& parsed) const override {
+    if (!parsed) parsed = std::make_unique<VcdPiece>();
+    auto* out = static_cast<VcdPiece*>(parsed.get());
+    out->reset();
+    VcdReader r(*this, *out, out->warnings);
+    try {
+      r.feed(piece);
+    } catch (const InputError& e) {
+      out->error = e;
+    }
+    out->body = r.body_;
+    out->section = r.section_;
+    out->pending = std::move(r.pending_value_);
+    out->time = r.time_;
+    out->lines = r.line_;
+    out->tail = std::move(r.tail_);
+  }
+
+  std::size_t replay(ParsedPiece& parsed, std::string_view piece) override {
+    auto& p = static_cast<VcdPiece&>(parsed);
+    // the piece assumed a body with nothing open and a first time stamp no
+    // earlier than the last: else the one-pass reader reads it (and says
+    // what is wrong, where)
+    std::uint64_t first = 0;
+    const char* e = piece.data() + piece.size();
+    const auto r = piece.size() > 1 ? std::from_chars(piece.data() + 1, e, first) : std::from_chars_result{e, std::errc::invalid_argument};
+    if (!can_split() || p.odd || !p.warnings.list().empty() || r.ec != std::errc() ||
+        first > static_cast<std::uint64_t>(INT64_MAX) || static_cast<Tick>(first) < time_) {
+      feed(piece);
+      return 0;
+    }
+    const std::uint32_t base = line_ - 1;
+    for (const VcdEvent& v : p.events) sink_->on_value(v.probe, v.t, Value{v.bits, v.known}, v.line + base);
+    if (p.error) {
+      Location at = p.error->where();
+      if (at.line) at.line += base;
+      throw InputError(at, p.error->message());
+    }
+    body_ = p.body;
+    section_ = p.section;
+    pending_value_ = std::move(p.pending);
+    time_ = p.time;
+    line_ = p.lines + base;
+    tail_ = std::move(p.tail);
+    return piece.size();
   }
 
   void feed(std::string_view chunk) override {
@@ -111,8 +212,8 @@ class VcdReader final : public Reader {
     if (body_ != Body::normal) fail_line(last, "file ends in the middle of a value change (truncated file?)");
     if (!section_.empty())
       fail_line(last, fmt::format("file ends inside {} (no $end: truncated file?)", section_));
-    if (!have_time_ && !values_before_time_) sink_.on_start(0);
-    sink_.on_end(have_time_ ? start_ : 0, time_);
+    if (!have_time_ && !values_before_time_) sink_->on_start(0);
+    sink_->on_end(have_time_ ? start_ : 0, time_);
   }
 
   bool done() const override { return done_; }
@@ -120,7 +221,16 @@ class VcdReader final : public Reader {
  private:
   enum class Mode : std::uint8_t { header, body };
   enum class Cmd : std::uint8_t { none, timescale, scope, upscope, var, enddefinitions, skip };
-  enum class Body : std::uint8_t { normal, comment, vector_id, real_id };
+
+  // The reader of one piece of `parent`'s body: the parent's tables (its
+  // identifier map shared, read only), at a time stamp, nothing open.
+  VcdReader(const VcdReader& parent, CaptureSink& sink, Warnings& warnings)
+      : file_(parent.file_), sink_(&sink), warnings_(&warnings), mode_(Mode::body), max_tick_(parent.max_tick_),
+        id1_(parent.id1_), fast1_(parent.fast1_), ids_(parent.ids_), have_time_(true),
+        values_before_time_(parent.values_before_time_), probes_(parent.probes_), probe_head_(parent.probe_head_),
+        probe_next_(parent.probe_next_) {
+    header_.timescale = parent.header_.timescale;
+  }
 
   [[noreturn]] void fail(const char* at, const std::string& msg) const {
     throw InputError({file_, line_, static_cast<std::uint32_t>(at - line_start_ + 1)}, msg);
@@ -204,7 +314,7 @@ class VcdReader final : public Reader {
 
   void deliver(std::int32_t head, const char* vb, const char* ve) {
     for (std::int32_t k = head; k >= 0; k = probe_next_[static_cast<std::size_t>(k)])
-      sink_.on_value(static_cast<std::size_t>(k), time_, decode_bits(vb, ve, probes_[static_cast<std::size_t>(k)].bit), line_);
+      sink_->on_value(static_cast<std::size_t>(k), time_, decode_bits(vb, ve, probes_[static_cast<std::size_t>(k)].bit), line_);
   }
 
   // Handles the token [t, e) and returns where scanning resumes.
@@ -277,7 +387,7 @@ class VcdReader final : public Reader {
     if (!have_time_) {
       have_time_ = true;
       start_ = values_before_time_ ? 0 : now;
-      if (!values_before_time_) sink_.on_start(start_);
+      if (!values_before_time_) sink_->on_start(start_);
     } else if (now < time_) {
       if (unterminated_)
         fail(t, fmt::format("file ends inside a time stamp: #{} after #{} on a last line without a newline "
@@ -290,8 +400,8 @@ class VcdReader final : public Reader {
 
   std::int32_t lookup(const char* b, const char* e) const {
     if (e - b == 1) return id1_[static_cast<unsigned char>(*b)];
-    auto it = ids_.find(std::string_view(b, static_cast<std::size_t>(e - b)));
-    return it == ids_.end() ? -1 : it->second;
+    auto it = ids_->find(std::string_view(b, static_cast<std::size_t>(e - b)));
+    return it == ids_->end() ? -1 : it->second;
   }
 
   // A change of id [ib, ie) to value bits [vb, ve).
@@ -306,7 +416,7 @@ class VcdReader final : public Reader {
 
   // Values before the first time stamp (simavr writes no #0) are at time 0.
   void first_value_before_time() {
-    if (!values_before_time_) sink_.on_start(0);
+    if (!values_before_time_) sink_->on_start(0);
     values_before_time_ = true;
   }
 
@@ -372,7 +482,7 @@ class VcdReader final : public Reader {
       else if (tok == "$dumpvars" || tok == "$dumpall" || tok == "$dumpon" || tok == "$dumpoff")
         fail(t, fmt::format("{} before $enddefinitions", tok));
       else {
-        warnings_.add({file_, line_, cmd_col_}, fmt::format("unknown header command {} skipped", printable(tok)));
+        warnings_->add({file_, line_, cmd_col_}, fmt::format("unknown header command {} skipped", printable(tok)));
         cmd_ = Cmd::skip;
       }
       return;
@@ -473,10 +583,10 @@ class VcdReader final : public Reader {
     if (it < 0) {
       it = static_cast<std::int32_t>(header_.signal_count++);
       if (v.id.size() == 1) id1_[static_cast<unsigned char>(v.id[0])] = it;
-      else ids_.emplace(v.id, it);
+      else own_ids_.emplace(v.id, it);
       signal_width_.push_back(v.width);
     } else if (signal_width_[static_cast<std::size_t>(it)] != v.width) {
-      warnings_.add({file_, cmd_line_, cmd_col_},
+      warnings_->add({file_, cmd_line_, cmd_col_},
                     fmt::format("identifier '{}' declared again with size {} (was {})", v.id, v.width,
                                 signal_width_[static_cast<std::size_t>(it)]));
     }
@@ -489,7 +599,7 @@ class VcdReader final : public Reader {
   void parse_range(const std::string& range, VarInfo& v) {
     // [msb:lsb] or [bit]
     if (range.size() < 3 || range.front() != '[' || range.back() != ']') {
-      warnings_.add({file_, cmd_line_, cmd_col_}, fmt::format("range '{}' not understood, ignored", printable(range)));
+      warnings_->add({file_, cmd_line_, cmd_col_}, fmt::format("range '{}' not understood, ignored", printable(range)));
       return;
     }
     std::string_view in(range.data() + 1, range.size() - 2);
@@ -502,7 +612,7 @@ class VcdReader final : public Reader {
     bool ok = colon == std::string_view::npos ? num(in, msb) && num(in, lsb)
                                               : num(in.substr(0, colon), msb) && num(in.substr(colon + 1), lsb);
     if (!ok) {
-      warnings_.add({file_, cmd_line_, cmd_col_}, fmt::format("range '{}' not understood, ignored", printable(range)));
+      warnings_->add({file_, cmd_line_, cmd_col_}, fmt::format("range '{}' not understood, ignored", printable(range)));
       return;
     }
     v.msb = msb;
@@ -511,7 +621,7 @@ class VcdReader final : public Reader {
 
   void start_body() {
     mode_ = Mode::body;
-    probes_ = sink_.on_header(header_);
+    probes_ = sink_->on_header(header_);
     probe_head_.assign(header_.signal_count, -1);
     probe_next_.assign(probes_.size(), -1);
     // build each signal's list of probes, in probe order
@@ -529,8 +639,8 @@ class VcdReader final : public Reader {
   }
 
   std::string file_;
-  CaptureSink& sink_;
-  Warnings& warnings_;
+  CaptureSink* sink_;
+  Warnings* warnings_;
   std::string tail_;
   std::uint32_t line_ = 1;
   const char* line_start_ = nullptr;
@@ -549,7 +659,8 @@ class VcdReader final : public Reader {
   Tick max_tick_ = INT64_MAX / Timescale{}.fs_per_tick;  // the last instant 64 bits of femtoseconds hold, set with the timescale
   std::array<std::int32_t, 256> id1_;
   std::array<std::int32_t, 256> fast1_;
-  std::unordered_map<std::string, std::int32_t, StringHash, std::equal_to<>> ids_;
+  IdMap own_ids_;                // multi-character ids (a piece's reader has none: it reads its parent's)
+  const IdMap* ids_ = &own_ids_;
   std::vector<std::uint32_t> signal_width_;
 
   // body state
