@@ -15,6 +15,14 @@ option(SERVOSCOPE_TESTS "Build the tests" ON)
 option(SERVOSCOPE_FUZZ "Build the fuzz harnesses as libFuzzer fuzzers (clang; scripts/fuzz)" OFF)
 option(SERVOSCOPE_UNITY "Compile each stage's sources in batches (faster builds)" ON)
 
+# mold links the forty test programs several times faster than GNU ld (the
+# sanitizer build's most of all); the same binaries with either
+option(SERVOSCOPE_MOLD "Link with mold when it is installed" ON)
+find_program(SERVOSCOPE_MOLD_PATH mold)
+if(SERVOSCOPE_MOLD AND SERVOSCOPE_MOLD_PATH)
+  add_link_options(-fuse-ld=mold)
+endif()
+
 add_compile_options(-Wall -Wextra)
 if(SERVOSCOPE_WERROR)
   add_compile_options(-Werror)

@@ -5,11 +5,19 @@ include(GoogleTest)
 # The suites mirror the stages: tests/STAGE/test_*.cpp.
 # GoogleTest, fmt and nlohmann-json are parsed once for all of them: a
 # precompiled header made with the first suite and reused by the others.
+# Regular expressions are compiled once, in text_match.cpp (each file that
+# instantiated <regex> itself was among the slowest of the build).
+add_library(servoscope_test_support STATIC text_match.cpp)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 with the sanitizers at -O1 sees std::regex's std::function members
+  # as maybe uninitialized (a false alarm inside libstdc++)
+  target_compile_options(servoscope_test_support PRIVATE -Wno-maybe-uninitialized)
+endif()
 set(servoscope_pch_owner "")
 function(servoscope_test stage name)
   add_executable(${name} ${stage}/${name}.cpp)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE servoscope_core GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_link_libraries(${name} PRIVATE servoscope_core servoscope_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE
     SERVOSCOPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SERVOSCOPE_BINARY="$<TARGET_FILE:servoscope>")

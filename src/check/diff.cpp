@@ -54,6 +54,7 @@ RunFigures run_figures(const FileResult& r) {
       st.violations = r.violations.count_in_state(s);
       f.states.push_back(st);
     }
+  for (const auto& d : r.doubts) f.doubts.push_back(d.figure + ": " + d.reason);
   return f;
 }
 
@@ -103,6 +104,15 @@ class JsonRun {
     f.width_mean = seconds(w, "mean", where + ".width_s");
     f.width_min = seconds(w, "min", where + ".width_s");
     f.width_max = seconds(w, "max", where + ".width_s");
+    if (const auto it = o.find("uncertain"); it != o.end()) {
+      if (!it->is_array()) fail(where + ".uncertain is not an array");
+      for (const json& d : *it) {
+        if (!d.is_object() || !d.contains("figure") || !d["figure"].is_string() || !d.contains("reason") ||
+            !d["reason"].is_string())
+          fail(where + ".uncertain holds an entry without a figure and a reason");
+        f.doubts.push_back(d["figure"].get<std::string>() + ": " + d["reason"].get<std::string>());
+      }
+    }
     const json& p = object(o, "period_s", where);
     if (count(p, "count", where + ".period_s") > 1) f.period_jitter = seconds(p, "stddev", where + ".period_s");
     if (const auto it = o.find("violation_counts"); it != o.end()) {
@@ -240,6 +250,14 @@ SignalDiff diff_runs(const RunFigures& base, const RunFigures& now, const Spec& 
   d.regression = false;
   for (const auto& c : d.changes) d.regression = d.regression || c.regression;
   for (auto v : d.violation_change) d.regression = d.regression || v > 0;
+  // what the evidence cannot show: unchanged figures prove nothing when
+  // there were none, or when check doubted them
+  for (int k = 0; k < 2; ++k) {
+    const RunFigures* run = k == 0 ? &base : &now;
+    const char* which = k == 0 ? "the base run" : "the new run";
+    if (run->pulses == 0) d.cannot_tell.push_back(fmt::format("{} has no pulse on {}: nothing to compare", which, run->signal));
+    for (const auto& why : run->doubts) d.cannot_tell.push_back(fmt::format("{} is uncertain: {}", which, why));
+  }
   return d;
 }
 

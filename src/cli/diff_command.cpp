@@ -100,8 +100,8 @@ int run(const DiffOptions& o) {
       std::fprintf(stderr, "servoscope: warning: %s holds %zu signals, %s %zu: the signals of %s are compared\n", o.base.c_str(),
                    base.size(), o.now.c_str(), now.size(), o.now.c_str());
   }
-  bool regression = false;
-  for (const auto& d : diffs) regression = regression || d.regression;
+  bool regression = false;  // or a diff that cannot tell: exit 1 either way
+  for (const auto& d : diffs) regression = regression || d.regression || d.uncertain();
   if (!o.quiet && !json.is_stdout()) {
     std::cout << fmt::format("limits{}: mean width ±{:g} µs, shortest and longest ±{:g} µs, period jitter +{:g} µs\n",
                              spec ? " (" + o.spec + " [regression])" : " (defaults; a spec's [regression] sets them)",
@@ -166,7 +166,9 @@ Run setup_diff(CLI::App& app) {
       "Examples:\n"
       "  servoscope check old.vcd --spec specs/corridor-robot.toml --state-signal PORTD --json base.json\n"
       "  servoscope diff base.json new.vcd --spec specs/corridor-robot.toml --state-signal PORTD\n"
-      "Exit status: 0 no regression, 1 a regression, 2 a run that cannot be read.");
+      "A run with no pulse, or whose evidence check doubted (its verdict uncertain), cannot show that\n"
+      "nothing moved: the diff then says CANNOT TELL and why.\n"
+      "Exit status: 0 no regression on sound evidence, 1 a regression or cannot tell, 2 a run that cannot be read.");
   return [o] { return run(*o); };
 }
 

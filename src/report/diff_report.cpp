@@ -50,14 +50,19 @@ std::vector<std::string> regressions(const SignalDiff& d) {
   return out;
 }
 
+// The signal's verdict: a regression outranks a doubt.
+std::string_view diff_verdict(const SignalDiff& d) {
+  return d.regression ? "REGRESSION" : d.uncertain() ? "CANNOT TELL" : "no regression";
+}
+
 }  // namespace
 
 void write_diff_text(std::ostream& out, const std::vector<SignalDiff>& diffs, bool all_figures) {
-  std::size_t regressed = 0;
+  std::size_t regressed = 0, untold = 0;
   for (const auto& d : diffs) {
     regressed += d.regression;
-    out << fmt::format("\nsignal {}: {}\n  base {}\n  new  {}\n", d.signal, d.regression ? "REGRESSION" : "no regression",
-                       d.base_file, d.new_file);
+    untold += !d.regression && d.uncertain();
+    out << fmt::format("\nsignal {}: {}\n  base {}\n  new  {}\n", d.signal, diff_verdict(d), d.base_file, d.new_file);
     out << fmt::format("  {:<22} {:<15} {:>14} {:>14} {:>13}  {}\n", "", "figure", "base", "new", "shift", "limit");
     for (const auto& c : d.changes) {
       // states whose figures stayed inside their limits are one line each unless --all
@@ -67,18 +72,24 @@ void write_diff_text(std::ostream& out, const std::vector<SignalDiff>& diffs, bo
     }
     if (const std::string s = counts_text(d, true); !s.empty()) out << "  new violations: " << s << "\n";
     if (const std::string s = counts_text(d, false); !s.empty()) out << "  vanished violations: " << s << "\n";
+    for (const auto& why : d.cannot_tell) out << "  cannot tell: " << why << "\n";
   }
-  out << fmt::format("\n{} signal{} compared: {} regressed\n", diffs.size(), diffs.size() == 1 ? "" : "s", regressed);
+  out << fmt::format("\n{} signal{} compared: {} regressed", diffs.size(), diffs.size() == 1 ? "" : "s", regressed);
+  if (untold) out << fmt::format(", {} cannot tell", untold);
+  out << "\n";
   for (const auto& d : diffs)
     for (const auto& why : regressions(d)) out << fmt::format("REGRESSION: {}: {}\n", d.signal, why);
+  for (const auto& d : diffs)
+    for (const auto& why : d.cannot_tell) out << fmt::format("CANNOT TELL: {}: {}\n", d.signal, why);
 }
 
 std::string json_diff(const std::vector<SignalDiff>& diffs) {
   using nlohmann::json;
   json all = json::array();
-  bool any = false;
+  bool any = false, untold = false;
   for (const auto& d : diffs) {
     any = any || d.regression;
+    untold = untold || d.uncertain();
     json changes = json::array();
     for (const auto& c : d.changes) {
       auto v = [&](std::optional<Femtos> x) {
@@ -102,21 +113,22 @@ std::string json_diff(const std::vector<SignalDiff>& diffs) {
     }
     all.push_back({{"signal", d.signal}, {"base", d.base_file}, {"new", d.new_file}, {"regression", d.regression},
                    {"changes", changes}, {"new_violations", appeared}, {"vanished_violations", vanished},
-                   {"regressions", regressions(d)}});
+                   {"regressions", regressions(d)}, {"uncertain", d.uncertain()}, {"cannot_tell", d.cannot_tell}});
   }
-  return json{{"regression", any}, {"signals", all}}.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  return json{{"regression", any}, {"uncertain", untold}, {"signals", all}}.dump(2, ' ', false,
+                                                                               nlohmann::json::error_handler_t::replace);
 }
 
 void write_diff_junit(std::ostream& out, const std::vector<SignalDiff>& diffs) {
   std::size_t tests = 0, failures = 0;
   for (const auto& d : diffs)
     for (const auto& c : d.changes) tests += c.judged, failures += c.regression;
-  for (const auto& d : diffs) ++tests, failures += !counts_text(d, true).empty();
+  for (const auto& d : diffs) tests += 2, failures += !counts_text(d, true).empty() + d.uncertain();
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   out << fmt::format("<testsuites name=\"servoscope diff\" tests=\"{}\" failures=\"{}\" errors=\"0\">\n", tests, failures);
   for (const auto& d : diffs) {
     const std::string suite = xml_escape(d.new_file + ":" + d.signal);
-    std::size_t t = 1, f = !counts_text(d, true).empty();
+    std::size_t t = 2, f = !counts_text(d, true).empty() + d.uncertain();
     for (const auto& c : d.changes) t += c.judged, f += c.regression;
     out << fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"0\" skipped=\"0\">\n", suite, t, f);
     for (const auto& c : d.changes) {
@@ -134,6 +146,15 @@ void write_diff_junit(std::ostream& out, const std::vector<SignalDiff>& diffs) {
     out << fmt::format("    <testcase classname=\"{}\" name=\"violations\"", suite);
     if (appeared.empty()) out << "/>\n";
     else out << fmt::format(">\n      <failure type=\"regression\" message=\"new violations: {}\"/>\n    </testcase>\n", xml_escape(appeared));
+    // the evidence itself: a diff of runs without pulses, or in doubt, is no pass
+    out << fmt::format("    <testcase classname=\"{}\" name=\"evidence\"", suite);
+    if (!d.uncertain()) {
+      out << "/>\n";
+    } else {
+      std::string all;
+      for (const auto& why : d.cannot_tell) all += (all.empty() ? "" : "; ") + why;
+      out << fmt::format(">\n      <failure type=\"uncertain\" message=\"cannot tell: {}\"/>\n    </testcase>\n", xml_escape(all));
+    }
     out << "  </testsuite>\n";
   }
   out << "</testsuites>\n";
@@ -148,7 +169,15 @@ void write_diff_annotations(std::ostream& out, const std::vector<SignalDiff>& di
         out << github_command("error", {d.new_file, 0, 0}, fmt::format("servoscope diff: {}", d.signal), why, workspace);
         ++shown;
       }
-  if (total) out << github_command("error", {}, "servoscope diff: REGRESSION", fmt::format("{} regression{} ({} shown)", total, total == 1 ? "" : "s", shown), workspace);
+  std::size_t untold = 0;
+  for (const auto& d : diffs)
+    for (const auto& why : d.cannot_tell)
+      if (shown < 9) {
+        out << github_command("warning", {d.new_file, 0, 0}, fmt::format("servoscope diff: {} cannot tell", d.signal), why, workspace);
+        ++shown, ++untold;
+      }
+  if (total) out << github_command("error", {}, "servoscope diff: REGRESSION", fmt::format("{} regression{} ({} shown)", total, total == 1 ? "" : "s", shown - untold), workspace);
+  else if (untold) out << github_command("warning", {}, "servoscope diff: CANNOT TELL", fmt::format("{} signal{} compared on evidence that cannot show the timing unchanged", diffs.size(), diffs.size() == 1 ? "" : "s"), workspace);
   else out << github_command("notice", {}, "servoscope diff: no regression", fmt::format("{} signal{} compared", diffs.size(), diffs.size() == 1 ? "" : "s"), workspace);
 }
 

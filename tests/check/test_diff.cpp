@@ -120,3 +120,53 @@ TEST(Diff, TheCommand) {
   EXPECT_EQ(e.status, 2);
   EXPECT_NE(e.err.find(bad + ": error: entry 1 has no string 'file'"), std::string::npos) << e.err;
 }
+
+// Unchanged figures prove nothing when there are none, or when check
+// doubted the evidence: the diff cannot tell, says why, and is no pass.
+TEST(Diff, RunsWithoutPulsesOrInDoubtCannotTell) {
+  RunFigures empty;
+  empty.file = "silent.vcd";
+  empty.signal = "OC1A";
+  const SignalDiff d = diff_runs(empty, empty, Spec{});
+  EXPECT_FALSE(d.regression);
+  ASSERT_EQ(d.cannot_tell.size(), 2u);
+  EXPECT_EQ(d.cannot_tell[0], "the base run has no pulse on OC1A: nothing to compare");
+  EXPECT_EQ(d.cannot_tell[1], "the new run has no pulse on OC1A: nothing to compare");
+
+  RunFigures doubted = run(1500 * us);
+  doubted.doubts.push_back("time: 3 of 100 rows repeat the time stamp before them");
+  const SignalDiff u = diff_runs(run(1500 * us), doubted, Spec{});
+  EXPECT_FALSE(u.regression);
+  ASSERT_EQ(u.cannot_tell.size(), 1u);
+  EXPECT_EQ(u.cannot_tell[0], "the new run is uncertain: time: 3 of 100 rows repeat the time stamp before them");
+  EXPECT_TRUE(diff_runs(run(1500 * us), run(1500 * us), Spec{}).cannot_tell.empty());
+
+  // the doubts come through check's JSON too
+  const auto figs = parse_run_json(R"({"file": "a.csv", "signal": "CH1", "count": 5,
+    "width_s": {"mean": 0.0015, "min": 0.0015, "max": 0.0015}, "period_s": {"count": 4, "stddev": 0},
+    "uncertain": [{"figure": "edges", "reason": "the levels are not clear", "line": null}]})", "run.json");
+  ASSERT_EQ(figs.size(), 1u);
+  ASSERT_EQ(figs[0].doubts.size(), 1u);
+  EXPECT_EQ(figs[0].doubts[0], "edges: the levels are not clear");
+}
+
+// The command: two captures of a line that never pulses gave "no
+// regression" and exit 0 before; now CANNOT TELL, exit 1, in every format.
+TEST(Diff, TheCommandCannotTellOnSilentRuns) {
+  const std::string silent = test::write_file("diff/silent.vcd",
+                                              "$timescale 1us $end\n$scope module t $end\n$var wire 1 ! OC1A $end\n"
+                                              "$upscope $end\n$enddefinitions $end\n#0\n0!\n#1000000\n0!\n");
+  auto r = test::run_servoscope(fmt::format("diff '{0}' '{0}' --junit '{0}.xml'", silent));
+  EXPECT_EQ(r.status, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("signal t.OC1A: CANNOT TELL"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("0 regressed, 1 cannot tell"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("CANNOT TELL: t.OC1A: the base run has no pulse on t.OC1A"), std::string::npos) << r.out;
+  const std::string xml = test::read_file(silent + ".xml");
+  EXPECT_NE(xml.find("<failure type=\"uncertain\" message=\"cannot tell: the base run has no pulse"), std::string::npos) << xml;
+  auto j = test::run_servoscope(fmt::format("diff '{0}' '{0}' --json -", silent));
+  EXPECT_EQ(j.status, 1);
+  EXPECT_NE(j.out.find("\"uncertain\": true"), std::string::npos) << j.out;
+  auto gha = test::run_servoscope(fmt::format("diff '{0}' '{0}' --annotations github", silent));
+  EXPECT_NE(gha.out.find("::warning file="), std::string::npos) << gha.out;
+  EXPECT_NE(gha.out.find("title=servoscope diff%3A CANNOT TELL"), std::string::npos) << gha.out;
+}

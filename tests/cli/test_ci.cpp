@@ -9,10 +9,10 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <sstream>
 
 #include "support.hpp"
+#include "text_match.hpp"
 
 using namespace servoscope::test;
 
@@ -87,10 +87,10 @@ TEST(Annotations, TheTenGitHubShowsAreTheOnesThatMatter) {
 
   // each annotation's line is the capture's row where its pulse rises
   const auto rows = file_lines(f);
-  const std::regex where(R"(^::error file=([^,]+),line=(\d+),title=[^:]+::.* at ([0-9.]+) s)");
+  const std::string where = R"(^::error file=([^,]+),line=(\d+),title=[^:]+::.* at ([0-9.]+) s)";
   for (std::size_t i = 0; i + 1 < errors.size(); ++i) {
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(errors[i], m, where)) << errors[i];
+    const auto m = match(errors[i], where);
+    ASSERT_FALSE(m.empty()) << errors[i];
     EXPECT_EQ(m[1], f);
     const std::size_t line = std::stoul(m[2]);
     ASSERT_LE(line, rows.size());
@@ -182,12 +182,12 @@ TEST(JUnit, TimesFiguresAndAttachedPlots) {
   const std::string args = fmt::format("check '{}' --spec '{}' --signal 'Channel 0' --signal 'Channel 1' --junit '{}'", f, spec, xml);
   ASSERT_EQ(run_servoscope(args + fmt::format(" --plot '{}'", plot)).status, 1);
   const std::string x = read_file(xml);
-  const std::regex suite(R"re(<testsuite name="([^"]+)" [^>]* time="([0-9.]+)" timestamp="(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d)">)re");
+  const std::string suite = R"re(<testsuite name="([^"]+)" [^>]* time="([0-9.]+)" timestamp="(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d)">)re";
   std::vector<std::string> suites;
-  for (std::sregex_iterator it(x.begin(), x.end(), suite), end; it != end; ++it) {
-    suites.push_back((*it)[1]);
-    EXPECT_GT(std::stod((*it)[2]), 0.0);
-    EXPECT_LT(std::stod((*it)[2]), 60.0);
+  for (const auto& m : match_all(x, suite)) {
+    suites.push_back(m[1]);
+    EXPECT_GT(std::stod(m[2]), 0.0);
+    EXPECT_LT(std::stod(m[2]), 60.0);
   }
   EXPECT_EQ(suites, (std::vector<std::string>{f + ":Channel 0", f + ":Channel 1"})) << x;
   EXPECT_NE(x.find("<testcase classname=\"" + f + ":Channel 1\" name=\"period\" file=\"" + f + "\" time=\""), std::string::npos);
@@ -200,9 +200,9 @@ TEST(JUnit, TimesFiguresAndAttachedPlots) {
   }
   // a second run: the same suites and testcases, whatever the clock says
   ASSERT_EQ(run_servoscope(args).status, 1);
-  const std::regex clock(R"( time="[0-9.]+"| timestamp="[0-9T:-]+"|<system-out>[^<]*</system-out>)");
+  const std::string clock = R"( time="[0-9.]+"| timestamp="[0-9T:-]+"|<system-out>[^<]*</system-out>)";
   const std::string again = read_file(xml);
-  EXPECT_EQ(std::regex_replace(again, clock, ""), std::regex_replace(x, clock, ""));
+  EXPECT_EQ(replace(again, clock, ""), replace(x, clock, ""));
 }
 
 // The progress line: on a terminal (a pseudo-terminal from script(1) here),

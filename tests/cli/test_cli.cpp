@@ -11,13 +11,13 @@
 #include <array>
 #include <cmath>
 #include <map>
-#include <regex>
 #include <set>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "para/reference_table.hpp"
 #include "support.hpp"
+#include "text_match.hpp"
 
 using namespace servoscope;
 using test::run_servoscope;
@@ -61,8 +61,8 @@ struct Fixture : ::testing::Test {
 
 // A run's own time and clock, which JUnit records, as placeholders.
 std::string without_clock(const std::string& xml) {
-  static const std::regex time(R"( time="[0-9]+\.[0-9]+")"), stamp(R"( timestamp="[0-9T:-]+")");
-  return std::regex_replace(std::regex_replace(xml, time, " time=\"T\""), stamp, " timestamp=\"STAMP\"");
+  return test::replace(test::replace(xml, R"( time="[0-9]+\.[0-9]+")", " time=\"T\""), R"( timestamp="[0-9T:-]+")",
+                       " timestamp=\"STAMP\"");
 }
 
 void golden(const std::string& name, const std::string& raw) {
@@ -125,12 +125,11 @@ TEST_F(Cli, CheckSweepPasses) {
 TEST_F(Cli, SweepFollowsTheFirmwaresSchedule) {
   const std::string fw = test::read_file(test::source_path("firmware/servo_sweep.c"));
   ASSERT_NE(fw.find("#define TICKS_PER_MS 2000u"), std::string::npos);
-  const std::regex step(R"(\{(\d+), (\d+)\}, /\*)");
   std::vector<double> expected;
   std::set<std::size_t> new_step;
-  for (auto it = std::sregex_iterator(fw.begin(), fw.end(), step); it != std::sregex_iterator(); ++it) {
+  for (const auto& m : test::match_all(fw, R"(\{(\d+), (\d+)\}, /\*)")) {
     if (!expected.empty()) new_step.insert(expected.size());
-    for (int k = 0; k < std::stoi((*it)[2]); ++k) expected.push_back(std::stoi((*it)[1]) * 0.5e-6);
+    for (int k = 0; k < std::stoi(m[2]); ++k) expected.push_back(std::stoi(m[1]) * 0.5e-6);
   }
   ASSERT_EQ(new_step.size(), 5u);
   auto r = run("measure sweep.vcd --pulses --json -");
@@ -157,12 +156,13 @@ TEST_F(Cli, SweepFollowsTheFirmwaresSchedule) {
   EXPECT_NEAR(j["width_s"]["min"].get<double>(), 1.0e-3, 72.5e-9);
   EXPECT_NEAR(j["width_s"]["max"].get<double>(), 2.0e-3, 10e-6);
   // the signals: the pin and the registers the firmware's _traces declare
-  const std::regex traced(R"re(AVR_MCU_VCD_SYMBOL\("(\w+)"\))re");
   auto sig = run("signals sweep.vcd");
   EXPECT_NE(sig.out.find("logic.OC1A "), std::string::npos) << sig.out;  // AVR_MCU_VCD_PORT_PIN('B', 1, "OC1A")
   int n = 0;
-  for (auto it = std::sregex_iterator(fw.begin(), fw.end(), traced); it != std::sregex_iterator(); ++it, ++n)
-    EXPECT_NE(sig.out.find("logic." + (*it)[1].str() + " "), std::string::npos) << (*it)[1];
+  for (const auto& m : test::match_all(fw, R"re(AVR_MCU_VCD_SYMBOL\("(\w+)"\))re")) {
+    EXPECT_NE(sig.out.find("logic." + m[1] + " "), std::string::npos) << m[1];
+    ++n;
+  }
   EXPECT_EQ(n, 3);
   EXPECT_NE(sig.out.find(fmt::format("{} variables", n + 1)), std::string::npos) << sig.out;
 }
@@ -333,7 +333,7 @@ TEST_F(Cli, ParaEvaluatesOnePointWithTheSpecsAction) {
   EXPECT_EQ(test::reference_state(700, 400, PA_CONTROL_DEFAULT_VALUE), 5);
   EXPECT_NE(r.out.find("Gc 0.3  Gct 0.1   state 5 "), std::string::npos) << r.out;
   const std::string corridor = test::read_file(test::source_path("specs/corridor-robot.toml"));
-  EXPECT_TRUE(std::regex_search(corridor, std::regex(R"(id = 5[^\[]*angle_deg = 160)"))) << "state 5 commands 160° in the spec";
+  EXPECT_TRUE(test::search(corridor, R"(id = 5[^\[]*angle_deg = 160)")) << "state 5 commands 160° in the spec";
   EXPECT_NE(r.out.find(fmt::format("160°, {:.5f} ms", 1.0 + 160.0 / 180.0)), std::string::npos) << r.out;
   auto j = run("para 0.07 0.57 --json -");
   ASSERT_EQ(j.status, 0);
@@ -353,9 +353,9 @@ TEST_F(Cli, ParaGridShowsTheSeedErrata) {
   for (int mu = 0; mu <= 1000; mu += 10)
     for (int la = 0; la <= 1000; la += 10) ++table[static_cast<std::size_t>(test::reference_state(mu, la, PA_CONTROL_DEFAULT_VALUE))];
   for (int st = 1; st <= 9; ++st)
-    EXPECT_TRUE(std::regex_search(r.out, std::regex(fmt::format(R"(\n +{} +\S+ +{} )", st, table[static_cast<std::size_t>(st)]))))
+    EXPECT_TRUE(test::search(r.out, fmt::format(R"(\n +{} +\S+ +{} )", st, table[static_cast<std::size_t>(st)])))
         << "state " << st << ": the table gives " << table[static_cast<std::size_t>(st)] << "\n" << r.out;
-  EXPECT_TRUE(std::regex_search(r.out, std::regex(fmt::format(R"(none +{} )", table[10] + table[11] + table[12])))) << r.out;
+  EXPECT_TRUE(test::search(r.out, fmt::format(R"(none +{} )", table[10] + table[11] + table[12]))) << r.out;
   auto j = nlohmann::json::parse(run("para --grid 0.01 --json -").out);
   EXPECT_EQ(j["points"], 10201);
   EXPECT_EQ(j["none"], 0);
@@ -394,7 +394,7 @@ TEST_F(Cli, ParaOverASensorLog) {
     const int mu = right, la = 1000 - left;
     const int st = test::reference_state(mu, la, PA_CONTROL_DEFAULT_VALUE);
     auto g = [](int pm) { return pm == 0 ? std::string("0") : pm == 1000 ? std::string("1") : fmt::format("{:g}", pm / 1000.0); };
-    EXPECT_TRUE(std::regex_search(r.out, std::regex(fmt::format(R"( {} +{} +\S+ +\S+ +{} )", g(mu), g(la), st)))) << "μ " << mu << " λ " << la << " state " << st << "\n" << r.out;
+    EXPECT_TRUE(test::search(r.out, fmt::format(R"( {} +{} +\S+ +\S+ +{} )", g(mu), g(la), st))) << "μ " << mu << " λ " << la << " state " << st << "\n" << r.out;
   }
 }
 

@@ -4,11 +4,11 @@
 // separate code; what one prints, the other must too).
 #include <gtest/gtest.h>
 
-#include <regex>
 #include <set>
 #include <sstream>
 
 #include "support.hpp"
+#include "text_match.hpp"
 
 using namespace servoscope::test;
 
@@ -18,10 +18,9 @@ namespace {
 std::set<std::string> help_options(const std::string& help) {
   std::set<std::string> out;
   std::istringstream in(help);
-  const std::regex opt(R"(^\s+((?:-[A-Za-z0-9],)?--?[A-Za-z0-9][A-Za-z0-9-]*))");
   for (std::string line; std::getline(in, line);) {
-    std::smatch m;
-    if (!std::regex_search(line, m, opt)) continue;
+    const auto m = servoscope::test::match(line, R"(^\s+((?:-[A-Za-z0-9],)?--?[A-Za-z0-9][A-Za-z0-9-]*))");
+    if (m.empty()) continue;
     std::string names = m[1];
     for (std::size_t c; (c = names.find(',')) != std::string::npos; names.erase(0, c + 1)) out.insert(names.substr(0, c));
     out.insert(names);
@@ -37,9 +36,9 @@ std::set<std::string> page_options(const std::string& section) {
   std::istringstream in(section);
   for (std::string line; std::getline(in, line);) {
     if (!line.starts_with(".B \\-")) continue;
-    line = std::regex_replace(line.substr(3), std::regex(R"(\\-)"), "-");
+    line = servoscope::test::replace(line.substr(3), R"(\\-)", "-");
     line = line.substr(0, line.find(" \" \""));
-    std::istringstream names(std::regex_replace(line, std::regex(","), " "));
+    std::istringstream names(servoscope::test::replace(line, ",", " "));
     for (std::string n; names >> n;) out.insert(n);
   }
   return out;

@@ -9,11 +9,11 @@
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <regex>
 #include <sstream>
 #include <vector>
 
 #include "support.hpp"
+#include "text_match.hpp"
 
 using namespace servoscope::test;
 namespace fs = std::filesystem;
@@ -39,14 +39,13 @@ std::vector<std::string> lines_of(const std::string& text, std::size_t max = 60)
 // number in them written N, so "Record Length,2.500000e+03,,  -0.025," and
 // "Record Length,9.100000e+01,,  -0.001," have the same shape.
 std::vector<std::string> shape(const std::string& line, char sep = ',') {
-  static const std::regex number(R"([-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)");
   std::vector<std::string> out;
   for (std::size_t b = 0;;) {
     const auto e = line.find(sep, b);
     std::string f = line.substr(b, e == std::string::npos ? std::string::npos : e - b);
     const auto fb = f.find_first_not_of(" \t"), fe = f.find_last_not_of(" \t");
     f = fb == std::string::npos ? "" : f.substr(fb, fe - fb + 1);
-    out.push_back(std::regex_replace(f, number, "N"));
+    out.push_back(servoscope::test::replace(f, R"([-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)", "N"));
     if (e == std::string::npos) break;
     b = e + 1;
   }

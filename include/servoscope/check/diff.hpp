@@ -33,6 +33,7 @@ struct RunFigures {
     std::uint64_t violations = 0;
   };
   std::vector<State> states;  // the states seen, by id
+  std::vector<std::string> doubts;  // "figure: why" for each doubt of the run's evidence (check's uncertain)
 };
 
 RunFigures run_figures(const FileResult& r);
@@ -57,9 +58,15 @@ struct SignalDiff {
   std::vector<FigureChange> changes;
   std::array<std::int64_t, kRuleCount> violation_change{};  // new − base, per rule
   bool regression = false;
+  // Why no "no regression" can be said: a run without a pulse, or a run
+  // whose evidence check doubted. Either makes the diff's verdict uncertain.
+  std::vector<std::string> cannot_tell;
+  bool uncertain() const { return !cannot_tell.empty(); }
 };
 
 // Judges `now` against `base` with the limits of `limits` ([regression]).
+// Two runs that hold no pulse, or whose evidence is in doubt, cannot show
+// that nothing moved: the diff then says it cannot tell, and why.
 // With states known in both runs, widths are judged per state (a moved
 // table entry is that state's regression, not the signal's); the period's
 // jitter and new violations always count.
