@@ -235,7 +235,7 @@ class SaleaeBinaryReader final : public Reader {
 
   std::string file_;
   CaptureSink& sink_;
-  const AnalogOptions& analog_;
+  const AnalogOptions analog_;  // a copy: make_reader's default argument is a temporary
   State state_ = State::header;
   unsigned char buf_[48];
   std::size_t need_ = 16, have_ = 0;

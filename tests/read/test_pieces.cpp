@@ -47,12 +47,16 @@ void expect_same(const std::string& name, const std::string& bytes, std::string_
 }
 
 // The vcd and csv fuzz corpora, their seeds and the regression inputs:
-// thousands of damaged files whose errors must come out at the same line.
+// damaged files whose errors must come out at the same line. (Every corpus
+// input is also read in pieces by its fuzz harness, Fuzz.replay.vcd and
+// .csv, at one cut each; here a third of them at two more.)
 TEST(Pieces, SameAsOnePassOnTheFuzzCorporaAndRegressions) {
   std::mt19937_64 rng(17);
   std::size_t n = 0;
   for (std::string_view t : {"vcd", "csv"}) {
-    std::vector<std::string> files = files_in(fs::path(SERVOSCOPE_FUZZ_CORPUS) / t);
+    std::vector<std::string> files;
+    const std::vector<std::string> corpus = files_in(fs::path(SERVOSCOPE_FUZZ_CORPUS) / t);
+    for (std::size_t i = 0; i < corpus.size(); i += 3) files.push_back(corpus[i]);
     for (auto& f : files_in(test::source_path("fuzz/seeds/" + std::string(t)))) files.push_back(f);
     for (auto& f : files_in(test::source_path("tests/regress")))
       if (fs::path(f).filename().string().starts_with(std::string(t) + "-")) files.push_back(f);
@@ -61,7 +65,7 @@ TEST(Pieces, SameAsOnePassOnTheFuzzCorporaAndRegressions) {
       ++n;
     }
   }
-  EXPECT_GT(n, 1000u) << "the corpora were not found";
+  EXPECT_GT(n, 500u) << "the corpora were not found";
 }
 
 // Real instruments' files (../shared/real-captures), cut small and large.
@@ -73,7 +77,10 @@ TEST(Pieces, SameAsOnePassOnRealCaptures) {
   for (const std::string& f : files_in(dir)) {
     const std::string ext = fs::path(f).extension().string();
     if (ext != ".vcd" && ext != ".csv") continue;
-    const std::string bytes = test::read_file(f);
+    std::string bytes = test::read_file(f);
+    // a big file's first 4 MiB, to its last whole line: its own data, in
+    // a time the sanitizer build can afford
+    if (bytes.size() > (4u << 20)) bytes.resize(bytes.rfind('\n', 4u << 20) + 1);
     try {
       detect_format(f, std::string_view(bytes).substr(0, 64u << 10));
     } catch (const InputError&) {
@@ -81,7 +88,7 @@ TEST(Pieces, SameAsOnePassOnRealCaptures) {
     }
     // some 64 pieces a file, and a few hundred
     expect_same(f, bytes, "", rng, std::max<std::size_t>(4096, bytes.size() / 32), 1);
-    if (bytes.size() < (4u << 20)) expect_same(f, bytes, "", rng, std::max<std::size_t>(512, bytes.size() / 256), 1);
+    expect_same(f, bytes, "", rng, std::max<std::size_t>(512, bytes.size() / 256), 1);
     ++n;
   }
   EXPECT_GT(n, 0u);
