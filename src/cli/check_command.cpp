@@ -143,14 +143,7 @@ std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions&
 
 // --annotations github, or auto in a GitHub Actions job: workflow commands
 // on standard output, where the runner reads them.
-bool github_annotations(const CheckOptions& o) {
-  if (o.annotations == "github") {
-    if (o.json == "-") throw CLI::ValidationError("--annotations", "github annotations and --json - cannot share standard output");
-    return true;
-  }
-  const char* gha = std::getenv("GITHUB_ACTIONS");
-  return o.annotations == "auto" && gha && std::string_view(gha) == "true" && !o.quiet && o.json != "-";
-}
+bool github_annotations(const CheckOptions& o) { return annotations_wanted(o.annotations, o.quiet, o.json == "-"); }
 
 AnnotationOptions annotation_options() {
   AnnotationOptions a;

@@ -69,6 +69,19 @@ inline void add_capture_options(CLI::App& app, CaptureOptions& o) {
                  "them, with the same result as one thread; check also spreads several files over them.");
 }
 
+// --annotations MODE: github always; auto in a GitHub Actions job
+// (GITHUB_ACTIONS=true) unless the output is quiet or standard output holds
+// the JSON; none never. The workflow commands go to standard output, where
+// the runner reads them.
+inline bool annotations_wanted(const std::string& mode, bool quiet, bool json_on_stdout) {
+  if (mode == "github") {
+    if (json_on_stdout) throw CLI::ValidationError("--annotations", "github annotations and --json - cannot share standard output");
+    return true;
+  }
+  const char* gha = std::getenv("GITHUB_ACTIONS");
+  return mode == "auto" && gha && std::string_view(gha) == "true" && !quiet && !json_on_stdout;
+}
+
 inline AnalysisOptions analysis_options(const CaptureOptions& o) {
   AnalysisOptions a;
   a.signal = o.signal;

@@ -78,6 +78,7 @@ int run(const DiffOptions& o) {
   OutputFile json, junit;
   if (!o.json.empty()) json = OutputFile(o.json);
   if (!o.junit.empty()) junit = OutputFile(o.junit);
+  const bool annotate = annotations_wanted(o.annotations, o.quiet, o.json == "-");  // a conflict is refused before any work
   if (!o.plot.empty()) check_plot_directory(o.plot);
   const RunRead base_run = read_run(o.base, a, !o.plot.empty()), now_run = read_run(o.now, a, !o.plot.empty());
   const std::vector<RunFigures>& base = base_run.figures;
@@ -119,9 +120,6 @@ int run(const DiffOptions& o) {
     junit.write(x.str());
     junit.commit();
   }
-  const char* gha = std::getenv("GITHUB_ACTIONS");
-  const bool annotate = o.annotations == "github" ||
-                        (o.annotations == "auto" && gha && std::string_view(gha) == "true" && !o.quiet && !json.is_stdout());
   if (annotate) {
     const char* ws = std::getenv("GITHUB_WORKSPACE");
     write_diff_annotations(std::cout, diffs, ws ? ws : "");

@@ -204,11 +204,18 @@ TEST(Pieces, WorkersParseCleanFilesAndFailuresAreReadAgain) {
   EXPECT_GT(c.one_pass_bytes, comment.size() / 2);
   EXPECT_EQ(fuzz::pieces_mismatch(commented, "vcd", 2, 4096), "");
 
+  // a scope CSV longer than the levels' first window (2^18 samples), so
+  // that the edge pass skips settled blocks of the pieces in one step
   WaveOptions o;
   o.sample_interval = 1'000'000'000;  // 1 µs
-  const std::string csv = generated("generic", "0.2s angle=45", o);
+  o.noise = 0.02;
+  o.rise_time = 3e-6;
+  o.overshoot = 0.05;
+  const std::string csv = generated("generic", "0.2s angle=45; 0.2s angle=150; 0.1s angle=90", o);
   const PieceStats k = stats_of(csv, "", 1 << 16);
   EXPECT_GT(k.worker_bytes, csv.size() * 9 / 10);
+  EXPECT_EQ(fuzz::pieces_mismatch(csv, "", 2, 1 << 16), "");
+  EXPECT_EQ(fuzz::pieces_mismatch(csv, "", 3, 777), "");
 }
 
 // The command line: a file of the threshold's size cut into pieces by

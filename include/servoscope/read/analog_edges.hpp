@@ -91,6 +91,21 @@ class AnalogEdges {
     }
     sample_any(t, v, line);
   }
+  // Samples whose values all lie in [lo, hi], the last (t_last, v_last):
+  // when each would take the quiet path above (all beyond the quiet bound on
+  // the settled level's side, and the sample before too), their effect is
+  // applied at once and true returned; else nothing is done (false) and
+  // each is to be given to sample(). Only the order of a max changes, which
+  // cannot change its value.
+  bool skip_quiet(double lo, double hi, Tick t_last, double v_last) {
+    if (!quiet_ok_) return false;
+    if (state_ == 1 && lo > quiet_hi_ && prev_v_ > quiet_hi_) peak_ = std::max(peak_, hi);
+    else if (state_ == 0 && hi < quiet_lo_ && prev_v_ < quiet_lo_) peak_ = std::min(peak_, lo);
+    else return false;
+    prev_t_ = t_last;
+    prev_v_ = v_last;
+    return true;
+  }
   void finish();
   bool flat() const { return flat_; }  // one level only: no edges
 

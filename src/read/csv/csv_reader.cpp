@@ -24,7 +24,16 @@ struct CsvPiece final : ParsedPiece {
     Tick t;
     double v;  // scaled
   };
+  // The lowest and highest value of each block of kBlock rows (the last
+  // may be shorter), and whether a value was NaN: a block beyond the quiet
+  // bound on its level's side is skipped by the edge pass in one step.
+  static constexpr std::size_t kBlock = 32;
+  struct Block {
+    double lo, hi;
+    bool nan;
+  };
   std::vector<Row> rows;
+  std::vector<Block> blocks;
   std::size_t parsed = 0;  // bytes they span
 };
 
@@ -172,17 +181,31 @@ class CsvReader final : public Reader, public Splittable {
     if (!parsed) parsed = std::make_unique<CsvPiece>();
     auto* out = static_cast<CsvPiece*>(parsed.get());
     out->rows.clear();
+    out->blocks.clear();
     const double scale = chans_[0].scale;
     const char* p = piece.data();
     const char* const e = p + piece.size();
     Tick last = INT64_MIN;
+    CsvPiece::Block blk{0, 0, false};
+    std::size_t in_block = 0;
     for (Tick t; p < e; last = t) {
       double v;
       const char* q = fast_row(p, e, L_.sep, static_cast<int>(time_exp10_), t, v);
       if (!q || t < last) break;
-      out->rows.push_back({t, v * scale});
+      v *= scale;
+      out->rows.push_back({t, v});
+      // each block's range as the rows go by (one pass over the piece)
+      if (in_block == 0) blk = {v, v, false};
+      blk.lo = v < blk.lo ? v : blk.lo;
+      blk.hi = v > blk.hi ? v : blk.hi;
+      blk.nan = blk.nan || std::isnan(v);
+      if (++in_block == CsvPiece::kBlock) {
+        out->blocks.push_back(blk);
+        in_block = 0;
+      }
       p = q;
     }
+    if (in_block) out->blocks.push_back(blk);
     out->parsed = static_cast<std::size_t>(p - piece.data());
   }
 
@@ -193,11 +216,25 @@ class CsvReader final : public Reader, public Splittable {
       return 0;
     }
     AnalogEdges& edges = *chans_[0].edges;
-    for (const CsvPiece::Row& r : p.rows) {
-      ++line_;
-      last_t_ = r.t;
-      ++rows_;
-      edges.sample(r.t, r.v, line_);
+    // the edge pass, in file order; a block that stays on the settled level
+    // in one step (what each of its samples would do, done once)
+    for (std::size_t b = 0, k = 0; b < p.rows.size(); b += CsvPiece::kBlock, ++k) {
+      const std::size_t end = std::min(p.rows.size(), b + CsvPiece::kBlock);
+      const CsvPiece::Block& blk = p.blocks[k];
+      const CsvPiece::Row& last = p.rows[end - 1];
+      if (!blk.nan && edges.skip_quiet(blk.lo, blk.hi, last.t, last.v)) {
+        line_ += static_cast<std::uint32_t>(end - b);
+        rows_ += end - b;
+        last_t_ = last.t;
+        continue;
+      }
+      for (std::size_t i = b; i < end; ++i) {
+        const CsvPiece::Row& r = p.rows[i];
+        ++line_;
+        last_t_ = r.t;
+        ++rows_;
+        edges.sample(r.t, r.v, line_);
+      }
     }
     // the rest (a row the fast path declines, or a last row without a
     // newline) as the one-pass reader reads it
