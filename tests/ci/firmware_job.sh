@@ -5,12 +5,9 @@
 # reports and the summary written and the PASS notices annotated; and both
 # workflow files must run that script after installing servoscope.
 #   firmware_job.sh SRC BUILD
-set -euo pipefail
-src=$1 build=$2
-for tool in avr-gcc simavr; do command -v $tool >/dev/null || { echo "$tool is not installed"; exit 77; }; done
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/servoscope-ci-XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/../lib.sh"
+need avr-gcc simavr
+build=$bin
 
 cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
 out=$(GITHUB_ACTIONS=true GITHUB_STEP_SUMMARY="$tmp/summary.md" SERVOSCOPE="$tmp/prefix/bin/servoscope" \

@@ -3,11 +3,9 @@
 # committed captures to be exactly what the sources produce, and to pass
 # their specs with every Para-analyzer state present. Exit 77 (skipped) when
 # the AVR tools are not installed.
-set -euo pipefail
-root=$1 bin=$2
-command -v avr-gcc >/dev/null && command -v simavr >/dev/null || { echo "avr-gcc/simavr not installed: skipped"; exit 77; }
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+. "$(dirname "$0")/../lib.sh"
+need avr-gcc simavr
+root=$src out=$tmp
 SERVOSCOPE=$bin "$root/scripts/capture-simavr" "$out"
 "$bin" spec "$root/specs/corridor-robot.toml" --c-header | cmp - "$root/firmware/corridor_states.h" || {
   echo "firmware/corridor_states.h is out of date: run scripts/capture-simavr" >&2; exit 1; }

@@ -6,12 +6,8 @@
 # one CPU cycle (62.5 ns) — the firmware's own arithmetic, not servoscope's.
 # The earlier run may be the JSON of its check, as CI keeps it.
 #   simavr_diff.sh SRC BINARY
-set -euo pipefail
-src=$1 bin=$2
-for tool in avr-gcc simavr; do command -v $tool >/dev/null || { echo "$tool is not installed"; exit 77; }; done
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/servoscope-diff-XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/../lib.sh"
+need avr-gcc simavr
 spec=$src/specs/corridor-robot.toml
 states=(--state-signal PORTD)
 

@@ -2,11 +2,9 @@
 # Each firmware fault, built from the same source, must fail with its rule;
 # the build without the simulator work-around must fail too (simavr 1.6 keeps
 # the first width). Exit 77 (skipped) without the AVR tools.
-set -euo pipefail
-root=$1 bin=$2
-command -v avr-gcc >/dev/null && command -v simavr >/dev/null || { echo "avr-gcc/simavr not installed: skipped"; exit 77; }
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+. "$(dirname "$0")/../lib.sh"
+need avr-gcc simavr
+root=$src out=$tmp
 FIRMWARE_VARIANTS=1 SERVOSCOPE=$bin "$root/scripts/capture-simavr" "$out" >/dev/null
 status=0
 expect() {  # variant, rules that must be violated

@@ -3,11 +3,9 @@
 # relies on (firmware/probes/), run under simavr: each pins what simavr draws,
 # so that an upgrade that changes it is noticed, and what servoscope makes of
 # it. Exit 77 (skipped) without the AVR tools.
-set -euo pipefail
-root=$1 bin=$2
-command -v avr-gcc >/dev/null && command -v simavr >/dev/null || { echo "avr-gcc/simavr not installed: skipped"; exit 77; }
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+. "$(dirname "$0")/../lib.sh"
+need avr-gcc simavr
+root=$src out=$tmp
 spec=$root/specs/hobby-servo-180.toml
 status=0
 

@@ -2,11 +2,9 @@
 # Servo firmware written the ways other people write it (firmware/styles/),
 # run unchanged under simavr: each verdict must be right for the right
 # reason. Exit 77 (skipped) without the AVR tools.
-set -euo pipefail
-root=$1 bin=$2
-command -v avr-gcc >/dev/null && command -v simavr >/dev/null || { echo "avr-gcc/simavr not installed: skipped"; exit 77; }
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+. "$(dirname "$0")/../lib.sh"
+need avr-gcc simavr
+root=$src out=$tmp
 spec=$root/specs/hobby-servo-180.toml
 status=0
 

@@ -4,10 +4,8 @@
 # pin with it (firmware/pulse_echo.c copies PD2 to PB0; the echo must measure
 # as the generated pulses, to the loop's few cycles). Exit 77 (skipped) when
 # none of the tools is installed; each missing one is reported.
-set -euo pipefail
-root=$1 bin=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+. "$(dirname "$0")/../lib.sh"
+root=$src work=$tmp
 spec=$root/specs/hobby-servo-180.toml
 ran=0
 
