@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
-#include <cstring>
 
 #include "servoscope/read/formats.hpp"
 #include "servoscope/read/pieces.hpp"
@@ -46,20 +44,6 @@ class LogSink final : public CaptureSink {
   void on_end(Tick s, Tick e) override { log += fmt::format("end {} {}\n", s, e); }
 };
 
-class MemoryAccess final : public RandomAccess {
- public:
-  explicit MemoryAccess(std::string_view bytes) : bytes_(bytes) {}
-  std::uint64_t size() const override { return bytes_.size(); }
-  std::size_t read_at(char* to, std::size_t n, std::uint64_t offset) const override {
-    if (offset >= bytes_.size()) return 0;
-    n = std::min<std::size_t>(n, bytes_.size() - offset);
-    std::memcpy(to, bytes_.data() + offset, n);
-    return n;
-  }
-
- private:
-  std::string_view bytes_;
-};
 
 }  // namespace
 

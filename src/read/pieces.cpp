@@ -235,6 +235,13 @@ class Pool {
 
 }  // namespace
 
+std::size_t MemoryAccess::read_at(char* to, std::size_t n, std::uint64_t offset) const {
+  if (offset >= bytes_.size()) return 0;
+  n = std::min<std::size_t>(n, bytes_.size() - offset);
+  std::memcpy(to, bytes_.data() + offset, n);
+  return n;
+}
+
 void read_in_pieces(const RandomAccess& input, std::uint64_t from, Reader& reader, const PieceOptions& options,
                     ReadProgress* progress) {
   Splittable* s = reader.splittable();

@@ -6,7 +6,6 @@
 // to make the pieces' assumptions fail.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <filesystem>
 #include <random>
 
@@ -169,16 +168,7 @@ TEST(Pieces, WorkersParseCleanFilesAndFailuresAreReadAgain) {
   const std::string vcd = generated("vcd", "20s angle=90; 10s angle=30");
   auto stats_of = [](const std::string& bytes, std::string_view format, std::size_t piece) {
     PieceStats stats;
-    struct Access final : RandomAccess {
-      std::string_view b;
-      std::uint64_t size() const override { return b.size(); }
-      std::size_t read_at(char* to, std::size_t n, std::uint64_t off) const override {
-        n = off >= b.size() ? 0 : std::min<std::size_t>(n, b.size() - off);
-        std::memcpy(to, b.data() + off, n);
-        return n;
-      }
-    } in;
-    in.b = bytes;
+    MemoryAccess in(bytes);
     struct Quiet final : CaptureSink {
       std::vector<Probe> on_header(const CaptureHeader&) override { return {{0, -1}}; }
       void on_value(std::size_t, Tick, Value, std::uint32_t) override {}
@@ -203,6 +193,16 @@ TEST(Pieces, WorkersParseCleanFilesAndFailuresAreReadAgain) {
   const PieceStats c = stats_of(commented, "vcd", 4096);
   EXPECT_GT(c.one_pass_bytes, comment.size() / 2);
   EXPECT_EQ(fuzz::pieces_mismatch(commented, "vcd", 2, 4096), "");
+  // a stretch with no time stamp longer than four pieces: the pieces stop
+  // there (they would hold it all) and the rest is read in one pass
+  std::string stampless = vcd;
+  std::string run;
+  for (int i = 0; i < 3000; ++i) run += i % 2 ? "0!\n" : "1!\n";
+  const std::size_t stamp = stampless.find("\n#", stampless.size() / 3) + 1;
+  stampless.insert(stampless.find('\n', stamp) + 1, run);  // all at that time stamp
+  const PieceStats s = stats_of(stampless, "vcd", 1024);
+  EXPECT_GT(s.one_pass_bytes, stampless.size() / 2);
+  EXPECT_EQ(fuzz::pieces_mismatch(stampless, "vcd", 2, 1024), "");
 
   // a scope CSV longer than the levels' first window (2^18 samples), so
   // that the edge pass skips settled blocks of the pieces in one step

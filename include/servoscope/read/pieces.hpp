@@ -73,6 +73,18 @@ class RandomAccess {
   virtual std::size_t read_at(char* to, std::size_t n, std::uint64_t offset) const = 0;
 };
 
+// Bytes already in memory (a fuzzer's input, a test), not copied: they must
+// outlive it.
+class MemoryAccess final : public RandomAccess {
+ public:
+  explicit MemoryAccess(std::string_view bytes) : bytes_(bytes) {}
+  std::uint64_t size() const override { return bytes_.size(); }
+  std::size_t read_at(char* to, std::size_t n, std::uint64_t offset) const override;
+
+ private:
+  std::string_view bytes_;
+};
+
 // Feeds `reader` the bytes of `input` from `from` to the end and finishes it:
 // in pieces on `options.jobs` threads once its Splittable says it can be
 // cut, else in one pass. Line-aligned while it waits for that. Rethrows the

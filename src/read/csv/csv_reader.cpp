@@ -141,13 +141,18 @@ class CsvReader final : public Reader, public Splittable {
       double v;
       const char* q = fast_row(p, e, sep, exp10, t, v);
       if (!q || t < last_t_) return p;
-      ++line_;
-      last_t_ = t;
-      ++rows_;
-      edges.sample(t, v * scale, line_);
+      fast_sample(edges, t, v * scale);
       p = q;
     }
     return p;
+  }
+
+  // A fast-path row, its value scaled, counted and given to the edges.
+  void fast_sample(AnalogEdges& edges, Tick t, double v) {
+    ++line_;
+    last_t_ = t;
+    ++rows_;
+    edges.sample(t, v, line_);
   }
 
   // One row `time,value[,…]\n` at p: its time and value, and the next row's
@@ -228,13 +233,7 @@ class CsvReader final : public Reader, public Splittable {
         last_t_ = last.t;
         continue;
       }
-      for (std::size_t i = b; i < end; ++i) {
-        const CsvPiece::Row& r = p.rows[i];
-        ++line_;
-        last_t_ = r.t;
-        ++rows_;
-        edges.sample(r.t, r.v, line_);
-      }
+      for (std::size_t i = b; i < end; ++i) fast_sample(edges, p.rows[i].t, p.rows[i].v);
     }
     // the rest (a row the fast path declines, or a last row without a
     // newline) as the one-pass reader reads it
