@@ -67,8 +67,11 @@ add_test(NAME simavr.firmware_styles_judged_for_the_right_reason
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/simavr_styles.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
 add_test(NAME simavr.probes_pin_simavr_behaviour
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/simavr_probes.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
+add_test(NAME simavr.dynamixel_corridor_passes_and_its_fault_fails
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/simavr_dynamixel.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
 set_tests_properties(simavr.captures_reproduce_and_pass simavr.firmware_faults_are_caught
                      simavr.firmware_styles_judged_for_the_right_reason simavr.probes_pin_simavr_behaviour
+                     simavr.dynamixel_corridor_passes_and_its_fault_fails
                      PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS firmware)
 servoscope_test(para test_para)
 servoscope_test(check test_states)
@@ -88,6 +91,8 @@ servoscope_test(generate test_generate)
 servoscope_test(generate test_layouts)
 add_dependencies(test_layouts servoscope)
 servoscope_test(plot test_plot)
+servoscope_test(serial test_serial)
+add_dependencies(test_serial servoscope)
 
 add_dependencies(test_plot servoscope)
 # The VCDs the generator writes, read by sigrok-cli, vcd2fst and simavr.

@@ -2,6 +2,6 @@
 # the pipeline that wires one capture to them, the scan of every channel, and
 # the diff of two runs of the same firmware.
 servoscope_stage(check
-  SOURCES spec.cpp bench.cpp checker.cpp states.cpp register_check.cpp pipeline.cpp scan.cpp diff.cpp
-  LINKS servoscope_measure servoscope_read servoscope_avr servoscope_para servoscope_base)
+  SOURCES spec.cpp bench.cpp checker.cpp states.cpp register_check.cpp pipeline.cpp scan.cpp diff.cpp serial_check.cpp
+  LINKS servoscope_serial servoscope_measure servoscope_read servoscope_avr servoscope_para servoscope_base)
 target_link_libraries(servoscope_check PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

@@ -88,6 +88,63 @@ class SpecReader {
   mutable const toml::node* last_ = nullptr;
 };
 
+DynamixelSpec parse_dynamixel(const SpecReader& r, const toml::table& t) {
+  r.only(t, "dynamixel", {"id", "baud", "baud_tolerance_pct", "cw_limit", "ccw_limit", "position_tolerance",
+                          "update_ms", "update_min_ms", "update_max_ms", "max_gap_ms", "status", "return_delay_us",
+                          "return_tolerance_us", "min_goals"});
+  DynamixelSpec d;
+  auto whole = [&](std::string_view key, double lo, double hi, int& out) {
+    if (auto v = r.number(t, "dynamixel", key, false)) {
+      if (*v < lo || *v > hi || *v != std::floor(*v))
+        r.fail(r.last(), fmt::format("dynamixel.{} must be a whole number {}..{}", key, lo, hi));
+      out = static_cast<int>(*v);
+    }
+  };
+  whole("id", 0, 253, d.id);
+  if (auto v = r.number(t, "dynamixel", "baud", false)) {
+    if (*v < 1000 || *v > 4.5e6) r.fail(r.last(), "dynamixel.baud must be 1000..4500000 (the AX-12A runs 7843..1000000)");
+    d.baud = *v;
+  }
+  if (auto v = r.number(t, "dynamixel", "baud_tolerance_pct", false)) {
+    if (*v <= 0 || *v >= 50) r.fail(r.last(), "dynamixel.baud_tolerance_pct must be above 0 and below 50");
+    d.baud_tolerance = *v / 100;
+  }
+  whole("cw_limit", 0, 1023, d.cw_limit);
+  whole("ccw_limit", 0, 1023, d.ccw_limit);
+  if (d.ccw_limit <= d.cw_limit)
+    r.fail(&t, "[dynamixel] needs cw_limit < ccw_limit (both 0 is the wheel mode, which has no goal position)");
+  whole("position_tolerance", 0, 1023, d.position_tolerance);
+  auto mn = r.duration(t, "dynamixel", "update_min_ms", 1e-3, false);
+  auto mx = r.duration(t, "dynamixel", "update_max_ms", 1e-3, false);
+  if (auto nom = r.duration(t, "dynamixel", "update_ms", 1e-3, false)) d.update_nominal = *nom;
+  if (mn || mx) {
+    if (!mn || !mx) r.fail(&t, "[dynamixel] needs both update_min_ms and update_max_ms");
+    if (*mx < *mn) r.fail(&t, "dynamixel.update_max_ms must not be below update_min_ms");
+    d.has_update = true;
+    d.update_min = *mn;
+    d.update_max = *mx;
+  }
+  if (auto gap = r.duration(t, "dynamixel", "max_gap_ms", 1e-3, false)) {
+    if (d.has_update && *gap < d.update_max) r.fail(r.last(), "dynamixel.max_gap_ms must not be below update_max_ms");
+    d.has_gap = true;
+    d.max_gap = *gap;
+  }
+  if (const toml::node* n = t.get("status")) {
+    if (!n->is_boolean()) r.fail(n, "dynamixel.status must be true or false");
+    d.status = n->as_boolean()->get();
+  }
+  if (auto v = r.duration(t, "dynamixel", "return_delay_us", 1e-6, false, true)) {
+    if (*v > 508'000'000'000) r.fail(r.last(), "dynamixel.return_delay_us is at most 508 (254 units of 2 us)");
+    d.return_delay = *v;
+  }
+  if (auto v = r.duration(t, "dynamixel", "return_tolerance_us", 1e-6, false, true)) d.return_tolerance = *v;
+  if (auto v = r.number(t, "dynamixel", "min_goals", false)) {
+    if (*v < 1 || *v > 1e12 || *v != std::floor(*v)) r.fail(r.last(), "dynamixel.min_goals must be a whole number from 1");
+    d.min_goals = static_cast<std::uint64_t>(*v);
+  }
+  return d;
+}
+
 }  // namespace
 
 Spec load_spec(const std::string& path) { return parse_spec(read_toml_file(path, "spec"), path); }
@@ -98,51 +155,61 @@ Spec parse_spec(const std::string& text, const std::string& path) {
   Spec s;
   s.path = path;
   r.only(root, "", {"name", "description", "manufacturer", "pulse", "period", "angle", "end_angle", "para", "evidence", "regression",
-                    "state"});
+                    "state", "dynamixel"});
   if (auto* n = root.get("name")) {
     if (!n->is_string()) r.fail(n, "name must be a string");
     s.name = n->as_string()->get();
   }
 
-  const toml::table& pulse = *r.section(root, "pulse", true);
-  r.only(pulse, "pulse", {"min_ms", "max_ms", "tolerance_us", "min_count"});
-  s.pulse_min = *r.duration(pulse, "pulse", "min_ms", 1e-3, true);
-  s.pulse_max = *r.duration(pulse, "pulse", "max_ms", 1e-3, true);
-  if (s.pulse_max <= s.pulse_min) r.fail(r.last(), "pulse.max_ms must be greater than pulse.min_ms");
-  s.tolerance = r.duration(pulse, "pulse", "tolerance_us", 1e-6, false, true).value_or(0);
-  if (s.tolerance >= s.pulse_min) r.fail(r.last(), "pulse.tolerance_us must be smaller than pulse.min_ms");
-  if (auto n = r.number(pulse, "pulse", "min_count", false)) {
-    if (*n < 1 || *n > 1e12 || *n != std::floor(*n)) r.fail(r.last(), "pulse.min_count must be a whole number from 1");
-    s.min_pulses = static_cast<std::uint64_t>(*n);
-  }
-
-  if (auto* period = r.section(root, "period", false)) {
-    r.only(*period, "period", {"nominal_ms", "min_ms", "max_ms", "max_gap_ms"});
-    auto mn = r.duration(*period, "period", "min_ms", 1e-3, false);
-    auto mx = r.duration(*period, "period", "max_ms", 1e-3, false);
-    auto nom = r.duration(*period, "period", "nominal_ms", 1e-3, false);
-    if (mn || mx) {
-      if (!mn || !mx) r.fail(period, "[period] needs both min_ms and max_ms");
-      if (*mx < *mn) r.fail(period, "period.max_ms must not be below period.min_ms");
-      if (nom && (*nom < *mn || *nom > *mx)) r.fail(period, "period.nominal_ms must lie within min_ms..max_ms");
-      if (*mn <= s.pulse_max) r.fail(period, "period.min_ms must be longer than pulse.max_ms");
-      s.has_period = true;
-      s.period_min = *mn;
-      s.period_max = *mx;
-      s.period_nominal = nom.value_or((*mn + *mx) / 2);
+  if (const toml::table* dxl = r.section(root, "dynamixel", false)) {
+    // a serial servo has no pulses: its timing is the bus's, in [dynamixel]
+    for (const char* k : {"pulse", "period", "angle"})
+      if (const toml::node* n = root.get(k))
+        r.fail(n, fmt::format("[{}] describes a PWM servo; a spec with [dynamixel] gives its timing there", k));
+    s.dynamixel = parse_dynamixel(r, *dxl);
+    s.angle_min = 0;
+    s.angle_max = 300;  // the AX-12A's 0..1023 units over 0..300°
+  } else {
+    const toml::table& pulse = *r.section(root, "pulse", true);
+    r.only(pulse, "pulse", {"min_ms", "max_ms", "tolerance_us", "min_count"});
+    s.pulse_min = *r.duration(pulse, "pulse", "min_ms", 1e-3, true);
+    s.pulse_max = *r.duration(pulse, "pulse", "max_ms", 1e-3, true);
+    if (s.pulse_max <= s.pulse_min) r.fail(r.last(), "pulse.max_ms must be greater than pulse.min_ms");
+    s.tolerance = r.duration(pulse, "pulse", "tolerance_us", 1e-6, false, true).value_or(0);
+    if (s.tolerance >= s.pulse_min) r.fail(r.last(), "pulse.tolerance_us must be smaller than pulse.min_ms");
+    if (auto n = r.number(pulse, "pulse", "min_count", false)) {
+      if (*n < 1 || *n > 1e12 || *n != std::floor(*n)) r.fail(r.last(), "pulse.min_count must be a whole number from 1");
+      s.min_pulses = static_cast<std::uint64_t>(*n);
     }
-    if (auto gap = r.duration(*period, "period", "max_gap_ms", 1e-3, false)) {
-      if (s.has_period && *gap < s.period_max) r.fail(r.last(), "period.max_gap_ms must not be below period.max_ms");
-      s.has_gap = true;
-      s.max_gap = *gap;
-    }
-  }
 
-  if (auto* angle = r.section(root, "angle", false)) {
-    r.only(*angle, "angle", {"min_deg", "max_deg"});
-    s.angle_min = r.number(*angle, "angle", "min_deg", false).value_or(0.0);
-    s.angle_max = r.number(*angle, "angle", "max_deg", false).value_or(180.0);
-    if (s.angle_max == s.angle_min) r.fail(angle, "angle.min_deg and angle.max_deg must differ");
+    if (auto* period = r.section(root, "period", false)) {
+      r.only(*period, "period", {"nominal_ms", "min_ms", "max_ms", "max_gap_ms"});
+      auto mn = r.duration(*period, "period", "min_ms", 1e-3, false);
+      auto mx = r.duration(*period, "period", "max_ms", 1e-3, false);
+      auto nom = r.duration(*period, "period", "nominal_ms", 1e-3, false);
+      if (mn || mx) {
+        if (!mn || !mx) r.fail(period, "[period] needs both min_ms and max_ms");
+        if (*mx < *mn) r.fail(period, "period.max_ms must not be below period.min_ms");
+        if (nom && (*nom < *mn || *nom > *mx)) r.fail(period, "period.nominal_ms must lie within min_ms..max_ms");
+        if (*mn <= s.pulse_max) r.fail(period, "period.min_ms must be longer than pulse.max_ms");
+        s.has_period = true;
+        s.period_min = *mn;
+        s.period_max = *mx;
+        s.period_nominal = nom.value_or((*mn + *mx) / 2);
+      }
+      if (auto gap = r.duration(*period, "period", "max_gap_ms", 1e-3, false)) {
+        if (s.has_period && *gap < s.period_max) r.fail(r.last(), "period.max_gap_ms must not be below period.max_ms");
+        s.has_gap = true;
+        s.max_gap = *gap;
+      }
+    }
+
+    if (auto* angle = r.section(root, "angle", false)) {
+      r.only(*angle, "angle", {"min_deg", "max_deg"});
+      s.angle_min = r.number(*angle, "angle", "min_deg", false).value_or(0.0);
+      s.angle_max = r.number(*angle, "angle", "max_deg", false).value_or(180.0);
+      if (s.angle_max == s.angle_min) r.fail(angle, "angle.min_deg and angle.max_deg must differ");
+    }
   }
 
   if (auto* end = r.section(root, "end_angle", false)) {
@@ -223,6 +290,38 @@ Spec parse_spec(const std::string& text, const std::string& path) {
     for (auto& e : *arr) {
       const toml::table* t = e.as_table();
       if (!t) r.fail(&e, "state entries are written [[state]]");
+      if (s.dynamixel) {
+        r.only(*t, "[state]", {"id", "action", "angle_deg", "position", "position_tolerance"});
+        StateSpec ss;
+        ss.line = static_cast<std::uint32_t>(t->source().begin.line);
+        auto id = r.number(*t, "[state]", "id", true);
+        if (*id < 1 || *id > 12 || *id != std::floor(*id)) r.fail(r.last(), fmt::format("state id {} is not 1..12", *id));
+        ss.id = static_cast<int>(*id);
+        if (s.state(ss.id)) r.fail(r.last(), fmt::format("state {} is defined twice", ss.id));
+        if (auto* n = t->get("action")) ss.action = n->value<std::string>().value_or("");
+        auto angle = r.number(*t, "[state]", "angle_deg", false);
+        auto pos = r.number(*t, "[state]", "position", false);
+        if (angle.has_value() == pos.has_value()) r.fail(t, fmt::format("state {} needs angle_deg or position (one of them)", ss.id));
+        if (angle) {
+          if (*angle < 0 || *angle > 300) r.fail(t, fmt::format("state {}: angle_deg {} is outside the AX-12A's 0..300°", ss.id, *angle));
+          ss.angle_deg = *angle;
+          ss.position = static_cast<int>(std::lround(*angle * 1023.0 / 300.0));
+        } else {
+          if (*pos < 0 || *pos > 1023 || *pos != std::floor(*pos)) r.fail(t, fmt::format("state {}: position must be a whole 0..1023", ss.id));
+          ss.position = static_cast<int>(*pos);
+          ss.angle_deg = ss.position * 300.0 / 1023.0;
+        }
+        if (ss.position < s.dynamixel->cw_limit || ss.position > s.dynamixel->ccw_limit)
+          r.fail(t, fmt::format("state {} asks for position {}, outside the angle limits {}..{}", ss.id, ss.position,
+                                s.dynamixel->cw_limit, s.dynamixel->ccw_limit));
+        ss.position_tolerance = s.dynamixel->position_tolerance;
+        if (auto v = r.number(*t, "[state]", "position_tolerance", false)) {
+          if (*v < 0 || *v > 1023 || *v != std::floor(*v)) r.fail(r.last(), "position_tolerance must be a whole number of units");
+          ss.position_tolerance = static_cast<int>(*v);
+        }
+        s.states.push_back(ss);
+        continue;
+      }
       r.only(*t, "[state]", {"id", "action", "angle_deg", "width_ms", "tolerance_us"});
       StateSpec ss;
       ss.line = static_cast<std::uint32_t>(t->source().begin.line);

@@ -28,6 +28,7 @@
 #include "servoscope/report/report.hpp"
 #include "servoscope/read/formats.hpp"
 #include "servoscope/report/report_html.hpp"
+#include "serial_command.hpp"
 
 namespace servoscope::cli {
 namespace {
@@ -52,6 +53,7 @@ struct CheckOptions {
   bool chip_pin = false;
   std::string plot, plot_kind = "timeline", html;
   std::string annotations = "auto", summary;
+  CLI::App* app = nullptr;
 };
 
 // A signal to check and the spec it is checked against ("" = --spec).
@@ -189,6 +191,22 @@ int run_checks(const CheckOptions& o, bool annotate) {
   if (o.spec.empty() && (wanted.empty() || std::any_of(wanted.begin(), wanted.end(), [](auto& w) { return w.spec.empty(); })))
     throw CLI::RequiredError("--spec (or a spec for every --signal: --signal CH1=steering.toml, or --bench)");
   const Spec spec = o.spec.empty() ? own.at(wanted[0].spec) : load_spec(o.spec);
+  if (spec.dynamixel) {  // a serial servo: its bus, not pulses
+    if (wanted.size() > 1 || !o.bench.empty())
+      throw CLI::ValidationError("--spec", "a [dynamixel] spec checks one bus a run: give one --signal, no --bench");
+    for (const char* opt : {"--states", "--sensors", "--infer-states", "--elf", "--plot", "--html", "--chip-pin", "--register-pin"})
+      if (o.app && o.app->count(opt)) throw CLI::ValidationError(opt, "does not apply to a [dynamixel] spec (yet): see specs/README.md");
+    SerialCheckRequest q(o.files, spec);
+    q.signal = wanted.empty() ? o.capture.signal : wanted[0].signal;
+    q.format = o.capture.format;
+    q.state_signal = o.state_signal;
+    q.json = o.json;
+    q.junit = o.junit;
+    q.max_violations = o.max_violations;
+    q.max_lines = o.max_lines;
+    q.quiet = o.quiet;
+    return run_serial_check(q);
+  }
   std::vector<std::pair<std::string, const Spec*>> signals;
   for (const auto& w : wanted) signals.emplace_back(w.signal, w.spec.empty() ? nullptr : &own.at(w.spec));
   // one signal against the run's spec: the single-signal path (with its
@@ -327,6 +345,7 @@ int run_checks(const CheckOptions& o, bool annotate) {
 
 Run setup_check(CLI::App& app) {
   auto o = std::make_shared<CheckOptions>();
+  o->app = &app;
   app.add_option("FILE", o->files, "Captures to check (several are checked in parallel; - reads standard input).")->required();
   app.add_option("--spec", o->spec, "Spec file (TOML): the servo's timing, see specs/README.md.");
   add_capture_options(app, o->capture);

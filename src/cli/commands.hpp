@@ -18,6 +18,7 @@ Run setup_spec(CLI::App& app);
 Run setup_generate(CLI::App& app);
 Run setup_plot(CLI::App& app);
 Run setup_diff(CLI::App& app);
+Run setup_decode(CLI::App& app);
 
 // Prints a library error (already "file:line:col: error: …") to stderr.
 void print_error(const std::string& message);

@@ -10,6 +10,7 @@
 #include "servoscope/generate/schedule.hpp"
 #include "servoscope/generate/vcd_writer.hpp"
 #include "servoscope/generate/waveform.hpp"
+#include "servoscope/generate/dynamixel_line.hpp"
 
 namespace servoscope::cli {
 namespace {
@@ -19,6 +20,9 @@ struct GenerateOptions {
   std::string clock_hz, period, sample_interval, jitter, rise_time, levels;
   WaveOptions wave;
   double overshoot_pct = 0;
+  std::string protocol;
+  DynamixelImpairments impair;
+  double baud_error_pct = 0;
   CLI::App* app = nullptr;
 };
 
@@ -68,6 +72,45 @@ std::string format_for(const GenerateOptions& o) {
   throw CLI::ValidationError("--to", "give the output format (see `servoscope generate --help` for the list)");
 }
 
+// A serial servo's bus: the plan's packets drawn bit by bit on one line.
+int write_dynamixel(GenerateOptions& o, const std::string& format, const Spec& spec, const Schedule& schedule,
+                    Femtos period) {
+  if (format != "vcd" && format != "saleae" && format != "dsview" && format != "sigrok")
+    throw CLI::ValidationError("--to", "a Dynamixel bus is written as vcd, saleae, dsview or sigrok (a logic line)");
+  o.impair.baud_error = o.baud_error_pct / 100;
+  const DynamixelPlan plan = plan_dynamixel(schedule, spec, o.impair, period);
+  WaveOptions w = o.wave;
+  if (o.app->count("--pin") == 0) w.pin_name = "DXL";
+  if (format != "vcd" && w.sample_interval == 0) {
+    // the coarsest rate a logic analyser offers that gives 16 samples a bit
+    const Femtos bit = static_cast<Femtos>(1e15 / plan.baud);
+    for (Femtos dt : {10'000'000'000LL, 5'000'000'000LL, 2'000'000'000LL, 1'000'000'000LL, 500'000'000LL, 250'000'000LL,
+                      200'000'000LL, 100'000'000LL, 50'000'000LL, 40'000'000LL, 20'000'000LL, 10'000'000LL})
+      if (dt * 16 <= bit) {
+        w.sample_interval = dt;
+        break;
+      }
+    if (w.sample_interval == 0) w.sample_interval = 10'000'000;
+  }
+  OutputFile out(o.out);
+  WaveResult r;
+  try {
+    r = make_wave_writer(format)->write(out.stream(), draw_line(plan), w);
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError("generate", e.what());
+  }
+  out.commit();
+  std::size_t statuses = 0;
+  for (const auto& p : plan.packets) statuses += p.status;
+  const double res = seconds_from_femtos(r.resolution);
+  std::cerr << fmt::format("servoscope: wrote {} ({}): Dynamixel ID {} at {:.0f} bd, {} instructions and {} status packets "
+                           "over {}, {} rows, resolution {}\n",
+                           o.out == "-" ? "standard output" : o.out, format, spec.dynamixel->id, plan.baud,
+                           plan.packets.size() - statuses, statuses, format_duration(seconds_from_femtos(plan.end), 1e-6),
+                           r.rows, format_duration(res, res / 100, 0));
+  return 0;
+}
+
 int run(GenerateOptions o) {
   if (!o.from_trace.empty()) {
     if (o.to.empty()) o.to = "vcd";
@@ -114,6 +157,11 @@ int run(GenerateOptions o) {
 
   const Spec spec = load_spec(o.spec);
   const Schedule schedule = o.sensors.empty() ? load_schedule(o.schedule) : schedule_from_sensors(o.sensors, spec);
+  if (o.protocol == "dynamixel" && !spec.dynamixel)
+    throw CLI::ValidationError("--protocol", "dynamixel needs a spec with a [dynamixel] table (specs/README.md)");
+  if (spec.dynamixel) return write_dynamixel(o, format, spec, schedule, period);
+  for (const char* opt : {"--bad-checksum", "--drop-status", "--collision", "--baud-error"})
+    if (o.app->count(opt)) throw CLI::ValidationError(opt, "applies to --protocol dynamixel only");
   const PulseTrain train = plan_pulses(schedule, spec, period);
   if (format == "timer-trace" && !w.state_signal.empty() && w.state_signal.find_first_of(" ,#") != std::string::npos)
     throw CLI::ValidationError("--state-signal", "a register name has no blanks, commas or #");
@@ -171,6 +219,14 @@ Run setup_generate(CLI::App& app) {
   app.add_option("--seed", o->wave.seed, "Seed of the noise and jitter, for reproducible files.")->capture_default_str();
   app.add_option("--jitter", o->jitter, "Timing jitter: Gaussian σ on every edge (e.g. 2us).");
 
+  auto* dxl = app.add_option_group("dynamixel", "A serial servo's bus (a spec with [dynamixel]), vcd or logic CSV:");
+  dxl->add_option("--protocol", o->protocol, "dynamixel: the bus of the spec's AX-12A (the default for a [dynamixel] spec).")
+      ->check(CLI::IsMember({"dynamixel"}));
+  dxl->add_option("--bad-checksum", o->impair.bad_checksum, "Corrupt the checksum of update N (from 0); the servo ignores it.");
+  dxl->add_option("--drop-status", o->impair.drop_status, "The servo does not answer update N.");
+  dxl->add_option("--collision", o->impair.collision, "Two servos answer update N at once, 3.3 bits apart.");
+  dxl->add_option("--baud-error", o->baud_error_pct, "Draw the line this many % off the spec's baud (e.g. 4 or -4).")
+      ->check(CLI::Range(-40.0, 40.0));
   auto* dig = app.add_option_group("digital", "VCD and timer trace:");
   dig->add_option("--clock-hz", o->clock_hz, "VCD: edges on this clock's grid (default 1 ns). Timer trace: the CPU clock (default 16e6).");
   dig->add_option("--pin", o->wave.pin_name, "VCD: the pin's signal name.")->capture_default_str();
@@ -210,6 +266,8 @@ Run setup_generate(CLI::App& app) {
       "      --state-signal PORTD -o corridor.vcd\n"
       "  servoscope generate --spec specs/hobby-servo-180.toml --schedule sweep.txt --to timer-trace --prescaler 8 -o sweep.trace\n"
       "  servoscope generate --from-trace captures/timer-trace/corridor.txt -o corridor-chip.vcd\n"
+      "  servoscope generate --spec specs/corridor-dynamixel.toml --schedule '0.2s state=1; 0.2s state=7' \\\n"
+      "      --to saleae --drop-status 3 -o bus.csv\n"
       "Every file reads back with `servoscope measure` and `check`; the noise and jitter are reproducible with --seed.");
   return [o] { return run(*o); };
 }

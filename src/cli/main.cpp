@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   add("signals", "List the signals a capture declares, with the names --signal accepts.", setup_signals);
   add("scan", "Measure every channel of a capture in one pass and say which look like a servo signal.", setup_scan);
   add("diff", "Compare two runs of the same firmware: did the timing move, per signal and per state?", setup_diff);
+  add("decode", "Decode a serial servo's bus (Dynamixel Protocol 1.0): every packet, its registers, its errors.", setup_decode);
   add("formats", "List the capture formats servoscope reads.", setup_formats);
   // the manual page and the shell completion, from the definitions above;
   // hidden (group ""): the build writes them, a user reads `man servoscope`

@@ -115,6 +115,20 @@ void write_measure_text(std::ostream& out, const FileResult& r) {
 void write_spec_text(std::ostream& out, const Spec& s) {
   auto ms = [](Femtos f) { return fmt::format("{:g} ms", seconds_from_femtos(f) * 1e3); };
   out << fmt::format("spec {} ({})\n", s.name.empty() ? "(unnamed)" : "\"" + s.name + "\"", s.path);
+  if (s.dynamixel) {
+    const auto& d = *s.dynamixel;
+    out << fmt::format("  dynamixel    AX-12A ID {} at {:.0f} bd ± {:g} %, Protocol 1.0\n", d.id, d.baud, d.baud_tolerance * 100);
+    out << fmt::format("  goal-limit   {}..{} ({:.1f}..{:.1f}°)\n", d.cw_limit, d.ccw_limit, d.cw_limit * 300.0 / 1023,
+                       d.ccw_limit * 300.0 / 1023);
+    if (d.has_update) out << fmt::format("  update       {} … {} between goal writes\n", ms(d.update_min), ms(d.update_max));
+    if (d.has_gap) out << fmt::format("  update-gap   ≤ {} without a goal write\n", ms(d.max_gap));
+    if (d.status)
+      out << fmt::format("  status-delay {:g} µs ± {:g} µs after each instruction\n", seconds_from_femtos(d.return_delay) * 1e6,
+                         seconds_from_femtos(d.return_tolerance) * 1e6);
+    if (s.has_end_dwell)
+      out << fmt::format("  end-dwell    ≤ {:g} s within {:g}° of an angle limit\n", seconds_from_femtos(s.max_dwell), s.zone_deg);
+    return;
+  }
   out << fmt::format("  pulse-width  {} … {} ± {:g} µs\n", ms(s.pulse_min), ms(s.pulse_max),
                      seconds_from_femtos(s.tolerance) * 1e6);
   if (s.has_period) out << fmt::format("  period       {} … {}\n", ms(s.period_min), ms(s.period_max));

@@ -40,6 +40,9 @@ printf 'not a capture\n' > "$tmp/bad.vcd"
 run check-several check captures/simavr/sweep.vcd "$tmp/bad.vcd" "$tmp/faulty.csv" --spec $spec
 "$bin" generate --spec $spec --schedule '0.4s angle=0; 0.4s angle=180' --to saleae -o "$tmp/logic.csv" >/dev/null 2>&1
 run check-signals check "$tmp/logic.csv" --signal "Channel 0=$spec" --signal "Channel 0=specs/corridor-robot.toml"
+dxl=specs/corridor-dynamixel.toml
+"$bin" generate --spec $dxl --schedule '0.2s state=1; 0.2s state=7' --state-signal PORTD --drop-status 2 -o "$tmp/dxl.vcd" >/dev/null 2>&1
+run check-dynamixel check "$tmp/dxl.vcd" --spec $dxl --signal DXL --state-signal PORTD
 "$bin" scan captures/simavr/corridor.vcd --json "$tmp/scan.json" >/dev/null
 "$bin" diff captures/simavr/sweep.vcd "$tmp/check-pass.json" --json "$tmp/diff.json" >/dev/null
 "$bin" diff captures/simavr/corridor.vcd "$tmp/check-states.json" --spec specs/corridor-robot.toml --state-signal PORTD \
@@ -53,7 +56,8 @@ from jsonschema import Draft202012Validator
 schemas, tmp, sink = sys.argv[1], sys.argv[2], sys.argv[3]
 load = lambda name: Draft202012Validator(json.load(open(os.path.join(schemas, name))))
 results, scan, diff = load("results.schema.json"), load("scan.schema.json"), load("diff.schema.json")
-for v in (results, scan, diff):
+dxl = load("dynamixel.schema.json")
+for v in (results, scan, diff, dxl):
     Draft202012Validator.check_schema(v.schema)
 bad, n, unschema = 0, 0, 0
 seen = {"uncertain": False, "states": False, "error": False, "pulses": False, "array": False}
@@ -64,6 +68,8 @@ for path in sorted(glob.glob(os.path.join(tmp, "*.json"))):
         unschema += 1
         continue
     v = scan if name.startswith("scan") else diff if name.startswith("diff") else results
+    if isinstance(doc, dict) and doc.get("protocol") == "dynamixel":
+        v = dxl
     errors = sorted(v.iter_errors(doc), key=lambda e: list(e.path))
     n += 1
     if v is not results:

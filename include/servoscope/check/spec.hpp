@@ -21,14 +21,36 @@ struct StateSpec {
   std::optional<double> angle_deg;
   Femtos width = 0;         // from width_ms, or from angle_deg through [angle]
   Femtos tolerance = 0;     // tolerance_us, default [pulse].tolerance_us
+  int position = -1;        // a Dynamixel servo: the goal position (units) from angle_deg or position
+  int position_tolerance = 0;
   std::uint32_t line = 0;
   Femtos lo() const { return width - tolerance; }
   Femtos hi() const { return width + tolerance; }
 };
 
+// [dynamixel]: a serial servo (ROBOTIS AX-12A, Protocol 1.0) instead of a
+// PWM one; docs/dynamixel.md has the figures and their sources.
+struct DynamixelSpec {
+  int id = 1;
+  double baud = 1e6;                 // the AX-12A's default, 2 M/(1 + 1)
+  double baud_tolerance = 0.03;      // the e-Manual: under 3 % does not disturb the link
+  int cw_limit = 0, ccw_limit = 1023;  // units; the goal must stay within
+  int position_tolerance = 0;        // units a state's goal may be off
+  bool has_update = false;           // update_min_ms/update_max_ms given
+  Femtos update_nominal = 20'000'000'000'000, update_min = 0, update_max = 0;
+  bool has_gap = false;
+  Femtos max_gap = 0;                // longest time without a goal write
+  bool status = true;                // the servo answers (Status Return Level 2, the default)
+  Femtos return_delay = 500'000'000'000;    // Return Delay Time: 250 × 2 µs by default
+  Femtos return_tolerance = 100'000'000'000;
+  std::uint64_t min_goals = 1;       // fewer goal writes fail rule `signal`
+};
+
 struct Spec {
   std::string path;
   std::string name;
+
+  std::optional<DynamixelSpec> dynamixel;  // set: a serial servo; the [pulse] figures below are unused
 
   // [pulse]: the manufacturer's pulse range and how far beyond it is allowed
   Femtos pulse_min = 0, pulse_max = 0, tolerance = 0;

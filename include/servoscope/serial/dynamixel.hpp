@@ -1,0 +1,126 @@
+// Dynamixel Protocol 1.0 (docs/dynamixel.md has every figure and its source
+// in the ROBOTIS e-Manual): UART bytes to packets, and packets to what they
+// command a servo to do.
+//   instruction  FF FF ID LENGTH INSTRUCTION PARAM… CHECKSUM
+//   status       FF FF ID LENGTH ERROR PARAM… CHECKSUM
+//   CHECKSUM = ~(ID + LENGTH + INSTRUCTION/ERROR + ΣPARAM) & 0xFF
+// Both kinds look alike on the wire; on one half-duplex line a packet is a
+// status when it comes from the ID the last instruction addressed, within
+// the response window after it (a controller does not address one servo
+// twice that fast).
+#pragma once
+#define SERVOSCOPE_HEADER_STAGE SERVOSCOPE_STAGE_SERIAL
+#include "servoscope/base/stage.hpp"
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "servoscope/serial/uart.hpp"
+
+namespace servoscope::dxl {
+
+inline constexpr std::uint8_t kBroadcast = 0xFE;
+enum Instruction : std::uint8_t {
+  ping = 0x01, read = 0x02, write = 0x03, reg_write = 0x04, action = 0x05, reset = 0x06,
+  sync_write = 0x83, bulk_read = 0x92
+};
+// Control-table addresses (AX-12A) the decode names.
+enum Address : std::uint8_t {
+  return_delay = 5, cw_limit = 6, ccw_limit = 8, torque_enable = 24, goal_position = 30, moving_speed = 32,
+  present_position = 36
+};
+
+std::string_view instruction_name(std::uint8_t code);  // "WRITE"; "" for a code Protocol 1.0 does not define
+std::string_view register_name(std::uint8_t address);  // "Goal Position"; "" for the others
+int register_size(std::uint8_t address);               // 2 for the two-byte registers named, else 1
+// The status error bits set in `error`, named as the e-Manual does, joined by ", ".
+std::string error_names(std::uint8_t error);
+std::uint8_t checksum(std::uint8_t id, std::uint8_t length, std::uint8_t code, std::span<const std::uint8_t> params);
+
+// A position in units (0–1023) as degrees (0–300°: 1023 is 300°, a unit 0.2933°).
+inline double degrees(int units) { return units * 300.0 / 1023.0; }
+inline int units_of(double deg) { return static_cast<int>(deg * 1023.0 / 300.0 + 0.5); }
+
+struct Packet {
+  enum class Problem : std::uint8_t {
+    none,
+    checksum,   // the bytes arrived whole, the checksum disagrees
+    truncated,  // the bytes stopped (a gap, or the end of the capture) before LENGTH said
+    malformed,  // LENGTH too short for any packet, or parameters that do not fit the instruction
+    garbled     // a byte of it had a framing error: two drivers at once, or the wrong baud
+  };
+  Tick start = 0, end = 0;  // first byte's start edge, last byte's end
+  std::uint32_t line = 0;
+  std::uint8_t id = 0, length = 0, code = 0;  // code: the instruction, or a status's error bits
+  std::vector<std::uint8_t> params;
+  std::uint8_t checksum = 0, expected = 0;
+  std::size_t bytes = 0;
+  Problem problem = Problem::none;
+  bool status = false;  // servo → controller (by the timing: see the header's comment)
+  std::string why;      // the problem in words
+  bool ok() const { return problem == Problem::none; }
+};
+std::string_view problem_name(Packet::Problem p);
+
+class PacketSink {
+ public:
+  virtual ~PacketSink() = default;
+  virtual void on_packet(const Packet& p) = 0;
+  // A byte outside any packet (noise, a lost header, a glitch's debris).
+  virtual void on_stray(const UartByte& /*b*/) {}
+};
+
+struct ParserOptions {
+  Tick gap = 0;              // bytes of one packet come closer than this (0: any gap)
+  Tick response_window = 0;  // a status starts at most this long after its instruction ends
+};
+
+// Bytes (in time order) to packets, in constant memory.
+class PacketParser final : public ByteSink {
+ public:
+  PacketParser(PacketSink& sink, ParserOptions options) : sink_(sink), o_(options) {}
+  void on_byte(const UartByte& b) override;
+  void finish();
+
+ private:
+  void emit(Packet::Problem problem, std::string why);
+  void reset();
+
+  PacketSink& sink_;
+  ParserOptions o_;
+  enum class State : std::uint8_t { header1, header2, id, length, body };
+  State state_ = State::header1;
+  Packet p_;
+  std::vector<UartByte> pending_;  // header bytes not yet known to start a packet
+  Tick last_end_ = 0;
+  bool garbled_ = false;
+  // the last instruction that expects an answer: its ID and end
+  std::optional<std::pair<std::uint8_t, Tick>> asked_;
+};
+
+// What a packet commands a servo to do with its goal position: WRITE and
+// SYNC_WRITE set it at once, REG_WRITE at the next ACTION.
+struct GoalWrite {
+  Tick at = 0;
+  std::uint8_t id = 0;
+  int position = 0;  // units
+  std::uint32_t line = 0;
+};
+
+class ServoModel {
+ public:
+  // The goal positions packet `p` sets (none for a packet with a problem, a
+  // status, or one that writes no goal).
+  void apply(const Packet& p, std::vector<GoalWrite>& out);
+  // Parameters that do not fit the instruction ("" = they fit).
+  static std::string misfit(const Packet& p);
+
+ private:
+  std::array<std::optional<int>, 254> registered_{};  // REG_WRITE's goal awaiting ACTION, per ID
+};
+
+}  // namespace servoscope::dxl

@@ -1,0 +1,135 @@
+#include "servoscope/generate/dynamixel_line.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "servoscope/base/diagnostic.hpp"
+
+namespace servoscope {
+
+namespace {
+
+std::uint8_t checksum_of(const std::vector<std::uint8_t>& b) {  // b: FF FF ID LEN CODE PARAM…
+  unsigned sum = 0;
+  for (std::size_t i = 2; i < b.size(); ++i) sum += b[i];
+  return static_cast<std::uint8_t>(~sum & 0xFFu);
+}
+
+int goal_of(const Segment& s, const Spec& spec) {
+  int pos = 0;
+  switch (s.kind) {
+    case Segment::Kind::angle:
+      if (s.angle_deg < 0 || s.angle_deg > 300)
+        throw InputError(s.at, fmt::format("angle {}° is outside the AX-12A's 0..300°", s.angle_deg));
+      pos = static_cast<int>(std::lround(s.angle_deg * 1023.0 / 300.0));
+      break;
+    case Segment::Kind::state: {
+      const StateSpec* st = spec.state(s.state);
+      if (!st) throw InputError(s.at, fmt::format("the spec has no [[state]] {}", s.state));
+      pos = st->position;
+      break;
+    }
+    case Segment::Kind::width:
+      throw InputError(s.at, "a Dynamixel servo takes goal positions, not pulse widths: give angle= or state=");
+    case Segment::Kind::off:
+      return -1;
+  }
+  return pos;  // a goal outside the limits is drawn as asked: the checker is to find it
+}
+
+}  // namespace
+
+DynamixelPlan plan_dynamixel(const Schedule& schedule, const Spec& spec, const DynamixelImpairments& impair,
+                             Femtos period) {
+  if (!spec.dynamixel) throw InputError({spec.path, 0, 0}, "the spec has no [dynamixel] table");
+  const auto& d = *spec.dynamixel;
+  DynamixelPlan plan;
+  plan.baud = d.baud * (1 + impair.baud_error);
+  const double bit_fs = 1e15 / plan.baud;
+  const Femtos frame = period > 0 ? period : d.update_nominal;
+  Femtos t0 = kLeadIn, seg_end = kLeadIn;
+  int update = 0, last_state = -1;
+  for (const auto& s : schedule) {
+    seg_end += s.duration;
+    const int goal = goal_of(s, spec);
+    const int state = s.kind == Segment::Kind::state ? s.state : 0;
+    if (state != last_state) {
+      plan.states.push_back({t0, state});
+      last_state = state;
+    }
+    for (; t0 < seg_end; t0 += frame, ++update) {
+      if (goal < 0) continue;
+      PlannedPacket w;
+      w.start = t0;
+      w.bytes = {0xFF, 0xFF, static_cast<std::uint8_t>(d.id), 0x05, 0x03, 0x1E, static_cast<std::uint8_t>(goal & 0xFF),
+                 static_cast<std::uint8_t>(goal >> 8)};
+      w.bytes.push_back(checksum_of(w.bytes));
+      if (update == impair.bad_checksum) {
+        w.bytes.back() ^= 0x5A;
+        w.corrupt = true;
+      }
+      w.state = state;
+      w.goal = goal;
+      const Femtos w_end = w.start + static_cast<Femtos>(std::llround(w.bytes.size() * 10 * bit_fs));
+      const bool answered = d.status && update != impair.drop_status && !w.corrupt;  // no answer to a bad packet
+      plan.packets.push_back(std::move(w));
+      if (!answered) continue;
+      PlannedPacket st;
+      st.start = w_end + d.return_delay;
+      st.bytes = {0xFF, 0xFF, static_cast<std::uint8_t>(d.id), 0x02, 0x00};
+      st.bytes.push_back(checksum_of(st.bytes));
+      st.status = true;
+      st.state = state;
+      plan.packets.push_back(st);
+      if (update == impair.collision) {
+        // a second servo with the same ID answers 3.3 bits later: on the
+        // wired line either one's low wins, and stop bits land on data bits
+        PlannedPacket twin = st;
+        twin.start += static_cast<Femtos>(std::llround(3.3 * bit_fs));
+        twin.corrupt = plan.packets.back().corrupt = true;
+        plan.packets.push_back(twin);
+      }
+    }
+  }
+  plan.end = std::max(seg_end, t0) + 1'000'000'000'000;
+  return plan;
+}
+
+PulseTrain draw_line(const DynamixelPlan& plan) {
+  const double bit_fs = 1e15 / plan.baud;
+  // the low stretches of every transmission, then merged (low wins)
+  std::vector<std::pair<Femtos, Femtos>> low;
+  for (const auto& p : plan.packets)
+    for (std::size_t i = 0; i < p.bytes.size(); ++i) {
+      const double byte0 = static_cast<double>(p.start) + static_cast<double>(i) * 10 * bit_fs;
+      auto at = [&](int bit) { return static_cast<Femtos>(std::llround(byte0 + bit * bit_fs)); };
+      int run = 0;  // start bit: low
+      for (int bit = 1; bit <= 9; ++bit) {
+        const bool one = bit == 9 || ((p.bytes[i] >> (bit - 1)) & 1u);
+        if (one) {
+          if (run >= 0) low.emplace_back(at(run), at(bit));
+          run = -1;
+        } else if (run < 0) {
+          run = bit;
+        }
+      }
+    }
+  std::sort(low.begin(), low.end());
+  PulseTrain train;
+  train.period = 0;
+  train.end = plan.end;
+  train.states = plan.states;
+  Femtos high_from = 100'000'000'000;  // the line rises 100 µs in
+  for (std::size_t i = 0; i < low.size();) {
+    Femtos a = low[i].first, b = low[i].second;
+    for (++i; i < low.size() && low[i].first <= b; ++i) b = std::max(b, low[i].second);
+    train.pulses.push_back({high_from, a, 0});
+    high_from = b;
+  }
+  train.pulses.push_back({high_from, plan.end, 0});  // released at the end: no stop bit follows, no byte
+  return train;
+}
+
+}  // namespace servoscope

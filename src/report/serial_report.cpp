@@ -1,0 +1,311 @@
+#include "servoscope/report/serial_report.hpp"
+
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+
+#include "servoscope/para/para.hpp"
+#include "servoscope/report/report.hpp"
+
+namespace servoscope {
+
+namespace {
+
+using nlohmann::json;
+constexpr auto kReplace = nlohmann::json::error_handler_t::replace;
+
+double res_of(const SerialCapture& c) { return c.shown_resolution(); }
+std::string at_text(const SerialCapture& c, Tick t) { return format_instant(c.timescale.seconds(t), res_of(c)); }
+
+// What a packet says, in words: the instruction and its registers, or the status's errors.
+std::string meaning(const dxl::Packet& p) {
+  using namespace dxl;
+  if (p.status) {
+    std::string s = p.code ? "status, error: " + error_names(p.code) : "status, no error";
+    if (!p.params.empty()) {
+      s += ", data";
+      for (auto b : p.params) s += fmt::format(" {:02X}", b);
+    }
+    return s;
+  }
+  const auto name = instruction_name(p.code);
+  std::string s = name.empty() ? fmt::format("instruction 0x{:02X}", p.code) : std::string(name);
+  auto regs = [&](std::uint8_t addr, std::size_t from, std::size_t n) {
+    std::string out;
+    for (std::size_t i = 0; i < n;) {
+      const auto a = static_cast<std::uint8_t>(addr + i);
+      const int size = register_size(a);
+      const auto rn = register_name(a);
+      if (!rn.empty() && i + size <= n) {
+        const int v = size == 2 ? p.params[from + i] | (p.params[from + i + 1] << 8) : p.params[from + i];
+        out += fmt::format(" {} = {}", rn, v);
+        if (a == goal_position || a == present_position || a == cw_limit || a == ccw_limit)
+          out += fmt::format(" ({:.1f}°)", degrees(v));
+        if (a == return_delay) out += fmt::format(" ({} µs)", v * 2);
+        i += static_cast<std::size_t>(size);
+      } else {
+        out += fmt::format(" [{}] = {}", a, p.params[from + i]);
+        ++i;
+      }
+    }
+    return out;
+  };
+  if (!p.ok()) return s;
+  switch (p.code) {
+    case write: case reg_write: s += regs(p.params[0], 1, p.params.size() - 1); break;
+    case read: {
+      const auto rn = register_name(p.params[0]);
+      s += fmt::format(" {} bytes from {}", p.params[1], rn.empty() ? fmt::format("address {}", p.params[0]) : std::string(rn));
+      break;
+    }
+    case sync_write: {
+      const std::size_t len = p.params[1];
+      for (std::size_t at = 2; at + len + 1 <= p.params.size(); at += len + 1)
+        s += fmt::format(" | ID {}:", p.params[at]) + regs(p.params[0], at + 1, len);
+      break;
+    }
+    default: break;
+  }
+  return s;
+}
+
+json rule_counts(const SerialResult& r) {
+  json o = json::object();
+  for (std::size_t i = 0; i < kSerialRuleCount; ++i)
+    if (r.checked[i]) o[std::string(serial_rule_name(static_cast<SerialRule>(i)))] = r.counts[i];
+  return o;
+}
+
+json stats(const SerialCapture& c, const DurationStats& d) {
+  if (d.count() == 0) return json{{"count", 0}, {"min", nullptr}, {"mean", nullptr}, {"max", nullptr}};
+  return json{{"count", d.count()}, {"min", c.timescale.seconds(d.min())}, {"mean", c.timescale.seconds_f(d.mean())},
+              {"max", c.timescale.seconds(d.max())}};
+}
+
+std::string verdict_word(const SerialResult& r) {
+  return r.verdict() == "pass" ? "PASS" : r.verdict() == "fail" ? "FAIL" : "UNCERTAIN";
+}
+
+std::string baud_text(double b) { return fmt::format("{:.0f} bd", b); }
+
+}  // namespace
+
+std::string packet_line(const SerialCapture& c, const dxl::Packet& p, int state) {
+  std::string s = fmt::format("{}:{}: {}  {} ID {:<3} {}", c.file, p.line, at_text(c, p.start), p.status ? "<-" : "->",
+                              p.id == dxl::kBroadcast ? std::string("all") : std::to_string(p.id), meaning(p));
+  if (!p.ok()) s += fmt::format("  ERROR {}: {}", dxl::problem_name(p.problem), p.why);
+  if (state >= 0) s += fmt::format("  [{}]", state_label(state));
+  return s;
+}
+
+std::string packet_json(const SerialCapture& c, const dxl::Packet& p, int state) {
+  json o{{"time_s", c.timescale.seconds(p.start)}, {"end_s", c.timescale.seconds(p.end)}, {"line", p.line},
+         {"direction", p.status ? "status" : "instruction"}, {"id", p.id}, {"length", p.length}, {"bytes", p.bytes},
+         {"checksum", p.checksum}, {"ok", p.ok()}};
+  if (p.status) {
+    o["error"] = p.code;
+    o["errors"] = dxl::error_names(p.code);
+  } else {
+    o["instruction"] = p.code;
+    o["name"] = dxl::instruction_name(p.code);
+  }
+  o["params"] = p.params;
+  o["meaning"] = meaning(p);
+  if (!p.ok()) {
+    o["problem"] = dxl::problem_name(p.problem);
+    o["why"] = p.why;
+    o["expected_checksum"] = p.expected;
+  }
+  if (state >= 0) o["state"] = state;
+  return o.dump(-1, ' ', false, kReplace);
+}
+
+std::string decode_summary(const SerialCapture& c) {
+  std::string s = fmt::format("{}: {} ({}), {}: {} bytes, {} packets", c.file, c.signal, c.format,
+                              c.register_trace ? "bytes written to the USART data register" : "a UART line, 8N1",
+                              c.bytes, c.packets);
+  if (c.register_trace) {
+    s += fmt::format("\n  wire times rebuilt at {} (the trace holds the writes, not the line)", baud_text(c.baud));
+  } else {
+    s += fmt::format("\n  sampled at {}{}", baud_text(c.baud), c.baud_measured ? " (measured from the shortest bit)" : "");
+    if (c.timing.bytes) s += fmt::format("; the edges give {}", baud_text(c.measured_baud()));
+    s += fmt::format("\n  framing errors {}, glitches {}", c.framing_errors, c.glitches);
+  }
+  s += fmt::format(", bytes outside any packet {}", c.strays);
+  if (c.bytes == 0) s += "\n  no byte decoded: is this the data line, and the baud right?";
+  return s;
+}
+
+std::string decode_summary_json(const SerialCapture& c) {
+  json o{{"file", c.file}, {"format", c.format}, {"signal", c.signal}, {"register_trace", c.register_trace},
+         {"baud", c.baud}, {"baud_measured", c.baud_measured}, {"bytes", c.bytes}, {"packets", c.packets},
+         {"framing_errors", c.framing_errors}, {"glitches", c.glitches}, {"strays", c.strays}};
+  o["edges_baud"] = c.timing.bytes ? json(c.measured_baud()) : json(nullptr);
+  return o.dump(-1, ' ', false, kReplace);
+}
+
+std::string serial_violation_line(const SerialResult& r, const SerialViolation& v) {
+  const auto& c = r.capture;
+  std::string figures;
+  if (v.measured_ticks >= 0) {
+    figures = fmt::format(" {} {} {}", format_duration(c.timescale.seconds(v.measured_ticks), res_of(c)), v.relation,
+                          format_duration(seconds_from_femtos(v.limit_fs), res_of(c)));
+  } else if (v.rule == SerialRule::baud) {
+    figures = fmt::format(" {} {} {}", baud_text(v.measured), v.relation, baud_text(v.limit));
+  } else if (v.measured != 0 || v.limit != 0) {
+    figures = fmt::format(" {:g} {} {:g}", v.measured, v.relation, v.limit);
+  }
+  std::string s = fmt::format("{}:{}: violation: {}{} at {}", c.file, v.line, serial_rule_name(v.rule), figures, at_text(c, v.at));
+  if (v.state >= 0) s += fmt::format(" ({})", state_label(v.state));
+  if (!v.detail.empty()) s += ": " + v.detail;
+  return s;
+}
+
+void write_serial_text(std::ostream& out, const SerialResult& r, const Spec& spec, std::size_t max_lines) {
+  const auto& c = r.capture;
+  const auto& d = *spec.dynamixel;
+  out << fmt::format("{}: {}  Dynamixel ID {} on {} ({}): {} goal writes, {} instructions, {} status packets\n",
+                     c.file, verdict_word(r), d.id, c.signal, c.format, r.goals, r.instructions, r.statuses);
+  out << decode_summary(c).substr(c.file.size() + 2).insert(0, "  ") << "\n";
+  if (r.goals)
+    out << fmt::format("  goal positions {}..{} units ({:.1f}..{:.1f}°), limits {}..{}\n", r.min_goal, r.max_goal,
+                       dxl::degrees(r.min_goal), dxl::degrees(r.max_goal), d.cw_limit, d.ccw_limit);
+  const double res = res_of(c);
+  if (r.update.count())
+    out << fmt::format("  update period {} mean ({}..{}), {} intervals\n", format_duration(c.timescale.seconds_f(r.update.mean()), res),
+                       format_duration(c.timescale.seconds(r.update.min()), res),
+                       format_duration(c.timescale.seconds(r.update.max()), res), r.update.count());
+  if (r.response.count())
+    out << fmt::format("  status delay {} mean ({}..{}), spec {} ± {}\n", format_duration(c.timescale.seconds_f(r.response.mean()), res),
+                       format_duration(c.timescale.seconds(r.response.min()), res),
+                       format_duration(c.timescale.seconds(r.response.max()), res),
+                       format_duration(seconds_from_femtos(d.return_delay), res),
+                       format_duration(seconds_from_femtos(d.return_tolerance), res));
+  for (int s = 1; s <= 12; ++s) {
+    const auto& f = r.states[static_cast<std::size_t>(s)];
+    const StateSpec* ss = spec.state(s);
+    if (!ss || (f.goals == 0 && f.settling == 0)) continue;
+    out << fmt::format("  {:<10} goal {}..{} (spec {}): {} judged, {} settling, {} violations\n", state_label(s),
+                       f.min, f.max, ss->position, f.goals, f.settling, f.violations);
+  }
+  for (std::size_t i = 0; i < kSerialRuleCount; ++i) {
+    const auto rule = static_cast<SerialRule>(i);
+    if (r.checked[i]) {
+      out << fmt::format("  {:<15} {}\n", serial_rule_name(rule), r.counts[i] ? fmt::format("FAIL {}", r.counts[i]) : "pass");
+    } else if (!r.not_judged[i].empty()) {
+      out << fmt::format("  {:<15} NOT JUDGED: {}\n", serial_rule_name(rule), r.not_judged[i]);
+    }
+  }
+  for (const auto& why : r.doubts) out << "  UNCERTAIN: " << why << "\n";
+  std::array<std::size_t, kSerialRuleCount> shown{};
+  for (const auto& v : r.kept) {
+    auto& n = shown[static_cast<std::size_t>(v.rule)];
+    if (max_lines && n++ >= max_lines) continue;
+    out << serial_violation_line(r, v) << "\n";
+  }
+  for (std::size_t i = 0; i < kSerialRuleCount; ++i)
+    if (max_lines && r.counts[i] > max_lines)
+      out << fmt::format("  … and {} more {} violations\n", r.counts[i] - max_lines, serial_rule_name(static_cast<SerialRule>(i)));
+}
+
+std::string serial_json(const SerialResult& r, const Spec& spec) {
+  const auto& c = r.capture;
+  json o = json::parse(decode_summary_json(c));
+  o["protocol"] = "dynamixel";
+  o["id"] = spec.dynamixel->id;
+  o["spec"] = spec.path;
+  o["verdict"] = r.verdict();
+  o["uncertain"] = r.verdict() == "uncertain";
+  o["start_s"] = c.timescale.seconds(c.start);
+  o["end_s"] = c.timescale.seconds(c.end);
+  o["goals"] = r.goals;
+  o["instructions"] = r.instructions;
+  o["statuses"] = r.statuses;
+  o["other_ids"] = r.other_ids;
+  o["goal_min"] = r.goals ? json(r.min_goal) : json(nullptr);
+  o["goal_max"] = r.goals ? json(r.max_goal) : json(nullptr);
+  o["update_s"] = stats(c, r.update);
+  o["status_delay_s"] = stats(c, r.response);
+  json rules = json::array();
+  for (std::size_t i = 0; i < kSerialRuleCount; ++i)
+    if (r.checked[i]) rules.push_back(serial_rule_name(static_cast<SerialRule>(i)));
+  o["rules"] = rules;
+  json nj = json::object();
+  for (std::size_t i = 0; i < kSerialRuleCount; ++i)
+    if (!r.not_judged[i].empty()) nj[std::string(serial_rule_name(static_cast<SerialRule>(i)))] = r.not_judged[i];
+  o["not_judged"] = nj;
+  o["violation_counts"] = rule_counts(r);
+  o["violation_count"] = r.total();
+  json vs = json::array();
+  for (const auto& v : r.kept) {
+    json j{{"rule", serial_rule_name(v.rule)}, {"at_s", c.timescale.seconds(v.at)}, {"line", v.line},
+           {"relation", std::string(1, v.relation)}, {"detail", v.detail}};
+    j["state"] = v.state >= 0 ? json(v.state) : json(nullptr);
+    if (v.measured_ticks >= 0) {
+      j["measured_s"] = c.timescale.seconds(v.measured_ticks);
+      j["limit_s"] = seconds_from_femtos(v.limit_fs);
+    } else {
+      j["measured"] = v.measured;
+      j["limit"] = v.limit;
+    }
+    vs.push_back(j);
+  }
+  o["violations"] = vs;
+  json st = json::array();
+  for (int s = 1; s <= 12; ++s) {
+    const auto& f = r.states[static_cast<std::size_t>(s)];
+    if (const StateSpec* ss = spec.state(s))
+      st.push_back(json{{"id", s}, {"position", ss->position}, {"goals", f.goals}, {"settling", f.settling},
+                        {"min", f.goals ? json(f.min) : json(nullptr)}, {"max", f.goals ? json(f.max) : json(nullptr)},
+                        {"violations", f.violations}});
+  }
+  o["states"] = st;
+  o["state_source"] = r.state_source;
+  o["doubts"] = r.doubts;
+  return o.dump(2, ' ', false, kReplace);
+}
+
+void write_serial_junit(std::ostream& out, const SerialResult& r, const Spec& spec, double seconds) {
+  const auto& c = r.capture;
+  std::size_t tests = 0, failures = 0, skipped = 0;
+  for (std::size_t i = 0; i < kSerialRuleCount; ++i) {
+    if (r.checked[i]) ++tests, failures += r.counts[i] > 0;
+    else if (!r.not_judged[i].empty()) ++tests, ++skipped;
+  }
+  if (!r.doubts.empty()) ++tests, ++failures;
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  out << fmt::format("<testsuites name=\"servoscope\" tests=\"{}\" failures=\"{}\" skipped=\"{}\">\n", tests, failures, skipped);
+  const std::string suite = xml_escape(fmt::format("{} (Dynamixel ID {})", c.file, spec.dynamixel->id));
+  out << fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" skipped=\"{}\" time=\"{:.3f}\">\n", suite, tests,
+                     failures, skipped, seconds);
+  for (std::size_t i = 0; i < kSerialRuleCount; ++i) {
+    const auto name = serial_rule_name(static_cast<SerialRule>(i));
+    if (!r.checked[i] && r.not_judged[i].empty()) continue;
+    out << fmt::format("    <testcase classname=\"{}\" name=\"{}\" file=\"{}\"", suite, name, xml_escape(c.file));
+    if (!r.checked[i]) {
+      out << fmt::format("><skipped message=\"{}\"/></testcase>\n", xml_escape("not judged: " + r.not_judged[i]));
+      continue;
+    }
+    if (r.counts[i] == 0) {
+      out << "/>\n";
+      continue;
+    }
+    std::string first, body;
+    for (const auto& v : r.kept)
+      if (static_cast<std::size_t>(v.rule) == i) {
+        if (first.empty()) first = serial_violation_line(r, v);
+        body += serial_violation_line(r, v) + "\n";
+      }
+    out << fmt::format("><failure type=\"{}\" message=\"{} violation{}: {}\">{}</failure></testcase>\n", name, r.counts[i],
+                       r.counts[i] == 1 ? "" : "s", xml_escape(first), xml_escape(body));
+  }
+  if (!r.doubts.empty()) {
+    std::string all;
+    for (const auto& d : r.doubts) all += d + "\n";
+    out << fmt::format("    <testcase classname=\"{}\" name=\"evidence\" file=\"{}\"><failure type=\"uncertain\" "
+                       "message=\"{}\">{}</failure></testcase>\n", suite, xml_escape(c.file), xml_escape("UNCERTAIN: " + r.doubts.front()), xml_escape(all));
+  }
+  out << "  </testsuite>\n</testsuites>\n";
+}
+
+}  // namespace servoscope

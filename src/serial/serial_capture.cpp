@@ -1,0 +1,163 @@
+#include "servoscope/serial/serial_capture.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "servoscope/read/formats.hpp"
+#include "servoscope/read/signal_select.hpp"
+
+namespace servoscope {
+
+namespace {
+
+class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::PacketSink {
+ public:
+  SerialPipeline(const std::string& file, const SerialOptions& o, SerialListener& l, SerialCapture& r)
+      : file_(file), o_(o), l_(l), r_(r) {}
+
+  std::vector<Probe> on_header(const CaptureHeader& h) override {
+    r_.timescale = h.timescale;
+    // the line, or (an 8-bit signal) the bytes a firmware wrote to its USART
+    SignalChoice c;
+    bool bytes = false;
+    try {
+      c = select_signal(h, file_, o_.signal);
+    } catch (const InputError&) {
+      if (o_.signal.empty()) throw;
+      c = select_value(h, file_, o_.signal);
+      for (const auto& v : h.vars)
+        if (v.signal == c.probe.signal && v.width != 8)
+          throw InputError({file_, v.line, 0},
+                           fmt::format("{} is {} bits wide: a serial line is one bit, a USART data register eight",
+                                       c.display, v.width));
+      bytes = true;
+    }
+    r_.signal = c.display;
+    r_.register_trace = bytes;
+    const double baud = o_.baud > 0 ? o_.baud : bytes ? 1e6 : 0;
+    bit_ = baud > 0 ? 1.0 / baud / h.timescale.tick_seconds() : 0;
+    if (!bytes) {
+      if (bit_ == 0 && !o_.state_signal.empty())
+        throw InputError({file_, 0, 0}, "give the baud (--baud, or the spec's [dynamixel].baud) to read states beside the "
+                                        "line: each byte is matched to the state as it is read");
+      uart_.emplace(bit_, *this);
+    }
+    if (!o_.state_signal.empty()) state_ = 0;
+    std::vector<Probe> probes{c.probe};
+    if (!o_.state_signal.empty()) probes.push_back(select_value(h, file_, o_.state_signal).probe);
+    return probes;
+  }
+
+  void on_start(Tick start) override { r_.start = start; }
+  void on_resolution(Femtos f) override { r_.resolution = f; }
+
+  void on_value(std::size_t probe, Tick t, Value v, std::uint32_t line) override {
+    if (!started_) start_listening();
+    if (uart_) uart_->advance(t);
+    if (probe == 1) {
+      const int s = v.known ? static_cast<int>(v.bits & 0xFF) : -1;
+      if (s != state_) {
+        state_ = s;
+        l_.on_state(t, s);
+      }
+      return;
+    }
+    if (uart_) {
+      uart_->level(t, v, line);
+      return;
+    }
+    if (!v.known) return;
+    // a byte written to the data register goes out when the one before it
+    // has left the shift register: its wire time rebuilt from the baud
+    UartByte b;
+    b.start = std::max(t, wire_free_);
+    b.end = b.start + static_cast<Tick>(std::llround(10 * bit_));
+    wire_free_ = b.end;
+    b.value = static_cast<std::uint8_t>(v.bits);
+    b.line = line;
+    on_byte(b);
+  }
+
+  void on_end(Tick start, Tick end) override {
+    if (!started_) start_listening();
+    r_.start = start;
+    r_.end = end;
+    if (uart_) {
+      uart_->finish(end);
+      r_.timing = uart_->timing();
+      if (uart_->bit_ticks() > 0) r_.baud = 1.0 / r_.timescale.seconds_f(uart_->bit_ticks());
+      r_.baud_measured = uart_->measured();
+    } else {
+      r_.baud = 1.0 / r_.timescale.seconds_f(bit_);
+    }
+    parser().finish();
+  }
+
+  void on_byte(const UartByte& b) override {
+    ++r_.bytes;
+    r_.framing_errors += b.framing_error;
+    l_.on_byte(b);
+    parser().on_byte(b);
+  }
+  void on_glitch(Tick t, std::uint32_t line, int) override {
+    ++r_.glitches;
+    l_.on_glitch(t, line);
+  }
+  void on_packet(const dxl::Packet& p) override {
+    ++r_.packets;
+    l_.on_packet(p, state_);
+    goals_.clear();
+    model_.apply(p, goals_);
+    for (const auto& g : goals_) l_.on_goal(g, state_);
+  }
+  void on_stray(const UartByte& b) override {
+    ++r_.strays;
+    l_.on_stray(b);
+  }
+
+ private:
+  void start_listening() {
+    started_ = true;
+    l_.on_start(r_);
+  }
+  dxl::PacketParser& parser() {
+    if (!parser_) {
+      // the bit time may only now be known (measured from the line)
+      const double bit = uart_ && uart_->bit_ticks() > 0 ? uart_->bit_ticks() : bit_;
+      dxl::ParserOptions po;
+      po.gap = o_.gap > 0 ? r_.timescale.ceil_ticks(o_.gap) : static_cast<Tick>(std::ceil(160 * bit));
+      po.response_window = r_.timescale.ceil_ticks(o_.response_window);
+      parser_.emplace(*this, po);
+    }
+    return *parser_;
+  }
+
+  const std::string& file_;
+  const SerialOptions& o_;
+  SerialListener& l_;
+  SerialCapture& r_;
+  double bit_ = 0;
+  std::optional<UartDecoder> uart_;
+  std::optional<dxl::PacketParser> parser_;
+  dxl::ServoModel model_;
+  std::vector<dxl::GoalWrite> goals_;
+  Tick wire_free_ = 0;
+  int state_ = -1;
+  bool started_ = false;
+};
+
+}  // namespace
+
+SerialCapture read_serial(const std::string& file, const SerialOptions& options, SerialListener& listener) {
+  SerialCapture r;
+  r.file = capture_name(file);
+  SerialPipeline pipeline(file, options, listener, r);
+  r.format = read_capture(file, options.format, pipeline, r.warnings, options.analog);
+  return r;
+}
+
+}  // namespace servoscope

@@ -1,0 +1,134 @@
+#include "servoscope/serial/uart.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace servoscope {
+
+void BitTiming::add(double bit) {
+  if (bytes == 0 || bit < min) min = bit;
+  if (bytes == 0 || bit > max) max = bit;
+  sum += bit;
+  ++bytes;
+}
+
+UartDecoder::UartDecoder(double bit_ticks, ByteSink& sink, int lane)
+    : bit_(bit_ticks > 0 ? bit_ticks : 0), sink_(sink), lane_(lane), learn_(bit_ticks <= 0) {}
+
+void UartDecoder::level(Tick t, Value v, std::uint32_t line) {
+  if (learn_ && bit_ == 0) {
+    held_.push_back({t, v, line});
+    if (held_.size() >= kLearnEdges) learn();
+    return;
+  }
+  apply(t, v, line);
+}
+
+// The bit time from the held edges: every run between two edges of a byte
+// lasts a whole number of bits, and the shortest is one bit. The shortest
+// is taken past the shortest twentieth of the runs' halves (a glitch is no
+// bit), then refined over every run close to a whole one to nine bits
+// (longer runs, and runs a fraction of a bit off, hold idle line).
+void UartDecoder::learn() {
+  std::vector<Tick> runs;
+  runs.reserve(held_.size());
+  for (std::size_t i = 1; i < held_.size(); ++i)
+    if (held_[i].v.known && held_[i - 1].v.known && ((held_[i].v.bits ^ held_[i - 1].v.bits) & 1u) &&
+        held_[i].t > held_[i - 1].t)
+      runs.push_back(held_[i].t - held_[i - 1].t);
+  if (!runs.empty()) {
+    std::vector<Tick> sorted = runs;
+    std::sort(sorted.begin(), sorted.end());
+    const Tick floor = sorted[sorted.size() / 20] / 2;
+    const Tick shortest = *std::lower_bound(sorted.begin(), sorted.end(), std::max<Tick>(floor, 1));
+    double ticks = 0, bits = 0;
+    for (const Tick r : runs) {
+      const double x = static_cast<double>(r) / static_cast<double>(shortest), k = std::round(x);
+      if (k >= 1 && k <= 9 && std::fabs(x - k) < 0.2) {  // not a pause between bytes
+        ticks += static_cast<double>(r);
+        bits += k;
+      }
+    }
+    bit_ = bits > 0 ? ticks / bits : static_cast<double>(shortest);
+  }
+  std::vector<Change> held;
+  held.swap(held_);
+  if (bit_ > 0)
+    for (const auto& c : held) apply(c.t, c.v, c.line);
+}
+
+void UartDecoder::sample_until(Tick t) {
+  while (state_ == State::frame) {
+    const double centre = static_cast<double>(start_) + (next_bit_ + 0.5) * bit_;
+    if (centre >= static_cast<double>(t)) return;
+    if (next_bit_ == 0) {
+      if (high_) {  // high again at the start bit's centre: no start bit
+        sink_.on_glitch(start_, start_line_, lane_);
+        state_ = State::idle;
+        return;
+      }
+    } else if (next_bit_ <= 8) {
+      if (high_) value_ = static_cast<std::uint8_t>(value_ | (1u << (next_bit_ - 1)));
+    } else {
+      UartByte b;
+      b.start = start_;
+      b.end = start_ + static_cast<Tick>(std::llround(10 * bit_));
+      b.value = value_;
+      b.framing_error = !high_;
+      b.line = start_line_;
+      b.lane = lane_;
+      if (last_edge_ > start_) {
+        const double span = static_cast<double>(last_edge_ - start_);
+        const double k = std::round(span / bit_);
+        if (k >= 1) timing_.add(span / k);
+      }
+      ++bytes_;
+      state_ = high_ ? State::idle : State::wait_high;
+      sink_.on_byte(b);
+      return;
+    }
+    ++next_bit_;
+  }
+}
+
+void UartDecoder::apply(Tick t, Value v, std::uint32_t line) {
+  sample_until(t);
+  if (!v.known) {  // x or z: no edge can be trusted across it; a frame in progress is lost
+    state_ = State::unknown;
+    return;
+  }
+  const bool high = (v.bits & 1u) != 0;
+  if (state_ == State::unknown) {  // a line first seen low may be mid-byte: wait for the idle level
+    high_ = high;
+    if (high) state_ = State::idle;
+    return;
+  }
+  if (high == high_) return;  // a value re-stated, no edge
+  high_ = high;
+  switch (state_) {
+    case State::idle:
+      if (!high) {
+        state_ = State::frame;
+        start_ = last_edge_ = t;
+        start_line_ = line;
+        next_bit_ = 0;
+        value_ = 0;
+      }
+      break;
+    case State::frame:
+      last_edge_ = t;
+      break;
+    case State::wait_high:
+      if (high) state_ = State::idle;
+      break;
+    case State::unknown:
+      break;
+  }
+}
+
+void UartDecoder::finish(Tick end) {
+  if (learn_ && bit_ == 0) learn();
+  if (bit_ > 0) sample_until(end + 1);  // a byte whose stop bit the capture does not hold is not given
+}
+
+}  // namespace servoscope

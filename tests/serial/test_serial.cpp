@@ -1,0 +1,439 @@
+// The serial stage: UART bytes from edges, Dynamixel Protocol 1.0 packets
+// from bytes, and the whole path from a generated bus to the check's
+// verdict. Truth from outside the decoder: the e-Manual's checksum example,
+// bits laid out here by hand, and the generator's own packet list.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <set>
+
+#include "servoscope/check/serial_check.hpp"
+#include "servoscope/generate/dynamixel_line.hpp"
+#include "servoscope/generate/waveform.hpp"
+#include "servoscope/serial/dynamixel.hpp"
+#include "servoscope/serial/serial_capture.hpp"
+#include "servoscope/serial/uart.hpp"
+#include "support.hpp"
+
+namespace servoscope {
+namespace {
+
+using test::run_servoscope;
+using test::write_file;
+
+// The e-Manual's worked example (docs/dynamixel.md): ID 1, LENGTH 5, WRITE,
+// 0x0C 0x64 0xAA: the sum 0x123, its low byte 0x23 complemented.
+TEST(Dynamixel, ChecksumIsTheEManualsExample) {
+  const std::uint8_t params[] = {0x0C, 0x64, 0xAA};
+  EXPECT_EQ(dxl::checksum(1, 5, dxl::write, params), 0xDC);
+}
+
+// Bit 1 is the angle limit (the protocol page and the SDK), not the Goal
+// Position paragraph's 0x01, which is the input-voltage bit.
+TEST(Dynamixel, ErrorBitsAsTheProtocolPageNamesThem) {
+  EXPECT_EQ(dxl::error_names(0x02), "angle limit");
+  EXPECT_EQ(dxl::error_names(0x01), "input voltage");
+  EXPECT_EQ(dxl::error_names(0x21), "input voltage, overload");
+  EXPECT_EQ(dxl::error_names(0x40), "instruction");
+  EXPECT_EQ(dxl::instruction_name(0x83), "SYNC_WRITE");
+  EXPECT_EQ(dxl::instruction_name(0x07), "");
+}
+
+// A line drawn here, bit by bit: idle high, a start bit, 8 bits LSB first, a
+// stop bit (or, to spoil it, a low one), `bit` ticks each.
+struct Line {
+  Tick bit = 100, t = 1000;
+  std::vector<std::pair<Tick, bool>> changes{{0, true}};
+  void level(Tick at, bool high) {
+    if (changes.back().second != high) changes.emplace_back(at, high);
+  }
+  void byte(std::uint8_t v, bool stop = true, Tick pause = 0) {
+    level(t, false);
+    for (int i = 0; i < 8; ++i) level(t + (i + 1) * bit, (v >> i) & 1u);
+    level(t + 9 * bit, stop);
+    t += 10 * bit + pause;
+    if (!stop) {  // held low a while, then idle again
+      t += 5 * bit;
+      level(t, true);
+      t += 5 * bit;
+    }
+  }
+  void feed(UartDecoder& d) const {
+    for (const auto& [at, high] : changes) d.level(at, Value{high ? 1u : 0u, true}, static_cast<std::uint32_t>(at));
+    d.finish(t + 20 * bit);
+  }
+};
+
+struct Bytes final : ByteSink {
+  std::vector<UartByte> got;
+  std::vector<Tick> glitches;
+  void on_byte(const UartByte& b) override { got.push_back(b); }
+  void on_glitch(Tick t, std::uint32_t, int) override { glitches.push_back(t); }
+};
+
+TEST(Uart, DecodesBitsLaidOutByHand) {
+  Line line;
+  const std::vector<std::uint8_t> sent = {0x55, 0x00, 0xFF, 0xA3, 0x01, 0x80};
+  for (auto v : sent) line.byte(v, true, 37);
+  for (double bit : {100.0, 0.0}) {  // the bit time given, and measured
+    Bytes sink;
+    UartDecoder d(bit, sink);
+    line.feed(d);
+    ASSERT_EQ(sink.got.size(), sent.size()) << "bit " << bit;
+    for (std::size_t i = 0; i < sent.size(); ++i) {
+      EXPECT_EQ(sink.got[i].value, sent[i]) << i;
+      EXPECT_FALSE(sink.got[i].framing_error) << i;
+      EXPECT_EQ(sink.got[i].start, 1000 + static_cast<Tick>(i) * 1037);
+    }
+    EXPECT_NEAR(d.bit_ticks(), 100, 1e-9);
+    EXPECT_NEAR(d.timing().mean(), 100, 1e-9);  // each byte has an edge after its start bit (0xFF: its end)
+    EXPECT_EQ(d.timing().bytes, 6u);
+    EXPECT_EQ(d.measured(), bit == 0);
+  }
+}
+
+TEST(Uart, ALowStopBitIsAFramingErrorAndAShortDipNoByte) {
+  Line line;
+  line.byte(0x42);
+  line.byte(0x0F, false);  // stop bit low: framing error
+  line.level(line.t, false);  // a 30-tick dip: high again at the start bit's centre (50)
+  line.level(line.t + 30, true);
+  line.t += 500;
+  line.byte(0x24);
+  Bytes sink;
+  UartDecoder d(100, sink);
+  line.feed(d);
+  ASSERT_EQ(sink.got.size(), 3u);
+  EXPECT_FALSE(sink.got[0].framing_error);
+  EXPECT_TRUE(sink.got[1].framing_error);
+  EXPECT_EQ(sink.got[1].value, 0x0F);
+  EXPECT_EQ(sink.got[2].value, 0x24);
+  EXPECT_FALSE(sink.got[2].framing_error);
+  EXPECT_EQ(sink.glitches.size(), 1u);
+}
+
+TEST(Uart, ALineFirstSeenLowWaitsForItsIdleLevel) {
+  // the capture opens in the middle of a byte: no start bit is assumed
+  Bytes sink;
+  UartDecoder d(100, sink);
+  d.level(0, {0, true}, 1);
+  d.level(350, {1, true}, 2);
+  d.level(1000, {0, true}, 3);  // a real start bit: 0x00 with its stop at 1900
+  d.level(1900, {1, true}, 4);
+  d.finish(5000);
+  ASSERT_EQ(sink.got.size(), 1u);
+  EXPECT_EQ(sink.got[0].value, 0x00);
+  EXPECT_EQ(sink.got[0].start, 1000);
+}
+
+struct Packets final : dxl::PacketSink {
+  std::vector<dxl::Packet> got;
+  std::vector<std::uint8_t> strays;
+  void on_packet(const dxl::Packet& p) override { got.push_back(p); }
+  void on_stray(const UartByte& b) override { strays.push_back(b.value); }
+};
+
+// Bytes 10 ticks each, back to back unless a pause is asked for.
+void send(dxl::PacketParser& p, Tick& t, std::initializer_list<int> bytes, Tick pause = 0, bool framing = false) {
+  for (int v : bytes) {
+    UartByte b;
+    b.start = t;
+    b.end = t + 10;
+    b.value = static_cast<std::uint8_t>(v);
+    b.framing_error = framing;
+    b.line = static_cast<std::uint32_t>(t);
+    p.on_byte(b);
+    t += 10;
+  }
+  t += pause;
+}
+
+TEST(Dynamixel, ParserNamesEveryProblem) {
+  Packets sink;
+  dxl::ParserOptions o;
+  o.gap = 100;
+  o.response_window = 1000;
+  dxl::PacketParser p(sink, o);
+  Tick t = 0;
+  using P = dxl::Packet::Problem;
+  send(p, t, {0xFF, 0xFF, 0x01, 0x05, 0x03, 0x0C, 0x64, 0xAA, 0xDC}, 500);  // the e-Manual's example
+  send(p, t, {0xFF, 0xFF, 0x01, 0x02, 0x00, 0xFC}, 5000);                   // its status: ~(1 + 2 + 0)
+  send(p, t, {0xFF, 0xFF, 0x01, 0x05, 0x03, 0x0C, 0x64, 0xAA, 0xDD}, 5000); // checksum off by one
+  send(p, t, {0xFF, 0xFF, 0x01, 0x01}, 5000);                               // LENGTH 1
+  send(p, t, {0xFF, 0xFF, 0x01, 0x05, 0x03, 0x1E}, 5000);                   // cut by a pause
+  send(p, t, {0x12, 0xFF, 0xFF, 0xFF, 0x02, 0x03, 0x03, 0x1E, 0xD9}, 5000); // noise, a third 0xFF, then WRITE [30] and no data
+  send(p, t, {0xFF, 0xFF, 0x01, 0x02, 0x01, 0xFB}, 5000, true);             // PING with bad stop bits
+  send(p, t, {0xFF, 0xFF, 0x01, 0x04, 0x03, 0x1E});                         // the capture ends
+  p.finish();
+  ASSERT_EQ(sink.got.size(), 8u);
+  EXPECT_TRUE(sink.got[0].ok());
+  EXPECT_FALSE(sink.got[0].status);
+  EXPECT_TRUE(sink.got[1].ok());
+  EXPECT_TRUE(sink.got[1].status);  // ID 1 answered within the window
+  EXPECT_EQ(sink.got[2].problem, P::checksum);
+  EXPECT_EQ(sink.got[2].expected, 0xDC);
+  EXPECT_EQ(sink.got[3].problem, P::malformed);
+  EXPECT_EQ(sink.got[4].problem, P::truncated);
+  EXPECT_EQ(sink.got[5].problem, P::malformed) << sink.got[5].why;  // WRITE needs an address and a byte
+  EXPECT_EQ(sink.got[5].id, 2);
+  EXPECT_EQ(sink.got[6].problem, P::garbled);
+  EXPECT_EQ(sink.got[7].problem, P::truncated);
+  EXPECT_EQ(sink.strays, (std::vector<std::uint8_t>{0x12, 0xFF}));
+}
+
+dxl::Packet instruction(std::uint8_t id, std::uint8_t code, std::vector<std::uint8_t> params) {
+  dxl::Packet p;
+  p.id = id;
+  p.code = code;
+  p.params = std::move(params);
+  p.length = static_cast<std::uint8_t>(p.params.size() + 2);
+  p.end = 100;
+  return p;
+}
+
+TEST(Dynamixel, GoalsFromWriteSyncWriteAndRegisteredWrites) {
+  dxl::ServoModel m;
+  std::vector<dxl::GoalWrite> g;
+  m.apply(instruction(1, dxl::write, {0x1E, 0xF4, 0x01}), g);  // Goal Position 500, the e-Manual's example value
+  m.apply(instruction(1, dxl::write, {0x18, 0x01}), g);        // Torque Enable: no goal
+  m.apply(instruction(1, dxl::write, {0x1C, 1, 2, 0x00, 0x02}), g);  // from address 28, covering 30-31: 512
+  // SYNC_WRITE of Goal Position and Moving Speed (4 bytes) to IDs 2 and 3
+  m.apply(instruction(0xFE, dxl::sync_write, {0x1E, 4, 2, 0x10, 0x00, 0x50, 0x01, 3, 0x20, 0x02, 0x60, 0x03}), g);
+  m.apply(instruction(4, dxl::reg_write, {0x1E, 0xFF, 0x03}), g);  // waits for ACTION
+  ASSERT_EQ(g.size(), 4u);
+  m.apply(instruction(0xFE, dxl::action, {}), g);
+  ASSERT_EQ(g.size(), 5u);
+  EXPECT_EQ(g[0].position, 500);
+  EXPECT_EQ(g[1].position, 512);
+  EXPECT_EQ(g[2].id, 2);
+  EXPECT_EQ(g[2].position, 0x10);
+  EXPECT_EQ(g[3].id, 3);
+  EXPECT_EQ(g[3].position, 0x220);
+  EXPECT_EQ(g[4].id, 4);
+  EXPECT_EQ(g[4].position, 1023);
+  EXPECT_FALSE(dxl::ServoModel::misfit(instruction(0xFE, dxl::sync_write, {0x1E, 2, 1, 0, 2, 0})).empty());
+}
+
+Spec dynamixel_spec(double baud) {
+  return parse_spec(fmt::format(R"(
+[dynamixel]
+id = 1
+baud = {}
+update_min_ms = 19
+update_max_ms = 21
+max_gap_ms = 60
+return_delay_us = 500
+return_tolerance_us = 50
+[end_angle]
+zone_deg = 2
+max_dwell_s = 0.5
+[[state]]
+id = 1
+angle_deg = 150
+[[state]]
+id = 7
+angle_deg = 90
+[[state]]
+id = 5
+position = 1023
+)", baud), "test.toml");
+}
+
+std::string write_bus(const DynamixelPlan& plan, const std::string& format, const std::string& name, Femtos sample = 0) {
+  const std::string path = (test::temp_dir() / name).string();
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  WaveOptions w;
+  w.pin_name = "DXL";
+  w.state_signal = format == "vcd" ? "PORTD" : "";
+  w.sample_interval = sample;
+  make_wave_writer(format)->write(f, draw_line(plan), w);
+  std::fclose(f);
+  return path;
+}
+
+struct Collect final : SerialListener {
+  std::vector<dxl::Packet> packets;
+  void on_packet(const dxl::Packet& p, int) override { packets.push_back(p); }
+};
+
+// Every packet the generator planned decodes to exactly its bytes, its
+// start and its direction, through each format a logic line is kept in.
+TEST(DynamixelRoundTrip, EveryPacketAsWritten) {
+  const Schedule sched = parse_schedule("0.1s state=1; 0.1s state=7; 0.06s angle=37.5", "--schedule");
+  for (double baud : {1e6, 57600.0})
+    for (const std::string format : {"vcd", "saleae", "dsview", "sigrok"}) {
+      SCOPED_TRACE(fmt::format("{} at {}", format, baud));
+      const Spec spec = dynamixel_spec(baud);
+      const DynamixelPlan plan = plan_dynamixel(sched, spec, {});
+      const Femtos sample = format == "vcd" ? 0 : baud > 1e5 ? 50'000'000 : 1'000'000'000;
+      const std::string file = write_bus(plan, format, fmt::format("bus-{}-{}.txt", format, baud), sample);
+      Collect c;
+      SerialOptions o;
+      o.signal = format == "vcd" ? "DXL" : "";
+      o.baud = baud;
+      const SerialCapture cap = read_serial(file, o, c);
+      ASSERT_EQ(c.packets.size(), plan.packets.size());
+      const double tolerance = format == "vcd" ? 1e-9 : seconds_from_femtos(sample) + 1e-12;
+      for (std::size_t i = 0; i < plan.packets.size(); ++i) {
+        const auto& got = c.packets[i];
+        const auto& want = plan.packets[i];
+        std::vector<std::uint8_t> bytes = {0xFF, 0xFF, got.id, got.length, got.code};
+        bytes.insert(bytes.end(), got.params.begin(), got.params.end());
+        bytes.push_back(got.checksum);
+        EXPECT_EQ(bytes, want.bytes) << i;
+        EXPECT_TRUE(got.ok()) << i << " " << got.why;
+        EXPECT_EQ(got.status, want.status) << i;
+        EXPECT_NEAR(cap.timescale.seconds(got.start), seconds_from_femtos(want.start), tolerance) << i;
+      }
+      EXPECT_EQ(cap.framing_errors, 0u);
+      EXPECT_EQ(cap.strays, 0u);
+      EXPECT_NEAR(cap.measured_baud() / baud, 1, 0.01);
+    }
+}
+
+// Each impairment the generator draws is found by its rule, and by no other.
+TEST(DynamixelRoundTrip, EachImpairmentByItsRuleAlone) {
+  const Schedule sched = parse_schedule("0.2s state=1; 0.3s state=7", "--schedule");
+  struct Case {
+    const char* name;
+    DynamixelImpairments impair;
+    std::set<std::string> rules;
+  };
+  const std::vector<Case> cases = {
+      {"none", {}, {}},
+      {"bad checksum", {.bad_checksum = 4}, {"checksum"}},
+      {"dropped status", {.drop_status = 6}, {"status-delay"}},
+      {"collision", {.collision = 8}, {"collision"}},
+      {"baud +4 %", {.baud_error = 0.04}, {"baud"}},
+      {"baud -4 %", {.baud_error = -0.04}, {"baud"}},
+  };
+  for (double baud : {1e6, 57600.0})
+    for (const auto& c : cases) {
+      SCOPED_TRACE(fmt::format("{} at {}", c.name, baud));
+      const Spec spec = dynamixel_spec(baud);
+      const DynamixelPlan plan = plan_dynamixel(sched, spec, c.impair);
+      for (const std::string format : {"vcd", "saleae"}) {
+        const std::string file = write_bus(plan, format, fmt::format("impair-{}-{}.{}", baud, format, format == "vcd" ? "vcd" : "csv"),
+                                           format == "vcd" ? 0 : baud > 1e5 ? 40'000'000 : 500'000'000);
+        SerialOptions o;
+        o.signal = format == "vcd" ? "DXL" : "";
+        if (format == "vcd") o.state_signal = "PORTD";
+        const SerialResult r = check_serial(file, o, spec);
+        std::set<std::string> failed;
+        for (std::size_t i = 0; i < kSerialRuleCount; ++i)
+          if (r.counts[i]) failed.insert(std::string(serial_rule_name(static_cast<SerialRule>(i))));
+        EXPECT_EQ(failed, c.rules) << format;
+        for (const auto& rule : c.rules)
+          for (std::size_t i = 0; i < kSerialRuleCount; ++i)
+            if (serial_rule_name(static_cast<SerialRule>(i)) == rule) {
+              EXPECT_EQ(r.counts[i], 1u) << format << " " << rule;
+            }
+        EXPECT_EQ(r.verdict(), c.rules.empty() ? "pass" : "fail") << format;
+        if (format == "vcd") {
+          EXPECT_TRUE(r.checked[static_cast<std::size_t>(SerialRule::state_position)]);
+        }
+      }
+    }
+}
+
+// The rules that judge the commands: a goal outside the limits, a state's
+// wrong goal, too long at an end, a late status, missing updates.
+TEST(DynamixelCheck, CommandRulesFromTheSchedule) {
+  Spec spec = dynamixel_spec(1e6);
+  spec.dynamixel->ccw_limit = 1000;  // state 5's 1023 is beyond it
+  // state 5 (1023) for 0.6 s: over the limit, and 0.6 s at the CCW end (max 0.5 s)
+  const Schedule sched = parse_schedule("0.1s state=1; 0.6s state=5; 0.1s state=7; 0.1s off; 0.1s state=7", "--schedule");
+  const DynamixelPlan plan = plan_dynamixel(sched, spec, {});
+  const std::string file = write_bus(plan, "vcd", "rules.vcd");
+  SerialOptions o;
+  o.signal = "DXL";
+  o.state_signal = "PORTD";
+  const SerialResult r = check_serial(file, o, spec);
+  auto n = [&](SerialRule rule) { return r.counts[static_cast<std::size_t>(rule)]; };
+  EXPECT_EQ(n(SerialRule::goal_limit), 30u);  // every update of state 5
+  EXPECT_EQ(n(SerialRule::end_dwell), 1u);
+  EXPECT_EQ(n(SerialRule::update_gap), 1u);   // the 0.1 s off: 120 ms without a goal
+  EXPECT_EQ(n(SerialRule::update_period), 0u);
+  EXPECT_EQ(n(SerialRule::state_position), 0u);  // each state's goal is its own
+  EXPECT_EQ(r.total(), 32u);
+  // the same bus judged with a tighter return delay: every status is late
+  spec.dynamixel->return_delay = 300'000'000'000;
+  const SerialResult late = check_serial(file, o, spec);
+  EXPECT_EQ(late.counts[static_cast<std::size_t>(SerialRule::status_delay)], late.statuses);
+  EXPECT_GT(late.statuses, 30u);
+}
+
+TEST(DynamixelCheck, NoBusNeverPasses) {
+  const Spec spec = dynamixel_spec(1e6);
+  const std::string file = write_file("quiet.vcd", "$timescale 1ns $end\n$var wire 1 ! DXL $end\n$enddefinitions $end\n#0\n1!\n#5000000\n");
+  const SerialResult r = check_serial(file, {}, spec);
+  EXPECT_EQ(r.verdict(), "fail");
+  EXPECT_EQ(r.counts[static_cast<std::size_t>(SerialRule::signal)], 1u);
+  EXPECT_FALSE(r.checked[static_cast<std::size_t>(SerialRule::baud)]);
+  EXPECT_FALSE(r.not_judged[static_cast<std::size_t>(SerialRule::baud)].empty());
+}
+
+TEST(DynamixelSpec, RefusesWhatDoesNotFit) {
+  auto error = [](const std::string& text) {
+    try {
+      parse_spec(text, "s.toml");
+    } catch (const InputError& e) {
+      return format_location(e.where()) + ": " + e.message();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(error("[pulse]\nmin_ms = 1\nmax_ms = 2\n[dynamixel]\nid = 1\n"),
+            "s.toml:1:1: [pulse] describes a PWM servo; a spec with [dynamixel] gives its timing there");
+  EXPECT_NE(error("[dynamixel]\nid = 254\n").find("dynamixel.id must be a whole number 0..253"), std::string::npos);
+  EXPECT_NE(error("[dynamixel]\ncw_limit = 600\nccw_limit = 500\n").find("cw_limit < ccw_limit"), std::string::npos);
+  EXPECT_NE(error("[dynamixel]\nccw_limit = 800\n[[state]]\nid = 5\nangle_deg = 280\n").find("outside the angle limits"),
+            std::string::npos);
+  EXPECT_NE(error("[dynamixel]\n[[state]]\nid = 5\nwidth_ms = 1.5\n").find("unknown key 'width_ms'"), std::string::npos);
+  EXPECT_NE(error("[dynamixel]\nbaud_rate = 1\n").find("unknown key 'baud_rate'"), std::string::npos);
+  const Spec s = parse_spec("[dynamixel]\n[[state]]\nid = 3\nangle_deg = 150\n", "s.toml");
+  EXPECT_EQ(s.state(3)->position, 512);  // 150° of 300° over 1023 units, rounded
+  EXPECT_EQ(s.dynamixel->baud, 1e6);
+}
+
+TEST(DecodeCommand, ListsPacketsAndRefusesNonsense) {
+  const std::string dir = test::temp_dir().string();
+  auto g = run_servoscope("generate --spec specs/corridor-dynamixel.toml --schedule '0.05s state=3' --to saleae -o '" + dir +
+                          "/d.csv'");
+  ASSERT_EQ(g.status, 0) << g.err;
+  auto d = run_servoscope("decode '" + dir + "/d.csv' --protocol dynamixel");
+  ASSERT_EQ(d.status, 0) << d.err;
+  EXPECT_NE(d.out.find("-> ID 1   WRITE Goal Position = 563 (165.1°)"), std::string::npos) << d.out;
+  EXPECT_NE(d.out.find("<- ID 1   status, no error"), std::string::npos) << d.out;
+  EXPECT_NE(d.out.find("(measured from the shortest bit)"), std::string::npos) << d.out;
+  auto j = run_servoscope("decode '" + dir + "/d.csv' --json '" + dir + "/d.jsonl'");
+  ASSERT_EQ(j.status, 0) << j.err;
+  std::istringstream lines(test::read_file(dir + "/d.jsonl"));
+  std::string line;
+  int packets = 0;
+  while (std::getline(lines, line)) {
+    const auto o = nlohmann::json::parse(line);
+    if (o.contains("summary")) {
+      EXPECT_EQ(o["summary"]["packets"], packets);
+    } else {
+      ++packets;
+      EXPECT_TRUE(o["ok"].get<bool>());
+    }
+  }
+  EXPECT_EQ(packets, 6);  // 3 updates of 20 ms in 50 ms, each answered
+  auto bad = run_servoscope("decode '" + write_file("junk.vcd", "$var wire 1 ! a $end\n#1\n") + "'");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("junk.vcd:"), std::string::npos) << bad.err;
+  auto baud = run_servoscope("decode '" + dir + "/d.csv' --baud fast");
+  EXPECT_EQ(baud.status, 2);
+  EXPECT_NE(baud.err.find("'fast' is not a baud"), std::string::npos) << baud.err;
+  auto fails = run_servoscope("check '" + dir + "/d.csv' --spec specs/corridor-dynamixel.toml --quiet");
+  EXPECT_EQ(fails.status, 0) << fails.out << fails.err;
+  auto pwm = run_servoscope("check '" + dir + "/d.csv' --spec specs/corridor-dynamixel.toml --sensors x.csv");
+  EXPECT_EQ(pwm.status, 2);
+  EXPECT_NE(pwm.err.find("does not apply to a [dynamixel] spec"), std::string::npos) << pwm.err;
+}
+
+}  // namespace
+}  // namespace servoscope
