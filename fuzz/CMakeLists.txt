@@ -7,7 +7,7 @@
 # fuzz/seeds/TARGET holds the hand-made seeds, readable; fuzz/corpus/TARGET.tar.xz
 # what the campaigns grew from them (scripts/fuzz merges and repacks it), unpacked
 # here into the build tree.
-set(SERVOSCOPE_FUZZ_TARGETS vcd csv timer_trace logs spec schedule elf sr saleae run_json)
+set(SERVOSCOPE_FUZZ_TARGETS vcd csv timer_trace logs spec schedule elf sr saleae run_json serial)
 
 add_library(servoscope_fuzz_support STATIC harness.cpp capture_harness.cpp pieces_check.cpp)
 target_link_libraries(servoscope_fuzz_support PUBLIC servoscope_core)
@@ -24,6 +24,7 @@ set(regress_elf "elf-*")
 set(regress_sr "sr-*")
 set(regress_saleae "saleae-*")
 set(regress_run_json "run_json-*")
+set(regress_serial "serial-*")
 
 foreach(t IN LISTS SERVOSCOPE_FUZZ_TARGETS)
   # fuzz-TARGET: the libFuzzer fuzzer with SERVOSCOPE_FUZZ, else the replay

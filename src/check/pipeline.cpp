@@ -529,7 +529,16 @@ FileResult analyse_chosen(const std::string& file, const AnalysisOptions& option
 
 }  // namespace
 
+// A [dynamixel] spec describes packets on a bus, which pulses cannot be held to.
+static void refuse_serial_spec(const AnalysisOptions& options) {
+  if (options.spec && options.spec->dynamixel)
+    throw InputError({options.spec->path, 0, 0},
+                     "this spec describes a Dynamixel servo on a serial bus ([dynamixel]), not pulses: check it with "
+                     "`servoscope check` or list its packets with `servoscope decode`");
+}
+
 FileResult analyse(const std::string& file, const AnalysisOptions& options) {
+  refuse_serial_spec(options);
   FileResult sim = analyse_chosen(file, options);
   const std::uint64_t mismatches = sim.violations.count(Rule::register_mismatch);
   // The simulator's pin does not follow the registers: what the firmware
@@ -561,6 +570,13 @@ FileResult analyse(const std::string& file, const AnalysisOptions& options) {
 
 std::vector<FileResult> analyse_signals(const std::string& file, const AnalysisOptions& options,
                                         const std::vector<SignalRequest>& requests) {
+  refuse_serial_spec(options);
+  for (const auto& q : requests)
+    if (q.spec) {
+      AnalysisOptions o;
+      o.spec = q.spec;
+      refuse_serial_spec(o);
+    }
   if (requests.size() == 1) {
     AnalysisOptions o = options;
     o.signal = requests[0].signal;

@@ -72,7 +72,10 @@ class SerialChecker final : public SerialListener {
   // garbled (the collision rule has it), so it is not a missing status.
   void on_byte(const UartByte& b) override {
     if (also_) also_->on_byte(b);
-    if (!first_line_) first_line_ = b.line;
+    if (!first_line_) {
+      first_line_ = b.line;
+      first_at_ = b.start;
+    }
     if (b.framing_error) {  // one collision a burst of bad bytes, however many bytes it spoils
       if (!last_bad_ || b.start - *last_bad_ > burst_) add(SerialRule::collision, b.start, b.line, state_,
           "a byte's stop bit was low: two drivers on the line at once (or the wrong baud: see rule baud)");
@@ -188,7 +191,7 @@ class SerialChecker final : public SerialListener {
       } else {
         const double ratio = d_.baud / c.measured_baud();  // measured bit time over the spec's
         if (std::fabs(ratio - 1) > d_.baud_tolerance) {
-          SerialViolation v = base(SerialRule::baud, c.start, first_line_.value_or(0), -1);
+          SerialViolation v = base(SerialRule::baud, first_at_, first_line_.value_or(0), -1);
           v.measured = c.measured_baud();
           v.limit = d_.baud;
           v.relation = ratio > 1 ? '<' : '>';
@@ -300,6 +303,7 @@ class SerialChecker final : public SerialListener {
   Tick burst_ = 0;
   std::optional<Tick> last_bad_;
   std::optional<std::uint32_t> first_line_;
+  Tick first_at_ = 0;
   std::optional<Asked> asked_;
   std::optional<Tick> last_goal_;
   std::uint32_t last_line_ = 0;
@@ -324,6 +328,7 @@ SerialResult check_serial(const std::string& file, SerialOptions options, const 
   if (!options.state_signal.empty()) r.state_source = "signal " + options.state_signal;
   r.capture = read_serial(file, options, checker);
   checker.end(r.capture.end);
+  r.doubts.insert(r.doubts.end(), r.capture.doubts.begin(), r.capture.doubts.end());
   return r;
 }
 

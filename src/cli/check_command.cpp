@@ -194,7 +194,11 @@ int run_checks(const CheckOptions& o, bool annotate) {
   if (spec.dynamixel) {  // a serial servo: its bus, not pulses
     if (wanted.size() > 1 || !o.bench.empty())
       throw CLI::ValidationError("--spec", "a [dynamixel] spec checks one bus a run: give one --signal, no --bench");
-    for (const char* opt : {"--states", "--sensors", "--infer-states", "--elf", "--plot", "--html", "--chip-pin", "--register-pin"})
+    for (const char* opt : {"--plot", "--html"})
+      if (o.app && o.app->count(opt))
+        throw CLI::ValidationError(opt, "a [dynamixel] spec's check draws no plots or HTML (yet): draw its goal positions with "
+                                        "`servoscope plot FILE --spec SPEC -o goals.svg`");
+    for (const char* opt : {"--states", "--sensors", "--infer-states", "--elf", "--chip-pin", "--register-pin", "--bench"})
       if (o.app && o.app->count(opt)) throw CLI::ValidationError(opt, "does not apply to a [dynamixel] spec (yet): see specs/README.md");
     SerialCheckRequest q(o.files, spec);
     q.signal = wanted.empty() ? o.capture.signal : wanted[0].signal;

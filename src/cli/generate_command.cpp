@@ -75,14 +75,13 @@ std::string format_for(const GenerateOptions& o) {
 // A serial servo's bus: the plan's packets drawn bit by bit on one line.
 int write_dynamixel(GenerateOptions& o, const std::string& format, const Spec& spec, const Schedule& schedule,
                     Femtos period) {
-  if (format != "vcd" && format != "saleae" && format != "dsview" && format != "sigrok")
-    throw CLI::ValidationError("--to", "a Dynamixel bus is written as vcd, saleae, dsview or sigrok (a logic line)");
+  if (format == "timer-trace") throw CLI::ValidationError("--to", "a Dynamixel bus is a line, not timer registers");
   o.impair.baud_error = o.baud_error_pct / 100;
   const DynamixelPlan plan = plan_dynamixel(schedule, spec, o.impair, period);
   WaveOptions w = o.wave;
   if (o.app->count("--pin") == 0) w.pin_name = "DXL";
   if (format != "vcd" && w.sample_interval == 0) {
-    // the coarsest rate a logic analyser offers that gives 16 samples a bit
+    // the coarsest rate an instrument offers that gives 16 samples a bit
     const Femtos bit = static_cast<Femtos>(1e15 / plan.baud);
     for (Femtos dt : {10'000'000'000LL, 5'000'000'000LL, 2'000'000'000LL, 1'000'000'000LL, 500'000'000LL, 250'000'000LL,
                       200'000'000LL, 100'000'000LL, 50'000'000LL, 40'000'000LL, 20'000'000LL, 10'000'000LL})

@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "plots.hpp"
+#include "servoscope/plot/goal_plot.hpp"
 
 namespace servoscope::cli {
 namespace {
@@ -33,6 +34,19 @@ int run(const PlotOptions& o) {
   std::optional<Spec> spec;
   if (!o.spec.empty()) spec = load_spec(o.spec);
   const Spec* sp = spec ? &*spec : nullptr;
+  if (sp && sp->dynamixel) {  // a serial servo: its goal positions
+    if (o.kind != "timeline" && o.kind != "all")
+      throw CLI::ValidationError("--kind", "a [dynamixel] spec's plot is the goal-position timeline");
+    SerialOptions so;
+    so.signal = o.capture.signal;
+    so.format = o.capture.format;
+    so.state_signal = o.state_signal;
+    GoalRecorder rec;
+    const SerialResult r = check_serial(o.file, so, *sp, 1000, &rec);
+    render_goal_timeline(r, rec, *sp, o.out);
+    std::cout << "wrote " << o.out << "\n";
+    return r.passed() ? 0 : 1;
+  }
   AnalysisOptions a = analysis_options(o.capture);
   a.spec = sp;
   a.state_signal = o.state_signal;
@@ -77,6 +91,7 @@ Run setup_plot(CLI::App& app) {
       "Examples:\n"
       "  servoscope plot captures/simavr/corridor.vcd --spec specs/corridor-robot.toml --state-signal PORTD -o corridor.svg\n"
       "  servoscope plot F0000CH1.CSV --spec specs/hobby-servo-180.toml --kind all -o tds.png\n"
+      "  servoscope plot bus.csv --spec specs/corridor-dynamixel.toml -o goals.svg   (a Dynamixel bus: goal positions)\n"
       "Plots are drawn by gnuplot (Debian package gnuplot-nox); a million pulses are reduced to min/max per column first.\n"
       "Exit status: 0 drawn (and, with --spec, every check passed), 1 drawn with violations, 2 bad input, or no gnuplot.");
   return [o] { return run(*o); };

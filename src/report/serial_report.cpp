@@ -133,6 +133,7 @@ std::string decode_summary(const SerialCapture& c) {
   }
   s += fmt::format(", bytes outside any packet {}", c.strays);
   if (c.bytes == 0) s += "\n  no byte decoded: is this the data line, and the baud right?";
+  for (const auto& d : c.doubts) s += "\n  UNCERTAIN: " + d;
   return s;
 }
 
@@ -141,6 +142,7 @@ std::string decode_summary_json(const SerialCapture& c) {
          {"baud", c.baud}, {"baud_measured", c.baud_measured}, {"bytes", c.bytes}, {"packets", c.packets},
          {"framing_errors", c.framing_errors}, {"glitches", c.glitches}, {"strays", c.strays}};
   o["edges_baud"] = c.timing.bytes ? json(c.measured_baud()) : json(nullptr);
+  o["doubts"] = c.doubts;
   return o.dump(-1, ' ', false, kReplace);
 }
 
@@ -196,7 +198,7 @@ void write_serial_text(std::ostream& out, const SerialResult& r, const Spec& spe
       out << fmt::format("  {:<15} NOT JUDGED: {}\n", serial_rule_name(rule), r.not_judged[i]);
     }
   }
-  for (const auto& why : r.doubts) out << "  UNCERTAIN: " << why << "\n";
+  for (std::size_t i = c.doubts.size(); i < r.doubts.size(); ++i) out << "  UNCERTAIN: " << r.doubts[i] << "\n";
   std::array<std::size_t, kSerialRuleCount> shown{};
   for (const auto& v : r.kept) {
     auto& n = shown[static_cast<std::size_t>(v.rule)];

@@ -40,6 +40,7 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
     r_.register_trace = bytes;
     const double baud = o_.baud > 0 ? o_.baud : bytes ? 1e6 : 0;
     bit_ = baud > 0 ? 1.0 / baud / h.timescale.tick_seconds() : 0;
+    r_.baud = baud;
     if (!bytes) {
       if (bit_ == 0 && !o_.state_signal.empty())
         throw InputError({file_, 0, 0}, "give the baud (--baud, or the spec's [dynamixel].baud) to read states beside the "
@@ -54,6 +55,20 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
 
   void on_start(Tick start) override { r_.start = start; }
   void on_resolution(Femtos f) override { r_.resolution = f; }
+  void on_levels(std::size_t probe, const AnalogLevels& l) override {
+    if (probe == 0 && !l.bimodal)
+      r_.doubts.push_back(fmt::format(
+          "levels: the amplitude histogram has no two clear modes (separability {:.2f}, a clean line gives above {:.2f}): "
+          "the bits were read at a reference that may not be between a line's two levels", l.separability, kBimodal));
+  }
+  void on_edge_metrics(std::size_t probe, const EdgeMetrics& m) override {
+    if (probe != 0 || m.transition < 0) return;
+    transitions_ += static_cast<double>(m.transition);
+    ++edges_;
+  }
+  void on_doubt(std::string_view figure, const std::string& reason, std::uint32_t line) override {
+    r_.doubts.push_back(line ? fmt::format("{}: {} (line {})", figure, reason, line) : fmt::format("{}: {}", figure, reason));
+  }
 
   void on_value(std::size_t probe, Tick t, Value v, std::uint32_t line) override {
     if (!started_) start_listening();
@@ -95,7 +110,14 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
       r_.baud = 1.0 / r_.timescale.seconds_f(bit_);
     }
     parser().finish();
+    // a bit is sampled at its centre: an edge that takes a good part of a
+    // bit to settle leaves the centre's level to chance
+    const double bit = uart_ && uart_->bit_ticks() > 0 ? uart_->bit_ticks() : bit_;
+    if (edges_ && bit > 0 && transitions_ / static_cast<double>(edges_) > kSlowEdge * bit)
+      r_.doubts.push_back(fmt::format("edges: a 10–90 % transition takes {:.0f} % of a bit on average, so a bit's centre "
+                                      "may fall on an edge", 100 * transitions_ / static_cast<double>(edges_) / bit));
   }
+  static constexpr double kSlowEdge = 0.3;  // a transition beyond 30 % of a bit
 
   void on_byte(const UartByte& b) override {
     ++r_.bytes;
@@ -128,6 +150,7 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
     if (!parser_) {
       // the bit time may only now be known (measured from the line)
       const double bit = uart_ && uart_->bit_ticks() > 0 ? uart_->bit_ticks() : bit_;
+      if (bit > 0) r_.baud = 1.0 / r_.timescale.seconds_f(bit);  // measured: known from the first byte on
       dxl::ParserOptions po;
       po.gap = o_.gap > 0 ? r_.timescale.ceil_ticks(o_.gap) : static_cast<Tick>(std::ceil(160 * bit));
       po.response_window = r_.timescale.ceil_ticks(o_.response_window);
@@ -146,6 +169,8 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
   dxl::ServoModel model_;
   std::vector<dxl::GoalWrite> goals_;
   Tick wire_free_ = 0;
+  double transitions_ = 0;
+  std::uint64_t edges_ = 0;
   int state_ = -1;
   bool started_ = false;
 };

@@ -293,6 +293,43 @@ TEST(DynamixelRoundTrip, EveryPacketAsWritten) {
     }
 }
 
+// A scope's record of the line, with noise and finite edges: the bits come
+// through the analog edges; edges slow against a bit are said to be in doubt.
+TEST(DynamixelRoundTrip, AScopeRecordThroughItsEdges) {
+  const Spec spec = dynamixel_spec(1e6);
+  const DynamixelPlan plan = plan_dynamixel(parse_schedule("0.025s state=7", "--schedule"), spec, {});
+  for (const double rise : {50e-9, 400e-9}) {
+    SCOPED_TRACE(rise);
+    const std::string path = (test::temp_dir() / fmt::format("scope-{}.csv", rise)).string();
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    WaveOptions w;
+    w.sample_interval = 50'000'000;  // 20 MS/s
+    w.rise_time = rise;
+    w.noise = 0.1;
+    make_wave_writer("tek-tds")->write(f, draw_line(plan), w);
+    std::fclose(f);
+    Collect c;
+    SerialOptions o;
+    o.baud = 1e6;
+    const SerialCapture cap = read_serial(path, o, c);
+    ASSERT_EQ(c.packets.size(), plan.packets.size());
+    for (std::size_t i = 0; i < plan.packets.size(); ++i) {
+      EXPECT_TRUE(c.packets[i].ok());
+      EXPECT_EQ(c.packets[i].params, std::vector<std::uint8_t>(plan.packets[i].bytes.begin() + 5, plan.packets[i].bytes.end() - 1));
+      // a scope's time 0 is its trigger (the line's first rise): times are compared from the first packet
+      EXPECT_NEAR(cap.timescale.seconds(c.packets[i].start - c.packets[0].start),
+                  seconds_from_femtos(plan.packets[i].start - plan.packets[0].start), 50e-9);
+    }
+    const SerialResult r = check_serial(path, {}, spec);
+    EXPECT_EQ(r.total(), 0u);
+    EXPECT_EQ(r.verdict(), rise < 1e-7 ? "pass" : "uncertain");
+    if (rise > 1e-7) {
+      ASSERT_EQ(r.doubts.size(), 1u);
+      EXPECT_EQ(r.doubts[0].rfind("edges: a 10–90 % transition takes 4", 0), 0u) << r.doubts[0];
+    }
+  }
+}
+
 // Each impairment the generator draws is found by its rule, and by no other.
 TEST(DynamixelRoundTrip, EachImpairmentByItsRuleAlone) {
   const Schedule sched = parse_schedule("0.2s state=1; 0.3s state=7", "--schedule");
@@ -433,6 +470,26 @@ TEST(DecodeCommand, ListsPacketsAndRefusesNonsense) {
   auto pwm = run_servoscope("check '" + dir + "/d.csv' --spec specs/corridor-dynamixel.toml --sensors x.csv");
   EXPECT_EQ(pwm.status, 2);
   EXPECT_NE(pwm.err.find("does not apply to a [dynamixel] spec"), std::string::npos) << pwm.err;
+}
+
+TEST(PlotCommand, DrawsTheGoalTimelineWithItsViolations) {
+  const std::string dir = test::temp_dir().string();
+  auto g = run_servoscope("generate --spec specs/corridor-dynamixel.toml --schedule '0.2s state=1; 0.2s state=7' "
+                          "--state-signal PORTD -o '" + dir + "/p.vcd'");
+  ASSERT_EQ(g.status, 0) << g.err;
+  // judged against a spec whose state 7 is elsewhere: the plot marks those goals
+  const std::string spec = write_file("moved.toml", "[dynamixel]\nupdate_min_ms = 19\nupdate_max_ms = 21\n[[state]]\nid = 1\n"
+                                                    "angle_deg = 150\n[[state]]\nid = 7\nangle_deg = 100\n");
+  auto p = run_servoscope("plot '" + dir + "/p.vcd' --signal DXL --state-signal PORTD --spec '" + spec + "' -o '" + dir +
+                          "/goals.svg'");
+  EXPECT_EQ(p.status, 1) << p.err;  // drawn, with violations
+  const std::string svg = test::read_file(dir + "/goals.svg");
+  EXPECT_NE(svg.find("goal position (degrees"), std::string::npos);
+  EXPECT_NE(svg.find("FAIL (8 violations)"), std::string::npos);  // state 7's 10 goals but the 2 of its latency window
+  EXPECT_NE(svg.find("state-position / goal-limit"), std::string::npos);
+  auto refused = run_servoscope("check '" + dir + "/p.vcd' --spec '" + spec + "' --plot '" + dir + "'");
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_NE(refused.err.find("servoscope plot FILE --spec SPEC"), std::string::npos) << refused.err;
 }
 
 }  // namespace

@@ -6,8 +6,10 @@
 #pragma once
 #define SERVOSCOPE_HEADER_STAGE SERVOSCOPE_STAGE_SERIAL
 #include "servoscope/base/stage.hpp"
+#include <algorithm>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "servoscope/base/diagnostic.hpp"
 #include "servoscope/base/time.hpp"
@@ -39,9 +41,15 @@ struct SerialCapture {
   BitTiming timing;           // the bit time the edges show, in ticks
   std::uint64_t bytes = 0, framing_errors = 0, glitches = 0, strays = 0, packets = 0;
   Warnings warnings;
-  // the finest time step worth printing: a tenth of the sample interval, or the tick
+  // what the reader found unsound (a scope record's levels, edges or time
+  // column): "figure: reason"; a verdict resting on them is uncertain
+  std::vector<std::string> doubts;
+  // the finest time step worth printing: a tenth of a logic analyser's
+  // sample interval, else a hundredth of a bit, never below the tick
   double shown_resolution() const {
-    return resolution > timescale.fs_per_tick ? seconds_from_femtos(resolution) / 10 : timescale.tick_seconds();
+    const double tick = timescale.tick_seconds();
+    if (resolution > timescale.fs_per_tick) return seconds_from_femtos(resolution) / 10;
+    return baud > 0 ? std::max(tick, 0.01 / baud) : tick;
   }
   double measured_baud() const {
     return timing.bytes ? 1.0 / timescale.seconds_f(timing.mean()) : 0;
