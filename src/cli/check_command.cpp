@@ -209,6 +209,8 @@ int run_checks(const CheckOptions& o, bool annotate) {
     q.max_violations = o.max_violations;
     q.max_lines = o.max_lines;
     q.quiet = o.quiet;
+    q.annotate = annotate;
+    q.summary = o.summary;
     return run_serial_check(q);
   }
   std::vector<std::pair<std::string, const Spec*>> signals;

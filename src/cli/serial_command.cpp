@@ -2,7 +2,10 @@
 // bus, decoded packet by packet and judged against its spec.
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -11,6 +14,7 @@
 #include "output_file.hpp"
 #include "serial_command.hpp"
 #include "servoscope/check/serial_check.hpp"
+#include "servoscope/report/ci.hpp"
 #include "servoscope/report/serial_report.hpp"
 
 namespace servoscope::cli {
@@ -99,9 +103,16 @@ int run_serial_check(const SerialCheckRequest& q) {
   OutputFile json, junit;
   if (!q.json.empty()) json = OutputFile(q.json);
   if (!q.junit.empty()) junit = OutputFile(q.junit);
+  std::ofstream summary;
+  if (!q.summary.empty()) {
+    summary.open(q.summary, std::ios::app);
+    if (!summary) throw InputError({q.summary, 0, 0}, std::string("cannot write the summary: ") + std::strerror(errno));
+  }
+  const char* ws = std::getenv("GITHUB_WORKSPACE");
   bool failed = false, errors = false;
   std::string json_text = "{\"protocol\": \"dynamixel\", \"files\": [";
   std::ostringstream xml;
+  JunitCounts counts;
   for (std::size_t i = 0; i < q.files.size(); ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     SerialResult r;
@@ -109,6 +120,7 @@ int run_serial_check(const SerialCheckRequest& q) {
       r = check_serial(q.files[i], s, q.spec, q.max_violations);
     } catch (const InputError& e) {
       print_error(e.what());
+      if (q.annotate) std::cout << github_command("error", e.where(), "servoscope: cannot read", e.message(), ws ? ws : "");
       errors = true;
       continue;
     }
@@ -116,8 +128,9 @@ int run_serial_check(const SerialCheckRequest& q) {
     failed = failed || !r.passed();
     if (!q.quiet && !json.is_stdout()) write_serial_text(std::cout, r, q.spec, q.max_lines);
     json_text += (json_text.back() == '[' ? "\n" : ",\n") + serial_json(r, q.spec);
-    if (junit.is_open() && q.files.size() == 1) write_serial_junit(xml, r, q.spec, secs);
-    else if (junit.is_open()) write_serial_junit(xml, r, q.spec, secs);
+    if (junit.is_open()) counts.add(write_serial_junit_suite(xml, r, q.spec, secs));
+    if (q.annotate) write_serial_annotations(std::cout, r, 10, ws ? ws : "");
+    if (summary.is_open()) write_serial_markdown(summary, r, q.spec);
   }
   json_text += fmt::format("\n], \"verdict\": \"{}\"}}\n", errors ? "error" : failed ? "fail" : "pass");
   if (json.is_open()) {
@@ -125,7 +138,9 @@ int run_serial_check(const SerialCheckRequest& q) {
     json.commit();
   }
   if (junit.is_open()) {
-    junit.write(xml.str());
+    std::ostringstream doc;
+    write_serial_junit(doc, xml.str(), counts);
+    junit.write(doc.str());
     junit.commit();
   }
   return errors ? 2 : failed ? 1 : 0;

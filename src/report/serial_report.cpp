@@ -4,7 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+
 #include "servoscope/para/para.hpp"
+#include "servoscope/report/ci.hpp"
 #include "servoscope/report/report.hpp"
 
 namespace servoscope {
@@ -267,19 +270,17 @@ std::string serial_json(const SerialResult& r, const Spec& spec) {
   return o.dump(2, ' ', false, kReplace);
 }
 
-void write_serial_junit(std::ostream& out, const SerialResult& r, const Spec& spec, double seconds) {
+JunitCounts write_serial_junit_suite(std::ostream& out, const SerialResult& r, const Spec& spec, double seconds) {
   const auto& c = r.capture;
-  std::size_t tests = 0, failures = 0, skipped = 0;
+  JunitCounts n;
   for (std::size_t i = 0; i < kSerialRuleCount; ++i) {
-    if (r.checked[i]) ++tests, failures += r.counts[i] > 0;
-    else if (!r.not_judged[i].empty()) ++tests, ++skipped;
+    if (r.checked[i]) ++n.tests, n.failures += r.counts[i] > 0;
+    else if (!r.not_judged[i].empty()) ++n.tests, ++n.skipped;
   }
-  if (!r.doubts.empty()) ++tests, ++failures;
-  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  out << fmt::format("<testsuites name=\"servoscope\" tests=\"{}\" failures=\"{}\" skipped=\"{}\">\n", tests, failures, skipped);
+  if (!r.doubts.empty()) ++n.tests, ++n.failures;
   const std::string suite = xml_escape(fmt::format("{} (Dynamixel ID {})", c.file, spec.dynamixel->id));
-  out << fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" skipped=\"{}\" time=\"{:.3f}\">\n", suite, tests,
-                     failures, skipped, seconds);
+  out << fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" skipped=\"{}\" time=\"{:.3f}\">\n", suite, n.tests,
+                     n.failures, n.skipped, seconds);
   for (std::size_t i = 0; i < kSerialRuleCount; ++i) {
     const auto name = serial_rule_name(static_cast<SerialRule>(i));
     if (!r.checked[i] && r.not_judged[i].empty()) continue;
@@ -292,22 +293,72 @@ void write_serial_junit(std::ostream& out, const SerialResult& r, const Spec& sp
       out << "/>\n";
       continue;
     }
-    std::string first, body;
+    std::string first, lines;
     for (const auto& v : r.kept)
       if (static_cast<std::size_t>(v.rule) == i) {
         if (first.empty()) first = serial_violation_line(r, v);
-        body += serial_violation_line(r, v) + "\n";
+        lines += serial_violation_line(r, v) + "\n";
       }
     out << fmt::format("><failure type=\"{}\" message=\"{} violation{}: {}\">{}</failure></testcase>\n", name, r.counts[i],
-                       r.counts[i] == 1 ? "" : "s", xml_escape(first), xml_escape(body));
+                       r.counts[i] == 1 ? "" : "s", xml_escape(first), xml_escape(lines));
   }
   if (!r.doubts.empty()) {
     std::string all;
     for (const auto& d : r.doubts) all += d + "\n";
     out << fmt::format("    <testcase classname=\"{}\" name=\"evidence\" file=\"{}\"><failure type=\"uncertain\" "
-                       "message=\"{}\">{}</failure></testcase>\n", suite, xml_escape(c.file), xml_escape("UNCERTAIN: " + r.doubts.front()), xml_escape(all));
+                       "message=\"{}\">{}</failure></testcase>\n",
+                       suite, xml_escape(c.file), xml_escape("UNCERTAIN: " + r.doubts.front()), xml_escape(all));
   }
-  out << "  </testsuite>\n</testsuites>\n";
+  out << "  </testsuite>\n";
+  return n;
+}
+
+void write_serial_junit(std::ostream& out, const std::string& suites, const JunitCounts& n) {
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  out << fmt::format("<testsuites name=\"servoscope\" tests=\"{}\" failures=\"{}\" skipped=\"{}\">\n", n.tests, n.failures,
+                     n.skipped);
+  out << suites << "</testsuites>\n";
+}
+
+void write_serial_annotations(std::ostream& out, const SerialResult& r, std::size_t max_per_kind, std::string_view workspace) {
+  const auto& c = r.capture;
+  std::vector<const SerialViolation*> order;
+  std::array<bool, kSerialRuleCount> first{};
+  for (const auto& v : r.kept)
+    if (!first[static_cast<std::size_t>(v.rule)]) {
+      first[static_cast<std::size_t>(v.rule)] = true;
+      order.push_back(&v);
+    }
+  for (const auto& v : r.kept)
+    if (std::find(order.begin(), order.end(), &v) == order.end()) order.push_back(&v);
+  std::size_t n = 0;
+  for (const auto* v : order) {
+    if (n++ >= max_per_kind) break;
+    out << github_command("error", {c.file, v->line, 0}, fmt::format("servoscope: {}", serial_rule_name(v->rule)),
+                          serial_violation_line(r, *v), workspace);
+  }
+  n = 0;
+  for (const auto& d : r.doubts)
+    if (n++ < max_per_kind) out << github_command("warning", {c.file, 0, 0}, "servoscope: uncertain", d, workspace);
+  n = 0;
+  for (std::size_t i = 0; i < kSerialRuleCount; ++i)
+    if (!r.not_judged[i].empty() && n++ < max_per_kind)
+      out << github_command("notice", {c.file, 0, 0}, fmt::format("servoscope: {} not judged", serial_rule_name(static_cast<SerialRule>(i))),
+                            r.not_judged[i], workspace);
+}
+
+void write_serial_markdown(std::ostream& out, const SerialResult& r, const Spec& spec) {
+  const auto& c = r.capture;
+  out << fmt::format("### servoscope: `{}` — {} (Dynamixel ID {})\n\n", c.file, verdict_word(r), spec.dynamixel->id);
+  out << fmt::format("{} goal writes, {} instructions, {} status packets on {}\n\n", r.goals, r.instructions, r.statuses, c.signal);
+  out << "| rule | result |\n|---|---|\n";
+  for (std::size_t i = 0; i < kSerialRuleCount; ++i) {
+    const auto name = serial_rule_name(static_cast<SerialRule>(i));
+    if (r.checked[i]) out << fmt::format("| {} | {} |\n", name, r.counts[i] ? fmt::format("**FAIL** ({})", r.counts[i]) : "pass");
+    else if (!r.not_judged[i].empty()) out << fmt::format("| {} | not judged: {} |\n", name, r.not_judged[i]);
+  }
+  for (const auto& d : r.doubts) out << "\n**UNCERTAIN**: " << d << "\n";
+  out << "\n";
 }
 
 }  // namespace servoscope

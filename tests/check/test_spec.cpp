@@ -81,7 +81,7 @@ INSTANTIATE_TEST_SUITE_P(
         SpecCase{"zone_big", "[pulse]\nmin_ms = 1\nmax_ms = 2\n[end_angle]\nzone_deg = 90\nmax_dwell_s = 1\n",
                  ":5:12: error: end_angle.zone_deg must be ≥ 0 and less than half the angle range"},
         SpecCase{"unknown_section", "[pulse]\nmin_ms = 1\nmax_ms = 2\n[servo]\nx = 1\n",
-                 ":4:1: error: unknown key 'servo'; expected one of: name, description, manufacturer, pulse, period, angle, end_angle, para, evidence, regression, state"},
+                 ":4:1: error: unknown key 'servo'; expected one of: name, description, manufacturer, pulse, period, angle, end_angle, para, evidence, regression, state, dynamixel"},
         SpecCase{"regression_key", "[pulse]\nmin_ms = 1\nmax_ms = 2\n[regression]\njitter_us = 1\n",
                  ":5:13: error: unknown key 'jitter_us' in [regression]; expected one of: mean_shift_us, extreme_shift_us, jitter_increase_us"},
         SpecCase{"regression_negative", "[pulse]\nmin_ms = 1\nmax_ms = 2\n[regression]\nmean_shift_us = -1\n",

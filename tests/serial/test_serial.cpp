@@ -472,6 +472,30 @@ TEST(DecodeCommand, ListsPacketsAndRefusesNonsense) {
   EXPECT_NE(pwm.err.find("does not apply to a [dynamixel] spec"), std::string::npos) << pwm.err;
 }
 
+TEST(CheckCommand, ABusInJUnitAnnotationsAndTheSummary) {
+  const std::string dir = test::temp_dir().string();
+  for (const char* impair : {"--drop-status 1", "--bad-checksum 0"}) {
+    auto g = run_servoscope(fmt::format("generate --spec specs/corridor-dynamixel.toml --schedule '0.06s state=3' --to saleae {} "
+                                        "-o '{}/{}.csv'", impair, dir, impair + 2));
+    ASSERT_EQ(g.status, 0) << g.err;
+  }
+  const std::string files = fmt::format("'{0}/drop-status 1.csv' '{0}/bad-checksum 0.csv'", dir);
+  auto c = run_servoscope("check " + files + " --spec specs/corridor-dynamixel.toml --quiet --annotations github --junit '" +
+                          dir + "/bus.xml' --summary '" + dir + "/sum.md'");
+  EXPECT_EQ(c.status, 1) << c.err;
+  // one JUnit document with a suite per capture
+  const std::string xml = test::read_file(dir + "/bus.xml");
+  EXPECT_EQ(xml.find("<?xml"), xml.rfind("<?xml"));
+  EXPECT_NE(xml.find("<testsuites name=\"servoscope\" tests=\"22\" failures=\"2\" skipped=\"2\">"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("name=\"status-delay\" file=\"" + dir + "/drop-status 1.csv\"><failure"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("name=\"checksum\" file=\"" + dir + "/bad-checksum 0.csv\"><failure"), std::string::npos) << xml;
+  EXPECT_NE(c.out.find("::error file=" + dir + "/drop-status 1.csv,line="), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("title=servoscope%3A checksum::"), std::string::npos) << c.out;
+  const std::string md = test::read_file(dir + "/sum.md");
+  EXPECT_NE(md.find("| status-delay | **FAIL** (1) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| checksum | **FAIL** (1) |"), std::string::npos) << md;
+}
+
 TEST(PlotCommand, DrawsTheGoalTimelineWithItsViolations) {
   const std::string dir = test::temp_dir().string();
   auto g = run_servoscope("generate --spec specs/corridor-dynamixel.toml --schedule '0.2s state=1; 0.2s state=7' "
