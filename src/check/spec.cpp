@@ -290,8 +290,9 @@ Spec parse_spec(const std::string& text, const std::string& path) {
     for (auto& e : *arr) {
       const toml::table* t = e.as_table();
       if (!t) r.fail(&e, "state entries are written [[state]]");
-      if (s.dynamixel) {
-        r.only(*t, "[state]", {"id", "action", "angle_deg", "position", "position_tolerance"});
+      // what every state has: its id (once) and its action
+      auto common = [&](std::initializer_list<std::string_view> keys) {
+        r.only(*t, "[state]", keys);
         StateSpec ss;
         ss.line = static_cast<std::uint32_t>(t->source().begin.line);
         auto id = r.number(*t, "[state]", "id", true);
@@ -299,6 +300,10 @@ Spec parse_spec(const std::string& text, const std::string& path) {
         ss.id = static_cast<int>(*id);
         if (s.state(ss.id)) r.fail(r.last(), fmt::format("state {} is defined twice", ss.id));
         if (auto* n = t->get("action")) ss.action = n->value<std::string>().value_or("");
+        return ss;
+      };
+      if (s.dynamixel) {
+        StateSpec ss = common({"id", "action", "angle_deg", "position", "position_tolerance"});
         auto angle = r.number(*t, "[state]", "angle_deg", false);
         auto pos = r.number(*t, "[state]", "position", false);
         if (angle.has_value() == pos.has_value()) r.fail(t, fmt::format("state {} needs angle_deg or position (one of them)", ss.id));
@@ -322,14 +327,7 @@ Spec parse_spec(const std::string& text, const std::string& path) {
         s.states.push_back(ss);
         continue;
       }
-      r.only(*t, "[state]", {"id", "action", "angle_deg", "width_ms", "tolerance_us"});
-      StateSpec ss;
-      ss.line = static_cast<std::uint32_t>(t->source().begin.line);
-      auto id = r.number(*t, "[state]", "id", true);
-      if (*id < 1 || *id > 12 || *id != std::floor(*id)) r.fail(r.last(), fmt::format("state id {} is not 1..12", *id));
-      ss.id = static_cast<int>(*id);
-      if (s.state(ss.id)) r.fail(r.last(), fmt::format("state {} is defined twice", ss.id));
-      if (auto* n = t->get("action")) ss.action = n->value<std::string>().value_or("");
+      StateSpec ss = common({"id", "action", "angle_deg", "width_ms", "tolerance_us"});
       auto angle = r.number(*t, "[state]", "angle_deg", false);
       auto width = r.duration(*t, "[state]", "width_ms", 1e-3, false);
       if (angle.has_value() == width.has_value()) r.fail(t, fmt::format("state {} needs angle_deg or width_ms (one of them)", ss.id));

@@ -194,10 +194,8 @@ int run_checks(const CheckOptions& o, bool annotate) {
   if (spec.dynamixel) {  // a serial servo: its bus, not pulses
     if (wanted.size() > 1 || !o.bench.empty())
       throw CLI::ValidationError("--spec", "a [dynamixel] spec checks one bus a run: give one --signal, no --bench");
-    for (const char* opt : {"--plot", "--html"})
-      if (o.app && o.app->count(opt))
-        throw CLI::ValidationError(opt, "a [dynamixel] spec's check draws no plots or HTML (yet): draw its goal positions with "
-                                        "`servoscope plot FILE --spec SPEC -o goals.svg`");
+    if (o.app && o.app->count("--plot-kind"))
+      throw CLI::ValidationError("--plot-kind", "a [dynamixel] spec's plot is the goal-position timeline, FILE-goals.svg");
     for (const char* opt : {"--states", "--sensors", "--infer-states", "--elf", "--chip-pin", "--register-pin", "--bench"})
       if (o.app && o.app->count(opt)) throw CLI::ValidationError(opt, "does not apply to a [dynamixel] spec (yet): see specs/README.md");
     SerialCheckRequest q(o.files, spec);
@@ -211,6 +209,9 @@ int run_checks(const CheckOptions& o, bool annotate) {
     q.quiet = o.quiet;
     q.annotate = annotate;
     q.summary = o.summary;
+    q.html = o.html;
+    q.plot_dir = o.plot;
+    if (!o.plot.empty()) check_plot_directory(o.plot);
     return run_serial_check(q);
   }
   std::vector<std::pair<std::string, const Spec*>> signals;

@@ -5,7 +5,9 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <stdlib.h>
 #include <iostream>
 #include <sstream>
 
@@ -14,7 +16,9 @@
 #include "output_file.hpp"
 #include "serial_command.hpp"
 #include "servoscope/check/serial_check.hpp"
+#include "servoscope/plot/goal_plot.hpp"
 #include "servoscope/report/ci.hpp"
+#include "servoscope/report/report_html.hpp"
 #include "servoscope/report/serial_report.hpp"
 
 namespace servoscope::cli {
@@ -109,6 +113,27 @@ int run_serial_check(const SerialCheckRequest& q) {
     if (!summary) throw InputError({q.summary, 0, 0}, std::string("cannot write the summary: ") + std::strerror(errno));
   }
   const char* ws = std::getenv("GITHUB_WORKSPACE");
+  // plots: into --plot DIR, or, for --html only, a scratch folder removed after
+  namespace fs = std::filesystem;
+  OutputFile html;
+  if (!q.html.empty()) html = OutputFile(q.html);
+  std::string scratch;
+  if (!q.html.empty() && q.plot_dir.empty()) {
+    std::string tmpl = (fs::temp_directory_path() / "servoscope-html-XXXXXX").string();
+    if (!::mkdtemp(tmpl.data())) throw InputError({q.html, 0, 0}, "cannot make a temporary folder for the plots");
+    scratch = tmpl;
+  }
+  struct Cleanup {
+    std::string d;
+    ~Cleanup() {
+      std::error_code ec;
+      if (!d.empty()) fs::remove_all(d, ec);
+    }
+  } cleanup{scratch};
+  const std::string plot_dir = q.plot_dir.empty() ? scratch : q.plot_dir;
+  if (!plot_dir.empty()) find_gnuplot();  // before the work: a missing gnuplot is said at once
+  std::vector<SerialResult> results;
+  std::vector<std::string> svgs;
   bool failed = false, errors = false;
   std::string json_text = "{\"protocol\": \"dynamixel\", \"files\": [";
   std::ostringstream xml;
@@ -116,8 +141,9 @@ int run_serial_check(const SerialCheckRequest& q) {
   for (std::size_t i = 0; i < q.files.size(); ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     SerialResult r;
+    GoalRecorder rec;
     try {
-      r = check_serial(q.files[i], s, q.spec, q.max_violations);
+      r = check_serial(q.files[i], s, q.spec, q.max_violations, plot_dir.empty() ? nullptr : &rec);
     } catch (const InputError& e) {
       print_error(e.what());
       if (q.annotate) std::cout << github_command("error", e.where(), "servoscope: cannot read", e.message(), ws ? ws : "");
@@ -131,11 +157,30 @@ int run_serial_check(const SerialCheckRequest& q) {
     if (junit.is_open()) counts.add(write_serial_junit_suite(xml, r, q.spec, secs));
     if (q.annotate) write_serial_annotations(std::cout, r, 10, ws ? ws : "");
     if (summary.is_open()) write_serial_markdown(summary, r, q.spec);
+    if (!plot_dir.empty()) {
+      const std::string svg = (fs::path(plot_dir) / (fs::path(r.capture.file).stem().string() + "-goals.svg")).string();
+      render_goal_timeline(r, rec, q.spec, svg);
+      if (!q.plot_dir.empty() && !q.quiet && !json.is_stdout()) std::cout << "plot: " << svg << "\n";
+      if (html.is_open()) {
+        std::ifstream in(svg);
+        std::stringstream text;
+        text << in.rdbuf();
+        svgs.push_back(text.str());
+      }
+    }
+    if (html.is_open()) results.push_back(std::move(r));
   }
   json_text += fmt::format("\n], \"verdict\": \"{}\"}}\n", errors ? "error" : failed ? "fail" : "pass");
   if (json.is_open()) {
     json.write(json_text);
     json.commit();
+  }
+  if (html.is_open()) {
+    std::ostringstream page;
+    write_serial_html(page, results, q.spec, svgs);
+    html.write(page.str());
+    html.commit();
+    if (!q.quiet && !json.is_stdout()) std::cout << "html report: " << q.html << "\n";
   }
   if (junit.is_open()) {
     std::ostringstream doc;

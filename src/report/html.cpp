@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "servoscope/para/para.hpp"
+#include "servoscope/report/serial_report.hpp"
 
 namespace servoscope {
 
@@ -178,6 +179,39 @@ void write_html_report(std::ostream& out, const std::vector<FileOutcome>& outcom
   }
   for (const auto& fg : shared)
     out << "<figure>" << inline_svg(fg.svg, ++fig) << "<figcaption>" << esc(fg.caption) << "</figcaption></figure>\n";
+  out << "<p style=\"color:#888;font-size:0.8em\">written by servoscope 0.1.0</p>\n</body>\n</html>\n";
+}
+
+void write_serial_html(std::ostream& out, const std::vector<SerialResult>& results, const Spec& spec,
+                       const std::vector<std::string>& svgs) {
+  std::size_t failed = 0, uncertain = 0;
+  for (const auto& r : results) {
+    if (r.verdict() == "fail") ++failed;
+    if (r.verdict() == "uncertain") ++uncertain;
+  }
+  const bool pass = failed == 0 && uncertain == 0;
+  const char* word = pass ? "PASS" : failed ? "FAIL" : "UNCERTAIN";
+  out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>servoscope report: " << word
+      << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n<h1>servoscope report: a Dynamixel bus</h1>\n";
+  out << fmt::format("<div class=\"verdict {}\" id=\"verdict\">{} — {} capture{}: {} passed, {} failed{}</div>\n",
+                     pass ? "pass" : "fail", word, results.size(), results.size() == 1 ? "" : "s",
+                     results.size() - failed - uncertain, failed, uncertain ? fmt::format(", {} uncertain", uncertain) : "");
+  std::ostringstream spec_text;
+  write_spec_text(spec_text, spec);
+  out << "<pre>" << esc(spec_text.str()) << "</pre>\n";
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const auto& r = results[i];
+    const std::string v = r.verdict() == "pass" ? "PASS" : r.verdict() == "fail" ? "FAIL" : "UNCERTAIN";
+    out << fmt::format("<h2>{} <span class=\"badge {}\">{}</span></h2>\n", esc(r.capture.file),
+                       r.verdict() == "pass" ? "pass" : "fail", v);
+    std::ostringstream text;
+    write_serial_text(text, r, spec, 100);
+    out << "<pre>" << esc(text.str()) << "</pre>\n";
+    if (i < svgs.size() && !svgs[i].empty())
+      out << "<figure>" << inline_svg(svgs[i], static_cast<int>(i) + 1)
+          << "<figcaption>Goal positions in degrees against time: each state's commanded angle, the angle limits (green) "
+             "and end zones (yellow), the violations marked.</figcaption></figure>\n";
+  }
   out << "<p style=\"color:#888;font-size:0.8em\">written by servoscope 0.1.0</p>\n</body>\n</html>\n";
 }
 

@@ -511,9 +511,16 @@ TEST(PlotCommand, DrawsTheGoalTimelineWithItsViolations) {
   EXPECT_NE(svg.find("goal position (degrees"), std::string::npos);
   EXPECT_NE(svg.find("FAIL (8 violations)"), std::string::npos);  // state 7's 10 goals but the 2 of its latency window
   EXPECT_NE(svg.find("state-position / goal-limit"), std::string::npos);
-  auto refused = run_servoscope("check '" + dir + "/p.vcd' --spec '" + spec + "' --plot '" + dir + "'");
-  EXPECT_EQ(refused.status, 2);
-  EXPECT_NE(refused.err.find("servoscope plot FILE --spec SPEC"), std::string::npos) << refused.err;
+  // check draws the same into --plot DIR and the HTML report
+  std::filesystem::create_directories(dir + "/plots");
+  auto c = run_servoscope("check '" + dir + "/p.vcd' --signal DXL --state-signal PORTD --spec '" + spec + "' --plot '" + dir +
+                          "/plots' --html '" + dir + "/r.html' --quiet");
+  EXPECT_EQ(c.status, 1) << c.err;
+  EXPECT_NE(test::read_file(dir + "/plots/p-goals.svg").find("FAIL (8 violations)"), std::string::npos);
+  const std::string html = test::read_file(dir + "/r.html");
+  EXPECT_NE(html.find("FAIL — 1 capture: 0 passed, 1 failed"), std::string::npos);
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_NE(html.find("state-position  FAIL 8"), std::string::npos);
 }
 
 }  // namespace

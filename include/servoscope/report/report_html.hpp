@@ -11,6 +11,7 @@
 
 #include <memory>
 
+#include "servoscope/check/serial_check.hpp"
 #include "servoscope/plot/file_plots.hpp"
 #include "servoscope/report/report.hpp"
 
@@ -34,5 +35,10 @@ void write_html_report(std::ostream& out, const std::vector<FileOutcome>& outcom
 // analysis options are those that checked `outcomes[i]`. Throws PlotError.
 std::string html_report_page(const std::vector<FileOutcome>& outcomes, const Spec& spec,
                              const std::vector<std::unique_ptr<PlotRecorder>>& recorders, const AnalysisOptions& a);
+
+// A Dynamixel bus's page: the verdict, the spec, each capture's report and
+// its goal-position plot (`svgs[i]`: a gnuplot SVG file's text, "" for none).
+void write_serial_html(std::ostream& out, const std::vector<SerialResult>& results, const Spec& spec,
+                       const std::vector<std::string>& svgs);
 
 }  // namespace servoscope
