@@ -131,6 +131,13 @@ class SerialChecker final : public SerialListener {
     }
   }
 
+  void on_present(const dxl::GoalWrite& g, int state) override {
+    if (also_) also_->on_present(g, state);
+    if (g.id != d_.id) return;
+    ++r_.presents;
+    if (spec_.has_end_dwell) dwell(present_run_, g, state);
+  }
+
   void on_goal(const dxl::GoalWrite& g, int state) override {
     if (also_) also_->on_goal(g, state);
     if (g.id != d_.id && g.id != dxl::kBroadcast) return;
@@ -147,7 +154,7 @@ class SerialChecker final : public SerialListener {
     }
     update(g.at, g.line, state);
     judge_state(g, state);
-    if (spec_.has_end_dwell) dwell(g, state);
+    if (spec_.has_end_dwell) dwell(goal_run_, g, state);
   }
 
   // A goal write to the servo at `at`: the controller's update period.
@@ -174,7 +181,8 @@ class SerialChecker final : public SerialListener {
 
   void end(Tick end) {
     missing(end);
-    if (run_end_ != 0) close_run(end, true);
+    for (Run* run : {&goal_run_, &present_run_})
+      if (run->end != 0) close_run(*run, end);
     if (r_.goals < d_.min_goals) {
       SerialViolation v = base(SerialRule::signal, r_.capture.start, 0, -1);
       v.measured = static_cast<double>(r_.goals);
@@ -267,27 +275,34 @@ class SerialChecker final : public SerialListener {
       push(v);
     }
   }
-  void dwell(const dxl::GoalWrite& g, int state) {
+  // A run of positions within an end zone: of the goals written, and of
+  // the positions the servo reported (when the controller READs them).
+  struct Run {
+    const char* what;
+    int end = 0;  // -1 CW, +1 CCW, 0 none
+    Tick start = 0;
+    std::uint32_t line = 0;
+    int state = -1;
+  };
+  void dwell(Run& run, const dxl::GoalWrite& g, int state) {
     const int end = g.position <= d_.cw_limit + zone_ ? -1 : g.position >= d_.ccw_limit - zone_ ? 1 : 0;
-    if (end == run_end_) return;
-    if (run_end_ != 0) close_run(g.at, false);
-    run_end_ = end;
-    if (end != 0) {
-      run_start_ = g.at;
-      run_line_ = g.line;
-      run_state_ = state;
-    }
+    if (end == run.end) return;
+    if (run.end != 0) close_run(run, g.at);
+    run.end = end;
+    run.start = g.at;
+    run.line = g.line;
+    run.state = state;
   }
-  void close_run(Tick until, bool) {
-    const Tick held = until - run_start_;
+  void close_run(Run& run, Tick until) {
+    const Tick held = until - run.start;
     if (held > dwell_) {
-      SerialViolation v = base(SerialRule::end_dwell, run_start_, run_line_, run_state_);
+      SerialViolation v = base(SerialRule::end_dwell, run.start, run.line, run.state);
       v.measured_ticks = held;
       v.limit_fs = spec_.max_dwell;
-      v.detail = run_end_ < 0 ? "the goal held at the CW limit" : "the goal held at the CCW limit";
+      v.detail = fmt::format("{} held at the {} limit", run.what, run.end < 0 ? "CW" : "CCW");
       push(v);
     }
-    run_end_ = 0;
+    run.end = 0;
   }
 
   const Spec& spec_;
@@ -307,9 +322,8 @@ class SerialChecker final : public SerialListener {
   std::optional<Asked> asked_;
   std::optional<Tick> last_goal_;
   std::uint32_t last_line_ = 0;
-  int zone_ = 0, run_end_ = 0, run_state_ = -1;
-  Tick run_start_ = 0;
-  std::uint32_t run_line_ = 0;
+  int zone_ = 0;
+  Run goal_run_{"the goal"}, present_run_{"the present position (as the servo reported it)"};
 };
 
 }  // namespace

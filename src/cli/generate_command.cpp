@@ -23,6 +23,7 @@ struct GenerateOptions {
   std::string protocol;
   DynamixelImpairments impair;
   double baud_error_pct = 0;
+  bool read_present = false;
   CLI::App* app = nullptr;
 };
 
@@ -77,7 +78,7 @@ int write_dynamixel(GenerateOptions& o, const std::string& format, const Spec& s
                     Femtos period) {
   if (format == "timer-trace") throw CLI::ValidationError("--to", "a Dynamixel bus is a line, not timer registers");
   o.impair.baud_error = o.baud_error_pct / 100;
-  const DynamixelPlan plan = plan_dynamixel(schedule, spec, o.impair, period);
+  const DynamixelPlan plan = plan_dynamixel(schedule, spec, o.impair, period, o.read_present);
   WaveOptions w = o.wave;
   if (o.app->count("--pin") == 0) w.pin_name = "DXL";
   if (format != "vcd" && w.sample_interval == 0) {
@@ -159,7 +160,7 @@ int run(GenerateOptions o) {
   if (o.protocol == "dynamixel" && !spec.dynamixel)
     throw CLI::ValidationError("--protocol", "dynamixel needs a spec with a [dynamixel] table (specs/README.md)");
   if (spec.dynamixel) return write_dynamixel(o, format, spec, schedule, period);
-  for (const char* opt : {"--bad-checksum", "--drop-status", "--collision", "--baud-error"})
+  for (const char* opt : {"--bad-checksum", "--drop-status", "--collision", "--baud-error", "--read-present"})
     if (o.app->count(opt)) throw CLI::ValidationError(opt, "applies to --protocol dynamixel only");
   const PulseTrain train = plan_pulses(schedule, spec, period);
   if (format == "timer-trace" && !w.state_signal.empty() && w.state_signal.find_first_of(" ,#") != std::string::npos)
@@ -221,6 +222,8 @@ Run setup_generate(CLI::App& app) {
   auto* dxl = app.add_option_group("dynamixel", "A serial servo's bus (a spec with [dynamixel]), vcd or logic CSV:");
   dxl->add_option("--protocol", o->protocol, "dynamixel: the bus of the spec's AX-12A (the default for a [dynamixel] spec).")
       ->check(CLI::IsMember({"dynamixel"}));
+  dxl->add_flag("--read-present", o->read_present,
+                "2 ms into each update also READ Present Position; the servo answers with that update's goal.");
   dxl->add_option("--bad-checksum", o->impair.bad_checksum, "Corrupt the checksum of update N (from 0); the servo ignores it.");
   dxl->add_option("--drop-status", o->impair.drop_status, "The servo does not answer update N.");
   dxl->add_option("--collision", o->impair.collision, "Two servos answer update N at once, 3.3 bits apart.");

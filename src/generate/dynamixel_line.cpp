@@ -42,7 +42,7 @@ int goal_of(const Segment& s, const Spec& spec) {
 }  // namespace
 
 DynamixelPlan plan_dynamixel(const Schedule& schedule, const Spec& spec, const DynamixelImpairments& impair,
-                             Femtos period) {
+                             Femtos period, bool read_present) {
   if (!spec.dynamixel) throw InputError({spec.path, 0, 0}, "the spec has no [dynamixel] table");
   const auto& d = *spec.dynamixel;
   DynamixelPlan plan;
@@ -51,6 +51,19 @@ DynamixelPlan plan_dynamixel(const Schedule& schedule, const Spec& spec, const D
   const Femtos frame = period > 0 ? period : d.update_nominal;
   Femtos t0 = kLeadIn, seg_end = kLeadIn;
   int update = 0, last_state = -1;
+  std::vector<PlannedPacket> later;  // a READ and its answer, after the update's status
+  auto end_of = [&](const PlannedPacket& p) {
+    return p.start + static_cast<Femtos>(std::llround(static_cast<double>(p.bytes.size()) * 10 * 1e15 / plan.baud));
+  };
+  auto flush_later = [&] {
+    // a slow line's update may still be busy 2 ms in: the READ waits 100 µs past it
+    if (!later.empty() && !plan.packets.empty()) {
+      const Femtos shift = std::max<Femtos>(0, end_of(plan.packets.back()) + 100'000'000'000 - later[0].start);
+      for (auto& p : later) p.start += shift;
+    }
+    for (auto& p : later) plan.packets.push_back(std::move(p));
+    later.clear();
+  };
   for (const auto& s : schedule) {
     seg_end += s.duration;
     const int goal = goal_of(s, spec);
@@ -75,7 +88,28 @@ DynamixelPlan plan_dynamixel(const Schedule& schedule, const Spec& spec, const D
       const Femtos w_end = w.start + static_cast<Femtos>(std::llround(w.bytes.size() * 10 * bit_fs));
       const bool answered = d.status && update != impair.drop_status && !w.corrupt;  // no answer to a bad packet
       plan.packets.push_back(std::move(w));
-      if (!answered) continue;
+      if (read_present) {
+        PlannedPacket rd;
+        rd.start = t0 + 2'000'000'000'000;
+        rd.bytes = {0xFF, 0xFF, static_cast<std::uint8_t>(d.id), 0x04, 0x02, 0x24, 0x02};
+        rd.bytes.push_back(checksum_of(rd.bytes));
+        rd.state = state;
+        PlannedPacket answer;
+        answer.start = rd.start + static_cast<Femtos>(std::llround(rd.bytes.size() * 10 * bit_fs)) + d.return_delay;
+        answer.bytes = {0xFF, 0xFF, static_cast<std::uint8_t>(d.id), 0x04, 0x00, static_cast<std::uint8_t>(goal & 0xFF),
+                        static_cast<std::uint8_t>(goal >> 8)};
+        answer.bytes.push_back(checksum_of(answer.bytes));
+        answer.status = true;
+        answer.state = state;
+        answer.goal = goal;
+        // after this update's own status, in time order
+        later.push_back(std::move(rd));
+        if (d.status) later.push_back(std::move(answer));
+      }
+      if (!answered) {
+        flush_later();
+        continue;
+      }
       PlannedPacket st;
       st.start = w_end + d.return_delay;
       st.bytes = {0xFF, 0xFF, static_cast<std::uint8_t>(d.id), 0x02, 0x00};
@@ -91,6 +125,7 @@ DynamixelPlan plan_dynamixel(const Schedule& schedule, const Spec& spec, const D
         twin.corrupt = plan.packets.back().corrupt = true;
         plan.packets.push_back(twin);
       }
+      flush_later();
     }
   }
   plan.end = std::max(seg_end, t0) + 1'000'000'000'000;

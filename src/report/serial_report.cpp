@@ -23,16 +23,6 @@ std::string at_text(const SerialCapture& c, Tick t) { return format_instant(c.ti
 // What a packet says, in words: the instruction and its registers, or the status's errors.
 std::string meaning(const dxl::Packet& p) {
   using namespace dxl;
-  if (p.status) {
-    std::string s = p.code ? "status, error: " + error_names(p.code) : "status, no error";
-    if (!p.params.empty()) {
-      s += ", data";
-      for (auto b : p.params) s += fmt::format(" {:02X}", b);
-    }
-    return s;
-  }
-  const auto name = instruction_name(p.code);
-  std::string s = name.empty() ? fmt::format("instruction 0x{:02X}", p.code) : std::string(name);
   auto regs = [&](std::uint8_t addr, std::size_t from, std::size_t n) {
     std::string out;
     for (std::size_t i = 0; i < n;) {
@@ -53,6 +43,18 @@ std::string meaning(const dxl::Packet& p) {
     }
     return out;
   };
+  if (p.status) {
+    std::string s = p.code ? "status, error: " + error_names(p.code) : "status, no error";
+    if (!p.params.empty() && p.read_address >= 0 && p.ok()) {
+      s += ":" + regs(static_cast<std::uint8_t>(p.read_address), 0, p.params.size());
+    } else if (!p.params.empty()) {
+      s += ", data";
+      for (auto b : p.params) s += fmt::format(" {:02X}", b);
+    }
+    return s;
+  }
+  const auto name = instruction_name(p.code);
+  std::string s = name.empty() ? fmt::format("instruction 0x{:02X}", p.code) : std::string(name);
   if (!p.ok()) return s;
   switch (p.code) {
     case write: case reg_write: s += regs(p.params[0], 1, p.params.size() - 1); break;
@@ -169,8 +171,9 @@ std::string serial_violation_line(const SerialResult& r, const SerialViolation& 
 void write_serial_text(std::ostream& out, const SerialResult& r, const Spec& spec, std::size_t max_lines) {
   const auto& c = r.capture;
   const auto& d = *spec.dynamixel;
-  out << fmt::format("{}: {}  Dynamixel ID {} on {} ({}): {} goal writes, {} instructions, {} status packets\n",
-                     c.file, verdict_word(r), d.id, c.signal, c.format, r.goals, r.instructions, r.statuses);
+  out << fmt::format("{}: {}  Dynamixel ID {} on {} ({}): {} goal writes, {} instructions, {} status packets{}\n",
+                     c.file, verdict_word(r), d.id, c.signal, c.format, r.goals, r.instructions, r.statuses,
+                     r.presents ? fmt::format(", {} present positions reported", r.presents) : "");
   out << decode_summary(c).substr(c.file.size() + 2).insert(0, "  ") << "\n";
   if (r.goals)
     out << fmt::format("  goal positions {}..{} units ({:.1f}..{:.1f}°), limits {}..{}\n", r.min_goal, r.max_goal,
@@ -226,6 +229,7 @@ std::string serial_json(const SerialResult& r, const Spec& spec) {
   o["goals"] = r.goals;
   o["instructions"] = r.instructions;
   o["statuses"] = r.statuses;
+  o["presents"] = r.presents;
   o["other_ids"] = r.other_ids;
   o["goal_min"] = r.goals ? json(r.min_goal) : json(nullptr);
   o["goal_max"] = r.goals ? json(r.max_goal) : json(nullptr);

@@ -81,12 +81,13 @@ void PacketParser::reset() {
 void PacketParser::emit(Packet::Problem problem, std::string why) {
   p_.problem = problem;
   p_.why = std::move(why);
-  const bool answers = asked_ && asked_->first == p_.id && p_.start - asked_->second <= o_.response_window;
+  const bool answers = asked_ && asked_->id == p_.id && p_.start - asked_->end <= o_.response_window;
   if (answers) {
     p_.status = true;
+    p_.read_address = asked_->read_address;
     asked_.reset();
   } else if (p_.ok() && p_.id != kBroadcast && p_.code != sync_write) {
-    asked_.emplace(p_.id, p_.end);
+    asked_ = Asked{p_.id, p_.end, p_.code == read && p_.params.size() == 2 ? p_.params[0] : -1};
   } else {
     asked_.reset();
   }
@@ -207,6 +208,14 @@ std::string ServoModel::misfit(const Packet& p) {
     default:
       return fmt::format("instruction 0x{:02X} is not in Protocol 1.0", p.code);
   }
+}
+
+std::optional<int> reported_position(const Packet& p) {
+  if (!p.ok() || !p.status || p.read_address < 0 || p.read_address > present_position ||
+      p.read_address + p.params.size() < present_position + 2u)
+    return std::nullopt;
+  const std::size_t at = present_position - static_cast<std::size_t>(p.read_address);
+  return p.params[at] | (p.params[at + 1] << 8);
 }
 
 namespace {

@@ -135,6 +135,7 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
     goals_.clear();
     model_.apply(p, goals_);
     for (const auto& g : goals_) l_.on_goal(g, state_);
+    if (auto pos = dxl::reported_position(p)) l_.on_present({p.end, p.id, *pos, p.line}, state_);
   }
   void on_stray(const UartByte& b) override {
     ++r_.strays;

@@ -266,7 +266,7 @@ TEST(DynamixelRoundTrip, EveryPacketAsWritten) {
     for (const std::string format : {"vcd", "saleae", "dsview", "sigrok"}) {
       SCOPED_TRACE(fmt::format("{} at {}", format, baud));
       const Spec spec = dynamixel_spec(baud);
-      const DynamixelPlan plan = plan_dynamixel(sched, spec, {});
+      const DynamixelPlan plan = plan_dynamixel(sched, spec, {}, 0, /*read_present=*/true);
       const Femtos sample = format == "vcd" ? 0 : baud > 1e5 ? 50'000'000 : 1'000'000'000;
       const std::string file = write_bus(plan, format, fmt::format("bus-{}-{}.txt", format, baud), sample);
       Collect c;
@@ -286,6 +286,11 @@ TEST(DynamixelRoundTrip, EveryPacketAsWritten) {
         EXPECT_TRUE(got.ok()) << i << " " << got.why;
         EXPECT_EQ(got.status, want.status) << i;
         EXPECT_NEAR(cap.timescale.seconds(got.start), seconds_from_femtos(want.start), tolerance) << i;
+        if (want.status && want.goal >= 0) {  // the answer to a READ of Present Position
+          EXPECT_EQ(dxl::reported_position(got), want.goal) << i;
+        } else {
+          EXPECT_FALSE(dxl::reported_position(got).has_value()) << i;
+        }
       }
       EXPECT_EQ(cap.framing_errors, 0u);
       EXPECT_EQ(cap.strays, 0u);
@@ -400,6 +405,25 @@ TEST(DynamixelCheck, CommandRulesFromTheSchedule) {
   const SerialResult late = check_serial(file, o, spec);
   EXPECT_EQ(late.counts[static_cast<std::size_t>(SerialRule::status_delay)], late.statuses);
   EXPECT_GT(late.statuses, 30u);
+}
+
+// With READs of Present Position, end-dwell holds the position the servo
+// reports to the limit too: two runs at the CCW end, one each.
+TEST(DynamixelCheck, EndDwellOfThePresentPositionToo) {
+  const Spec spec = dynamixel_spec(1e6);
+  const Schedule sched = parse_schedule("0.1s state=1; 0.7s state=5; 0.1s state=1", "--schedule");
+  const std::string file = write_bus(plan_dynamixel(sched, spec, {}, 0, true), "vcd", "present.vcd");
+  SerialOptions o;
+  o.signal = "DXL";
+  const SerialResult r = check_serial(file, o, spec);
+  EXPECT_EQ(r.presents, 45u);
+  ASSERT_EQ(r.total(), 2u);
+  EXPECT_EQ(r.kept[0].rule, SerialRule::end_dwell);
+  EXPECT_EQ(r.kept[0].detail, "the goal held at the CCW limit");
+  EXPECT_EQ(r.kept[1].detail, "the present position (as the servo reported it) held at the CCW limit");
+  // both from their first write in the zone to the first one out of it: 35 updates of 20 ms
+  EXPECT_NEAR(r.capture.timescale.seconds(r.kept[0].measured_ticks), 0.7, 1e-6);
+  EXPECT_NEAR(r.capture.timescale.seconds(r.kept[1].measured_ticks), 0.7, 1e-6);
 }
 
 TEST(DynamixelCheck, NoBusNeverPasses) {

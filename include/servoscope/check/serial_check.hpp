@@ -10,7 +10,8 @@
 //   status-delay    the status came earlier or later than the return delay ± tolerance, or not at all
 //   collision       bytes whose stop bit was low: two drivers on the half-duplex line at once
 //   state-position  after the latency window, a goal that is not its state's position
-//   end-dwell       the goal held within zone_deg of an angle limit for longer than max_dwell
+//   end-dwell       the goal, or the present position the servo reports, held within zone_deg
+//                   of an angle limit for longer than max_dwell
 #pragma once
 #define SERVOSCOPE_HEADER_STAGE SERVOSCOPE_STAGE_CHECK
 #include "servoscope/base/stage.hpp"
@@ -54,6 +55,7 @@ struct SerialResult {
   std::array<bool, kSerialRuleCount> checked{};
   std::array<std::string, kSerialRuleCount> not_judged;  // why a rule that applies was not judged
   std::uint64_t instructions = 0, statuses = 0, goals = 0, other_ids = 0;
+  std::uint64_t presents = 0;  // Present Positions the servo reported (answers to READ)
   DurationStats update, response;  // goal to goal, instruction end to status start (ticks)
   int min_goal = -1, max_goal = -1;
   struct StateFigures {

@@ -30,7 +30,7 @@ struct PlannedPacket {
   std::vector<std::uint8_t> bytes;
   bool status = false;
   int state = 0;           // the state in force (0: none)
-  int goal = -1;           // an instruction: the goal position written
+  int goal = -1;           // an instruction: the goal position written; a READ's answer: the position reported
   bool corrupt = false;    // an impairment was applied to it
 };
 
@@ -43,8 +43,12 @@ struct DynamixelPlan {
 
 // Throws InputError at a segment the spec cannot turn into a goal position
 // (a width, or a state it does not define).
+// `read_present`: 2 ms into each update (or 100 µs after its status, on a
+// slow line) the controller also READs Present Position (address 36, two
+// bytes), and the servo answers with the goal of that update as reached
+// (the model: it gets there that fast).
 DynamixelPlan plan_dynamixel(const Schedule& schedule, const Spec& spec, const DynamixelImpairments& impair,
-                             Femtos period = 0);
+                             Femtos period = 0, bool read_present = false);
 
 // The line's high stretches as pulses (the writers' input): the line rises
 // 100 µs in, idles high, is low for every 0 bit and start bit, and is

@@ -61,6 +61,7 @@ struct Packet {
   std::size_t bytes = 0;
   Problem problem = Problem::none;
   bool status = false;  // servo → controller (by the timing: see the header's comment)
+  int read_address = -1;  // a status answering a READ: the address its data starts at
   std::string why;      // the problem in words
   bool ok() const { return problem == Problem::none; }
 };
@@ -98,8 +99,13 @@ class PacketParser final : public ByteSink {
   std::vector<UartByte> pending_;  // header bytes not yet known to start a packet
   Tick last_end_ = 0;
   bool garbled_ = false;
-  // the last instruction that expects an answer: its ID and end
-  std::optional<std::pair<std::uint8_t, Tick>> asked_;
+  // the last instruction that expects an answer: its ID, end, and a READ's address
+  struct Asked {
+    std::uint8_t id;
+    Tick end;
+    int read_address;
+  };
+  std::optional<Asked> asked_;
 };
 
 // What a packet commands a servo to do with its goal position: WRITE and
@@ -110,6 +116,10 @@ struct GoalWrite {
   int position = 0;  // units
   std::uint32_t line = 0;
 };
+
+// The Present Position a status packet reports, answering a READ of address
+// 36 (two bytes, low first): where the servo says it is.
+std::optional<int> reported_position(const Packet& p);
 
 class ServoModel {
  public:

@@ -64,6 +64,8 @@ class SerialListener {
   virtual void on_state(Tick /*t*/, int /*state*/) {}
   virtual void on_packet(const dxl::Packet& p, int state) = 0;
   virtual void on_goal(const dxl::GoalWrite& /*g*/, int /*state*/) {}
+  // A status answering a READ of Present Position: where the servo says it is.
+  virtual void on_present(const dxl::GoalWrite& /*where*/, int /*state*/) {}
   virtual void on_byte(const UartByte& /*b*/) {}   // every byte, before its packet
   virtual void on_glitch(Tick /*t*/, std::uint32_t /*line*/) {}
   virtual void on_stray(const UartByte& /*b*/) {}
