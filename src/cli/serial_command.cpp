@@ -46,27 +46,30 @@ struct DecodeOptions {
   bool bytes = false;
 };
 
+// Each packet as it is decoded, straight to the output: a listing of any
+// length in constant memory.
 class Listing final : public SerialListener {
  public:
-  Listing(std::ostream& out, bool json, bool bytes) : out_(out), json_(json), bytes_(bytes) {}
+  Listing(std::FILE* out, bool json, bool bytes) : out_(out), json_(json), bytes_(bytes) {}
   void on_start(const SerialCapture& c) override { c_ = &c; }
   void on_packet(const dxl::Packet& p, int state) override {
-    out_ << (json_ ? packet_json(*c_, p, state) : packet_line(*c_, p, state)) << "\n";
+    put((json_ ? packet_json(*c_, p, state) : packet_line(*c_, p, state)) + "\n");
   }
   void on_byte(const UartByte& b) override {
     if (!bytes_ || json_) return;
-    out_ << fmt::format("{}:{}:   byte 0x{:02X} at {}{}\n", c_->file, b.line, b.value,
-                        format_instant(c_->timescale.seconds(b.start), c_->shown_resolution()),
-                        b.framing_error ? "  framing error (stop bit low)" : "");
+    put(fmt::format("{}:{}:   byte 0x{:02X} at {}{}\n", c_->file, b.line, b.value,
+                    format_instant(c_->timescale.seconds(b.start), c_->shown_resolution()),
+                    b.framing_error ? "  framing error (stop bit low)" : ""));
   }
   void on_glitch(Tick t, std::uint32_t line) override {
     if (json_) return;
-    out_ << fmt::format("{}:{}: glitch at {}: the line was high again at the start bit's centre\n", c_->file, line,
-                        format_instant(c_->timescale.seconds(t), c_->shown_resolution()));
+    put(fmt::format("{}:{}: glitch at {}: the line was high again at the start bit's centre\n", c_->file, line,
+                    format_instant(c_->timescale.seconds(t), c_->shown_resolution())));
   }
+  void put(const std::string& s) { std::fwrite(s.data(), 1, s.size(), out_); }
 
  private:
-  std::ostream& out_;
+  std::FILE* out_;
   bool json_, bytes_;
   const SerialCapture* c_ = nullptr;
 };
@@ -79,19 +82,19 @@ int run_decode(const DecodeOptions& o) {
   if (!o.baud.empty()) s.baud = parse_baud(o.baud, "--baud");
   if (!o.gap.empty()) s.gap = parse_duration(o.gap, "--gap");
   if (o.json.empty()) {
-    Listing l(std::cout, false, o.bytes);
+    std::cout.flush();
+    Listing l(stdout, false, o.bytes);
     const SerialCapture c = read_serial(o.file, s, l);
+    std::fflush(stdout);
     for (const auto& w : c.warnings.list()) std::cerr << w.to_string() << "\n";
     std::cout << decode_summary(c) << "\n";
     return 0;
   }
   // JSON Lines: a packet a line, then the summary (a consumer streams it)
   OutputFile out(o.json);
-  std::ostringstream buf;
-  Listing l(buf, true, false);
+  Listing l(out.stream(), true, false);
   const SerialCapture c = read_serial(o.file, s, l);
-  buf << "{\"summary\": " << decode_summary_json(c) << "}\n";
-  out.write(buf.str());
+  l.put("{\"summary\": " + decode_summary_json(c) + "}\n");
   out.commit();
   for (const auto& w : c.warnings.list()) std::cerr << w.to_string() << "\n";
   return 0;
