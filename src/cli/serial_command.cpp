@@ -202,7 +202,7 @@ Run setup_decode(CLI::App& app) {
       ->check(CLI::IsMember({"dynamixel"}));
   app.add_option("--signal,-s", o->signal,
                  "The data line (1 bit), or a firmware's USART data register traced by simavr (8 bits, UDR0).\n"
-                 "Default: the only 1-bit signal.");
+                 "Default: the only 1-bit signal, else a USART data register (UDR0) when there is one.");
   app.add_option("--format", o->format, "Capture format instead of detecting it (see `servoscope formats`).");
   app.add_option("--baud", o->baud, "The line's baud (1M, 57600, 115.2k). Default: measured from the shortest bit; "
                                     "1M for a register trace.");

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cctype>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -27,8 +28,10 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
     try {
       c = select_signal(h, file_, o_.signal);
     } catch (const InputError&) {
-      if (o_.signal.empty()) throw;
-      c = select_value(h, file_, o_.signal);
+      // no line named and none to take: a USART data register simavr traced (UDR0, UDR)
+      const std::string query = o_.signal.empty() ? usart_register(h) : o_.signal;
+      if (query.empty()) throw;
+      c = select_value(h, file_, query);
       for (const auto& v : h.vars)
         if (v.signal == c.probe.signal && v.width != 8)
           throw InputError({file_, v.line, 0},
@@ -51,6 +54,20 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
     std::vector<Probe> probes{c.probe};
     if (!o_.state_signal.empty()) probes.push_back(select_value(h, file_, o_.state_signal).probe);
     return probes;
+  }
+
+  // The one 8-bit signal named as an AVR USART's data register, or "".
+  static std::string usart_register(const CaptureHeader& h) {
+    std::string found;
+    for (const auto& v : h.vars) {
+      std::string n = v.name;
+      for (auto& ch : n) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+      const bool udr = n == "UDR" || (n.size() == 4 && n.starts_with("UDR") && std::isdigit(static_cast<unsigned char>(n[3])));
+      if (!udr || v.width != 8) continue;
+      if (!found.empty() && found != v.path) return "";  // two USARTs: the user says which
+      found = v.path;
+    }
+    return found;
   }
 
   void on_start(Tick start) override { r_.start = start; }

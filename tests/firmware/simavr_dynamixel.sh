@@ -58,7 +58,8 @@ echo "ok   corridor-dynamixel: $(json "$out/pass.json" 'd["goals"]') goals, all 
 # state 7 commands state 8's position: state-position fails, in state 7 and nowhere else
 build_run corridor-dynamixel-state7 "$root/firmware/corridor_dynamixel.c" -DFAULT_STATE7
 rc=0
-"$bin" check "$out/corridor-dynamixel-state7.vcd" --spec "$spec" --signal UDR0 --state-signal PORTD \
+# (no --signal: the capture's one USART data register is the bus)
+"$bin" check "$out/corridor-dynamixel-state7.vcd" --spec "$spec" --state-signal PORTD \
   --json "$out/fault.json" >"$out/fault.txt" || rc=$?
 [ "$rc" = 1 ] || fail "the state-7 fault exits $rc, not 1"
 [ "$(json "$out/fault.json" '{k: v for k, v in d["violation_counts"].items() if v}')" = "{'state-position': 13}" ] ||
