@@ -85,6 +85,7 @@ class SerialChecker final : public SerialListener {
   }
 
   void on_state(Tick t, int state) override {
+    if (state > 12 && !bad_state_) bad_state_ = std::pair{state, t};
     if (state != state_) {
       state_ = state;
       state_since_ = t;
@@ -189,7 +190,35 @@ class SerialChecker final : public SerialListener {
       v.relation = '<';
       v.limit = static_cast<double>(d_.min_goals);
       v.detail = fmt::format("goal-position writes to ID {}", d_.id);
+      if (r_.other_ids)
+        v.detail += fmt::format(" ({} packets to other IDs: is [dynamixel].id right?)", r_.other_ids);
+      else if (r_.capture.bytes == 0)
+        v.detail += " (no byte decoded: is this the data line, and the baud right?)";
       push(v);
+    }
+    // no answer in the whole capture: say what that may mean
+    if (r_.statuses == 0 && r_.counts[idx(SerialRule::status_delay)] > 0)
+      for (auto& v : r_.kept)
+        if (v.rule == SerialRule::status_delay) {
+          v.detail += " (no status packet in the whole capture: a probe on the controller's TX alone? `status = false` "
+                      "says the servo is not to answer)";
+          break;
+        }
+    if (bad_state_)
+      r_.doubts.push_back(fmt::format("states: the state signal held {} at {} s, which is no Para-analyzer state (1..12; "
+                                      "other pins of the port in use?): goals written then were not judged by state",
+                                      bad_state_->first, ts_.seconds(bad_state_->second)));
+    // states asked for, none seen: the per-state rule has judged nothing
+    if (r_.checked[idx(SerialRule::state_position)]) {
+      std::uint64_t judged = 0;
+      for (const auto& f : r_.states) judged += f.goals;
+      if (judged == 0 && r_.goals > 0) {
+        r_.checked[idx(SerialRule::state_position)] = false;
+        r_.not_judged[idx(SerialRule::state_position)] =
+            "no goal was written in a state the spec defines, after its latency window";
+        r_.doubts.push_back("states: the state signal never held a state of the spec (1..12) while goals were written: "
+                            "no state's goal position could be checked");
+      }
     }
     const auto& c = r_.capture;
     if (r_.checked[idx(SerialRule::baud)]) {
@@ -320,6 +349,7 @@ class SerialChecker final : public SerialListener {
   std::optional<std::uint32_t> first_line_;
   Tick first_at_ = 0;
   std::optional<Asked> asked_;
+  std::optional<std::pair<int, Tick>> bad_state_;  // the first state value above 12, and when
   std::optional<Tick> last_goal_;
   std::uint32_t last_line_ = 0;
   int zone_ = 0;

@@ -426,6 +426,32 @@ TEST(DynamixelCheck, EndDwellOfThePresentPositionToo) {
   EXPECT_NEAR(r.capture.timescale.seconds(r.kept[1].measured_ticks), 0.7, 1e-6);
 }
 
+// Evidence that cannot say what the spec asks is said to be so, never a pass.
+TEST(DynamixelCheck, SaysWhyWhenTheEvidenceDoesNotFit) {
+  Spec spec = dynamixel_spec(1e6);
+  const Schedule sched = parse_schedule("0.1s state=1; 0.1s state=7", "--schedule");
+  const std::string file = write_bus(plan_dynamixel(sched, spec, {}), "vcd", "fit.vcd");
+  SerialOptions o;
+  o.signal = "DXL";
+  // another servo's ID: no goal for this one
+  spec.dynamixel->id = 2;
+  SerialResult r = check_serial(file, o, spec);
+  ASSERT_EQ(r.counts[static_cast<std::size_t>(SerialRule::signal)], 1u);
+  EXPECT_NE(r.kept.back().detail.find("10 packets to other IDs: is [dynamixel].id right?"), std::string::npos);
+  spec.dynamixel->id = 1;
+  // the controller's TX alone (no status drawn) against a servo that answers
+  DynamixelPlan quiet = plan_dynamixel(sched, spec, {});
+  std::erase_if(quiet.packets, [](const PlannedPacket& p) { return p.status; });
+  r = check_serial(write_bus(quiet, "vcd", "tx-only.vcd"), o, spec);
+  EXPECT_EQ(r.counts[static_cast<std::size_t>(SerialRule::status_delay)], 10u);  // every update unanswered
+  EXPECT_NE(r.kept.front().detail.find("a probe on the controller's TX alone?"), std::string::npos) << r.kept.front().detail;
+  // a "state signal" that never holds a state: uncertain, not a pass
+  o.state_signal = "DXL";
+  r = check_serial(file, o, spec);
+  EXPECT_EQ(r.verdict(), "uncertain");
+  EXPECT_FALSE(r.checked[static_cast<std::size_t>(SerialRule::state_position)]);
+}
+
 TEST(DynamixelCheck, NoBusNeverPasses) {
   const Spec spec = dynamixel_spec(1e6);
   const std::string file = write_file("quiet.vcd", "$timescale 1ns $end\n$var wire 1 ! DXL $end\n$enddefinitions $end\n#0\n1!\n#5000000\n");
