@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <array>
 #include <optional>
 
 namespace servoscope {
@@ -76,6 +77,15 @@ class SerialChecker final : public SerialListener {
       first_line_ = b.line;
       first_at_ = b.start;
     }
+    // a line each side: a byte on one while the other is mid-byte is two drivers at once
+    const auto lane = static_cast<std::size_t>(b.lane & 1);
+    const auto& other = sent_[1 - lane];
+    const bool overlap = other && b.start < other->second && other->first < b.end;
+    sent_[lane] = std::pair{b.start, b.end};
+    if (overlap && (!last_bad_ || b.start - *last_bad_ > burst_))
+      add(SerialRule::collision, std::min(b.start, other->first), b.line, state_,
+          "the controller's and the servo's lines sent at once (overlapping bytes)");
+    if (overlap) last_bad_ = std::max(b.end, other->second);
     if (b.framing_error) {  // one collision a burst of bad bytes, however many bytes it spoils
       if (!last_bad_ || b.start - *last_bad_ > burst_) add(SerialRule::collision, b.start, b.line, state_,
           "a byte's stop bit was low: two drivers on the line at once (or the wrong baud: see rule baud)");
@@ -346,6 +356,7 @@ class SerialChecker final : public SerialListener {
   Femtos window_fs_ = 0;
   Tick burst_ = 0;
   std::optional<Tick> last_bad_;
+  std::array<std::optional<std::pair<Tick, Tick>>, 2> sent_;  // each line's last byte
   std::optional<std::uint32_t> first_line_;
   Tick first_at_ = 0;
   std::optional<Asked> asked_;

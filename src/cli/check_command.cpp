@@ -53,6 +53,7 @@ struct CheckOptions {
   bool chip_pin = false;
   std::string plot, plot_kind = "timeline", html;
   std::string annotations = "auto", summary;
+  std::string rx;  // a [dynamixel] spec: the servo's line
   CLI::App* app = nullptr;
 };
 
@@ -191,6 +192,7 @@ int run_checks(const CheckOptions& o, bool annotate) {
   if (o.spec.empty() && (wanted.empty() || std::any_of(wanted.begin(), wanted.end(), [](auto& w) { return w.spec.empty(); })))
     throw CLI::RequiredError("--spec (or a spec for every --signal: --signal CH1=steering.toml, or --bench)");
   const Spec spec = o.spec.empty() ? own.at(wanted[0].spec) : load_spec(o.spec);
+  if (!spec.dynamixel && !o.rx.empty()) throw CLI::ValidationError("--rx", "is a Dynamixel bus's second line: the spec has no [dynamixel]");
   if (spec.dynamixel) {  // a serial servo: its bus, not pulses
     if (wanted.size() > 1 || !o.bench.empty())
       throw CLI::ValidationError("--spec", "a [dynamixel] spec checks one bus a run: give one --signal, no --bench");
@@ -200,6 +202,7 @@ int run_checks(const CheckOptions& o, bool annotate) {
       if (o.app && o.app->count(opt)) throw CLI::ValidationError(opt, "does not apply to a [dynamixel] spec (yet): see specs/README.md");
     SerialCheckRequest q(o.files, spec);
     q.signal = wanted.empty() ? o.capture.signal : wanted[0].signal;
+    q.rx = o.rx;
     q.format = o.capture.format;
     q.state_signal = o.state_signal;
     q.json = o.json;
@@ -389,6 +392,7 @@ Run setup_check(CLI::App& app) {
   app.add_option("--max-lines", o->max_lines, "Violation lines printed per rule and file (0 = all).")
       ->capture_default_str();
   app.add_flag("--quiet,-q", o->quiet, "Print nothing but errors; the exit status tells the verdict.");
+  app.add_option("--rx", o->rx, "A [dynamixel] spec: the servo's side on a line of its own (--signal is the controller's).");
   auto* g = app.add_option_group("states", "The Para-analyzer state at each instant (needs [[state]] in the spec):");
   g->add_option("--state-signal", o->state_signal,
                 "A signal of the capture holding the state number: a vector (PORTD), a bit, or 1-bit signals S0,S1,S2,S3 (LSB first).");

@@ -24,6 +24,7 @@ struct GenerateOptions {
   DynamixelImpairments impair;
   double baud_error_pct = 0;
   bool read_present = false;
+  std::string rx_pin;  // a line each side: the servo's pin name
   CLI::App* app = nullptr;
 };
 
@@ -78,9 +79,19 @@ int write_dynamixel(GenerateOptions& o, const std::string& format, const Spec& s
                     Femtos period) {
   if (format == "timer-trace") throw CLI::ValidationError("--to", "a Dynamixel bus is a line, not timer registers");
   o.impair.baud_error = o.baud_error_pct / 100;
-  const DynamixelPlan plan = plan_dynamixel(schedule, spec, o.impair, period, o.read_present);
+  const bool two = !o.rx_pin.empty();
+  if (two && format != "vcd") throw CLI::ValidationError("--rx-pin", "two lines are written as a VCD (--to vcd)");
+  const DynamixelPlan plan = plan_dynamixel(schedule, spec, o.impair, period, o.read_present, two);
   WaveOptions w = o.wave;
-  if (o.app->count("--pin") == 0) w.pin_name = "DXL";
+  if (o.app->count("--pin") == 0) w.pin_name = two ? "TXD" : "DXL";
+  if (two) {
+    OutputFile out(o.out);
+    write_two_line_vcd(out.stream(), plan, w.pin_name, o.rx_pin, w.state_signal);
+    out.commit();
+    std::cerr << fmt::format("servoscope: wrote {} (vcd): Dynamixel ID {} at {:.0f} bd, the controller on {}, the servo on {}\n",
+                             o.out == "-" ? "standard output" : o.out, spec.dynamixel->id, plan.baud, w.pin_name, o.rx_pin);
+    return 0;
+  }
   if (format != "vcd" && w.sample_interval == 0) {
     // the coarsest rate an instrument offers that gives 16 samples a bit
     const Femtos bit = static_cast<Femtos>(1e15 / plan.baud);
@@ -160,7 +171,7 @@ int run(GenerateOptions o) {
   if (o.protocol == "dynamixel" && !spec.dynamixel)
     throw CLI::ValidationError("--protocol", "dynamixel needs a spec with a [dynamixel] table (specs/README.md)");
   if (spec.dynamixel) return write_dynamixel(o, format, spec, schedule, period);
-  for (const char* opt : {"--bad-checksum", "--drop-status", "--collision", "--baud-error", "--read-present"})
+  for (const char* opt : {"--bad-checksum", "--drop-status", "--collision", "--baud-error", "--read-present", "--rx-pin"})
     if (o.app->count(opt)) throw CLI::ValidationError(opt, "applies to --protocol dynamixel only");
   const PulseTrain train = plan_pulses(schedule, spec, period);
   if (format == "timer-trace" && !w.state_signal.empty() && w.state_signal.find_first_of(" ,#") != std::string::npos)
@@ -222,11 +233,15 @@ Run setup_generate(CLI::App& app) {
   auto* dxl = app.add_option_group("dynamixel", "A serial servo's bus (a spec with [dynamixel]), vcd or logic CSV:");
   dxl->add_option("--protocol", o->protocol, "dynamixel: the bus of the spec's AX-12A (the default for a [dynamixel] spec).")
       ->check(CLI::IsMember({"dynamixel"}));
+  dxl->add_option("--rx-pin", o->rx_pin,
+                  "Write each side on its own line: the controller's on --pin (default TXD), the servo's on this one (VCD).");
   dxl->add_flag("--read-present", o->read_present,
                 "2 ms into each update also READ Present Position; the servo answers with that update's goal.");
   dxl->add_option("--bad-checksum", o->impair.bad_checksum, "Corrupt the checksum of update N (from 0); the servo ignores it.");
   dxl->add_option("--drop-status", o->impair.drop_status, "The servo does not answer update N.");
-  dxl->add_option("--collision", o->impair.collision, "Two servos answer update N at once, 3.3 bits apart.");
+  dxl->add_option("--collision", o->impair.collision,
+                  "Two servos answer update N at once, 3.3 bits apart (with --rx-pin: the servo answers 3.3 bits before the "
+                  "instruction ends).");
   dxl->add_option("--baud-error", o->baud_error_pct, "Draw the line this many % off the spec's baud (e.g. 4 or -4).")
       ->check(CLI::Range(-40.0, 40.0));
   auto* dig = app.add_option_group("digital", "VCD and timer trace:");

@@ -42,7 +42,7 @@ double parse_baud(const std::string& text, const char* option) {
 namespace {
 
 struct DecodeOptions {
-  std::string file, protocol = "dynamixel", format, signal, baud, state_signal, json, gap;
+  std::string file, protocol = "dynamixel", format, signal, rx, baud, state_signal, json, gap;
   bool bytes = false;
 };
 
@@ -77,6 +77,7 @@ class Listing final : public SerialListener {
 int run_decode(const DecodeOptions& o) {
   SerialOptions s;
   s.signal = o.signal;
+  s.rx = o.rx;
   s.format = o.format;
   s.state_signal = o.state_signal;
   if (!o.baud.empty()) s.baud = parse_baud(o.baud, "--baud");
@@ -105,6 +106,7 @@ int run_decode(const DecodeOptions& o) {
 int run_serial_check(const SerialCheckRequest& q) {
   SerialOptions s;
   s.signal = q.signal;
+  s.rx = q.rx;
   s.format = q.format;
   s.state_signal = q.state_signal;
   OutputFile json, junit;
@@ -203,6 +205,8 @@ Run setup_decode(CLI::App& app) {
   app.add_option("--signal,-s", o->signal,
                  "The data line (1 bit), or a firmware's USART data register traced by simavr (8 bits, UDR0).\n"
                  "Default: the only 1-bit signal, else a USART data register (UDR0) when there is one.");
+  app.add_option("--rx", o->rx, "The servo's side on a line of its own (probes on a controller's TX and RX pins):\n"
+                                "--signal is then the controller's, and each line says its packets' direction.");
   app.add_option("--format", o->format, "Capture format instead of detecting it (see `servoscope formats`).");
   app.add_option("--baud", o->baud, "The line's baud (1M, 57600, 115.2k). Default: measured from the shortest bit; "
                                     "1M for a register trace.");

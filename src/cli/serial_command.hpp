@@ -11,7 +11,7 @@ struct SerialCheckRequest {
   SerialCheckRequest(const std::vector<std::string>& f, const Spec& s) : files(f), spec(s) {}
   const std::vector<std::string>& files;
   const Spec& spec;
-  std::string signal, format, state_signal, json, junit, summary, html, plot_dir;
+  std::string signal, rx, format, state_signal, json, junit, summary, html, plot_dir;
   bool annotate = false;
   std::size_t max_violations = 1000, max_lines = 10;
   bool quiet = false;

@@ -81,8 +81,12 @@ void PacketParser::reset() {
 void PacketParser::emit(Packet::Problem problem, std::string why) {
   p_.problem = problem;
   p_.why = std::move(why);
-  const bool answers = asked_ && asked_->id == p_.id && p_.start - asked_->end <= o_.response_window;
-  if (answers) {
+  const bool answers = o_.direction ? o_.direction == 2
+                                    : asked_ && asked_->id == p_.id && p_.start - asked_->end <= o_.response_window;
+  if (o_.direction == 2) {  // a line of statuses: which READ it answers is the other line's to say
+    p_.status = true;
+    p_.read_address = -1;
+  } else if (answers) {
     p_.status = true;
     p_.read_address = asked_->read_address;
     asked_.reset();

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <memory>
@@ -48,10 +49,18 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
       if (bit_ == 0 && !o_.state_signal.empty())
         throw InputError({file_, 0, 0}, "give the baud (--baud, or the spec's [dynamixel].baud) to read states beside the "
                                         "line: each byte is matched to the state as it is read");
-      uart_.emplace(bit_, *this);
+      uart_.emplace(bit_, *this, 0);
     }
     if (!o_.state_signal.empty()) state_ = 0;
     std::vector<Probe> probes{c.probe};
+    if (!o_.rx.empty()) {  // the servo's side on a line of its own
+      if (bytes) throw InputError({file_, 0, 0}, "--rx is a second line; a USART data register trace has no servo side");
+      const SignalChoice rx = select_signal(h, file_, o_.rx);
+      r_.rx_signal = rx.display;
+      probes.push_back(rx.probe);
+      uart2_.emplace(bit_, *this, 1);
+    }
+    state_probe_ = probes.size();
     if (!o_.state_signal.empty()) probes.push_back(select_value(h, file_, o_.state_signal).probe);
     return probes;
   }
@@ -90,7 +99,8 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
   void on_value(std::size_t probe, Tick t, Value v, std::uint32_t line) override {
     if (!started_) start_listening();
     if (uart_) uart_->advance(t);
-    if (probe == 1) {
+    if (uart2_) uart2_->advance(t);
+    if (probe == state_probe_) {
       const int s = v.known ? static_cast<int>(v.bits & 0xFF) : -1;
       if (s != state_) {
         state_ = s;
@@ -99,7 +109,7 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
       return;
     }
     if (uart_) {
-      uart_->level(t, v, line);
+      (probe == 1 && uart2_ ? *uart2_ : *uart_).level(t, v, line);
       return;
     }
     if (!v.known) return;
@@ -121,12 +131,23 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
     if (uart_) {
       uart_->finish(end);
       r_.timing = uart_->timing();
+      if (uart2_) {  // both sides' bytes show the bit time
+        uart2_->finish(end);
+        const BitTiming& b = uart2_->timing();
+        if (b.bytes) {
+          if (!r_.timing.bytes || b.min < r_.timing.min) r_.timing.min = b.min;
+          if (!r_.timing.bytes || b.max > r_.timing.max) r_.timing.max = b.max;
+          r_.timing.sum += b.sum;
+          r_.timing.bytes += b.bytes;
+        }
+      }
       if (uart_->bit_ticks() > 0) r_.baud = 1.0 / r_.timescale.seconds_f(uart_->bit_ticks());
       r_.baud_measured = uart_->measured();
     } else {
       r_.baud = 1.0 / r_.timescale.seconds_f(bit_);
     }
-    parser().finish();
+    parser(0).finish();
+    if (uart2_) parser(1).finish();
     // a bit is sampled at its centre: an edge that takes a good part of a
     // bit to settle leaves the centre's level to chance
     const double bit = uart_ && uart_->bit_ticks() > 0 ? uart_->bit_ticks() : bit_;
@@ -140,13 +161,25 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
     ++r_.bytes;
     r_.framing_errors += b.framing_error;
     l_.on_byte(b);
-    parser().on_byte(b);
+    parser(b.lane).on_byte(b);
   }
   void on_glitch(Tick t, std::uint32_t line, int) override {
     ++r_.glitches;
     l_.on_glitch(t, line);
   }
-  void on_packet(const dxl::Packet& p) override {
+  void on_packet(const dxl::Packet& packet) override {
+    const dxl::Packet* pp = &packet;
+    dxl::Packet answer;
+    if (uart2_ && !packet.status) {  // a line each side: which READ a status answers
+      last_read_ = packet.ok() && packet.code == dxl::read && packet.params.size() == 2 ? packet.params[0] : -1;
+      last_id_ = packet.id;
+    } else if (uart2_ && packet.id == last_id_ && last_read_ >= 0) {
+      answer = packet;
+      answer.read_address = last_read_;
+      last_read_ = -1;
+      pp = &answer;
+    }
+    const dxl::Packet& p = *pp;
     ++r_.packets;
     l_.on_packet(p, state_);
     goals_.clear();
@@ -164,7 +197,9 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
     started_ = true;
     l_.on_start(r_);
   }
-  dxl::PacketParser& parser() {
+  // One parser a line: with two, the line says the direction.
+  dxl::PacketParser& parser(int lane) {
+    auto& parser_ = parsers_[static_cast<std::size_t>(lane)];
     if (!parser_) {
       // the bit time may only now be known (measured from the line)
       const double bit = uart_ && uart_->bit_ticks() > 0 ? uart_->bit_ticks() : bit_;
@@ -172,6 +207,7 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
       dxl::ParserOptions po;
       po.gap = o_.gap > 0 ? r_.timescale.ceil_ticks(o_.gap) : static_cast<Tick>(std::ceil(160 * bit));
       po.response_window = r_.timescale.ceil_ticks(o_.response_window);
+      po.direction = uart2_ ? (lane == 0 ? 1 : 2) : 0;
       parser_.emplace(*this, po);
     }
     return *parser_;
@@ -182,8 +218,10 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
   SerialListener& l_;
   SerialCapture& r_;
   double bit_ = 0;
-  std::optional<UartDecoder> uart_;
-  std::optional<dxl::PacketParser> parser_;
+  std::optional<UartDecoder> uart_, uart2_;  // the line (the controller's, with --rx), the servo's
+  std::array<std::optional<dxl::PacketParser>, 2> parsers_;
+  std::size_t state_probe_ = 1;
+  int last_read_ = -1, last_id_ = -1;  // with --rx: the last instruction's READ address and ID
   dxl::ServoModel model_;
   std::vector<dxl::GoalWrite> goals_;
   Tick wire_free_ = 0;

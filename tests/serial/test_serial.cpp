@@ -302,7 +302,8 @@ TEST(DynamixelRoundTrip, EveryPacketAsWritten) {
 // through the analog edges; edges slow against a bit are said to be in doubt.
 TEST(DynamixelRoundTrip, AScopeRecordThroughItsEdges) {
   const Spec spec = dynamixel_spec(1e6);
-  const DynamixelPlan plan = plan_dynamixel(parse_schedule("0.025s state=7", "--schedule"), spec, {});
+  // one update and its answer: 3 ms of record (the test is one of the suite's slowest under ASan otherwise)
+  const DynamixelPlan plan = plan_dynamixel(parse_schedule("0.002s state=7", "--schedule"), spec, {});
   for (const double rise : {50e-9, 400e-9}) {
     SCOPED_TRACE(rise);
     const std::string path = (test::temp_dir() / fmt::format("scope-{}.csv", rise)).string();
@@ -333,6 +334,50 @@ TEST(DynamixelRoundTrip, AScopeRecordThroughItsEdges) {
       EXPECT_EQ(r.doubts[0].rfind("edges: a 10–90 % transition takes 4", 0), 0u) << r.doubts[0];
     }
   }
+}
+
+// Each side on its own line (probes on a controller's TX and RX pins): the
+// line says the direction, READ answers keep their registers, and a servo
+// talking over the instruction is a collision by the overlap alone.
+TEST(DynamixelRoundTrip, TwoLinesSayTheDirection) {
+  const Spec spec = dynamixel_spec(1e6);
+  const Schedule sched = parse_schedule("0.1s state=1; 0.1s state=7", "--schedule");
+  auto write = [&](const DynamixelPlan& plan, const std::string& name) {
+    const std::string path = (test::temp_dir() / name).string();
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    write_two_line_vcd(f, plan, "TXD", "RXD", "PORTD");
+    std::fclose(f);
+    return path;
+  };
+  const DynamixelPlan plan = plan_dynamixel(sched, spec, {}, 0, true, true);
+  const std::string file = write(plan, "two.vcd");
+  Collect c;
+  SerialOptions o;
+  o.signal = "TXD";
+  o.rx = "RXD";
+  o.baud = 1e6;
+  o.response_window = 0;  // no timing to lean on: the lines alone say who sent what
+  read_serial(file, o, c);
+  ASSERT_EQ(c.packets.size(), plan.packets.size());
+  for (std::size_t i = 0; i < plan.packets.size(); ++i) {
+    EXPECT_EQ(c.packets[i].status, plan.packets[i].status) << i;
+    EXPECT_TRUE(c.packets[i].ok()) << i;
+  }
+  o.response_window = 2'000'000'000'000;
+  o.state_signal = "PORTD";
+  SerialResult r = check_serial(file, o, spec);
+  EXPECT_EQ(r.verdict(), "pass");
+  EXPECT_EQ(r.presents, 10u);
+  EXPECT_EQ(r.statuses, 20u);
+  DynamixelImpairments talk_over;
+  talk_over.collision = 3;
+  r = check_serial(write(plan_dynamixel(sched, spec, talk_over, 0, false, true), "talk-over.vcd"), o, spec);
+  std::set<std::string> failed;
+  for (std::size_t i = 0; i < kSerialRuleCount; ++i)
+    if (r.counts[i]) failed.insert(fmt::format("{} {}", serial_rule_name(static_cast<SerialRule>(i)), r.counts[i]));
+  // the overlap, and the answer that began before the instruction ended
+  EXPECT_EQ(failed, (std::set<std::string>{"collision 1", "status-delay 1"}));
+  EXPECT_EQ(r.capture.framing_errors, 0u);  // each line is clean: only their overlap tells
 }
 
 // Each impairment the generator draws is found by its rule, and by no other.

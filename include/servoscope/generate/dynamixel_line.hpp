@@ -10,6 +10,8 @@
 #define SERVOSCOPE_HEADER_STAGE SERVOSCOPE_STAGE_GENERATE
 #include "servoscope/base/stage.hpp"
 #include <cstdint>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "servoscope/check/spec.hpp"
@@ -21,7 +23,8 @@ namespace servoscope {
 struct DynamixelImpairments {
   int bad_checksum = -1;   // the update (0-based) whose instruction's checksum is wrong
   int drop_status = -1;    // the update whose status never comes
-  int collision = -1;      // the update whose status two servos send at once
+  int collision = -1;      // the update whose status two servos send at once; on two lines, the
+                           // servo answering 3.3 bits before the instruction has ended
   double baud_error = 0;   // the line's baud this fraction off the nominal (0.04: 4 % fast)
 };
 
@@ -48,11 +51,19 @@ struct DynamixelPlan {
 // bytes), and the servo answers with the goal of that update as reached
 // (the model: it gets there that fast).
 DynamixelPlan plan_dynamixel(const Schedule& schedule, const Spec& spec, const DynamixelImpairments& impair,
-                             Femtos period = 0, bool read_present = false);
+                             Femtos period = 0, bool read_present = false, bool two_lines = false);
 
 // The line's high stretches as pulses (the writers' input): the line rises
 // 100 µs in, idles high, is low for every 0 bit and start bit, and is
 // released (falls) at the very end, where no byte can follow.
-PulseTrain draw_line(const DynamixelPlan& plan);
+// `lane`: -1 every packet (the one half-duplex wire); 0 the instructions
+// alone (the controller's TX), 1 the statuses alone (the servo's side).
+PulseTrain draw_line(const DynamixelPlan& plan, int lane = -1);
+
+// A VCD of the two sides on their own pins, `tx` and `rx` (and the state as
+// an 8-bit `state` signal when named), on a 1 ns grid: what a logic analyser
+// probing a controller's TX and RX pins records.
+void write_two_line_vcd(std::FILE* out, const DynamixelPlan& plan, const std::string& tx, const std::string& rx,
+                        const std::string& state);
 
 }  // namespace servoscope

@@ -78,6 +78,7 @@ class PacketSink {
 struct ParserOptions {
   Tick gap = 0;              // bytes of one packet come closer than this (0: any gap)
   Tick response_window = 0;  // a status starts at most this long after its instruction ends
+  int direction = 0;         // 0 told by the timing; 1 every packet an instruction, 2 a status (a line each side)
 };
 
 // Bytes (in time order) to packets, in constant memory.

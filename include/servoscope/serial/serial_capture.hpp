@@ -22,6 +22,7 @@ struct SerialOptions {
   std::string signal;        // the line, or an 8-bit register trace (simavr's UDR0); "" = the only 1-bit signal
   std::string format;        // "" = detect
   double baud = 0;           // 0 = measured from the line
+  std::string rx;            // the servo's side on a line of its own ("" = one half-duplex line)
   std::string state_signal;  // a vector holding the Para-analyzer state (PORTD), "" = none
   Femtos gap = 0;            // longest pause inside a packet; 0 = 16 byte times
   Femtos response_window = 2'000'000'000'000;  // a status starts within this of its instruction: 2 ms
@@ -30,6 +31,7 @@ struct SerialOptions {
 
 struct SerialCapture {
   std::string file, format, signal;
+  std::string rx_signal;     // the servo's side, when on its own line
   Timescale timescale;
   Femtos resolution = 0;  // a logic analyser's sample interval (0: the tick)
   Tick start = 0, end = 0;
