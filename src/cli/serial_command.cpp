@@ -74,12 +74,19 @@ class Listing final : public SerialListener {
   const SerialCapture* c_ = nullptr;
 };
 
-int run_decode(const DecodeOptions& o) {
+// What decode and check both say of the capture: its lines, format and state.
+SerialOptions capture_options(const std::string& signal, const std::string& rx, const std::string& format,
+                              const std::string& state_signal) {
   SerialOptions s;
-  s.signal = o.signal;
-  s.rx = o.rx;
-  s.format = o.format;
-  s.state_signal = o.state_signal;
+  s.signal = signal;
+  s.rx = rx;
+  s.format = format;
+  s.state_signal = state_signal;
+  return s;
+}
+
+int run_decode(const DecodeOptions& o) {
+  SerialOptions s = capture_options(o.signal, o.rx, o.format, o.state_signal);
   if (!o.baud.empty()) s.baud = parse_baud(o.baud, "--baud");
   if (!o.gap.empty()) s.gap = parse_duration(o.gap, "--gap");
   if (o.json.empty()) {
@@ -104,11 +111,7 @@ int run_decode(const DecodeOptions& o) {
 }  // namespace
 
 int run_serial_check(const SerialCheckRequest& q) {
-  SerialOptions s;
-  s.signal = q.signal;
-  s.rx = q.rx;
-  s.format = q.format;
-  s.state_signal = q.state_signal;
+  const SerialOptions s = capture_options(q.signal, q.rx, q.format, q.state_signal);
   OutputFile json, junit;
   if (!q.json.empty()) json = OutputFile(q.json);
   if (!q.junit.empty()) junit = OutputFile(q.junit);
