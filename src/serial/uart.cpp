@@ -25,10 +25,13 @@ void UartDecoder::level(Tick t, Value v, std::uint32_t line) {
 }
 
 // The bit time from the held edges: every run between two edges of a byte
-// lasts a whole number of bits, and the shortest is one bit. The shortest
-// is taken past the shortest twentieth of the runs' halves (a glitch is no
-// bit), then refined over every run close to a whole one to nine bits
-// (longer runs, and runs a fraction of a bit off, hold idle line).
+// lasts a whole number of bits. Each short run is tried as the bit: the one
+// that leaves the runs of up to a dozen bits closest to whole numbers wins,
+// the longest of those that fit (half a bit fits as well as a bit, since
+// every run is a whole number of halves; a glitch's debris — runs of a third
+// or two thirds of a bit where two drivers overlap — fits nothing). Then it
+// is refined over every run close to a whole one to nine bits (longer runs,
+// and runs a fraction of a bit off, hold idle line).
 void UartDecoder::learn() {
   std::vector<Tick> runs;
   runs.reserve(held_.size());
@@ -39,8 +42,28 @@ void UartDecoder::learn() {
   if (!runs.empty()) {
     std::vector<Tick> sorted = runs;
     std::sort(sorted.begin(), sorted.end());
-    const Tick floor = sorted[sorted.size() / 20] / 2;
-    const Tick shortest = *std::lower_bound(sorted.begin(), sorted.end(), std::max<Tick>(floor, 1));
+    // the candidates: the distinct run lengths of the shortest fifth, at most 64 of them
+    std::vector<Tick> candidates;
+    const std::size_t fifth = sorted.size() / 5 + 1;
+    for (std::size_t i = 0; i < fifth && i < sorted.size(); i += std::max<std::size_t>(1, fifth / 64))
+      if (candidates.empty() || sorted[i] != candidates.back()) candidates.push_back(sorted[i]);
+    auto misfit = [&](double c) {  // the mean distance of the runs from whole multiples of c
+      double sum = 0;
+      std::size_t n = 0;
+      for (const Tick r : runs) {
+        const double x = static_cast<double>(r) / c;
+        if (x > 12.5) continue;
+        sum += x < 0.5 ? 0.5 : std::fabs(x - std::round(x));
+        ++n;
+      }
+      return n ? sum / static_cast<double>(n) : 1.0;
+    };
+    double best = 1;
+    std::vector<double> fit(candidates.size());
+    for (std::size_t i = 0; i < candidates.size(); ++i) best = std::min(best, fit[i] = misfit(static_cast<double>(candidates[i])));
+    Tick shortest = candidates.front();
+    for (std::size_t i = 0; i < candidates.size(); ++i)
+      if (fit[i] <= best + 0.03) shortest = std::max(shortest, candidates[i]);
     double ticks = 0, bits = 0;
     for (const Tick r : runs) {
       const double x = static_cast<double>(r) / static_cast<double>(shortest), k = std::round(x);

@@ -380,6 +380,49 @@ TEST(DynamixelRoundTrip, TwoLinesSayTheDirection) {
   EXPECT_EQ(r.capture.framing_errors, 0u);  // each line is clean: only their overlap tells
 }
 
+// The bit time measured from a line whose collision left runs of a third and
+// two thirds of a bit (it once took 0.7 bit for the bit and read every byte
+// wrong), and the bytes an independent decoder reads: sigrok-cli's uart.
+TEST(DynamixelRoundTrip, MeasuredBaudAndSigrokAgree) {
+  const Spec spec = dynamixel_spec(1e6);
+  DynamixelImpairments collide;
+  collide.collision = 1;
+  const Schedule sched = parse_schedule("0.06s state=1; 0.04s state=7", "--schedule");
+  for (const auto& impair : {DynamixelImpairments{}, collide}) {
+    SCOPED_TRACE(impair.collision);
+    const DynamixelPlan plan = plan_dynamixel(sched, spec, impair, 0, true);
+    // a VCD sigrok-cli 0.7.2 reads: the line alone, no vector
+    const std::string line_only = (test::temp_dir() / fmt::format("line-{}.vcd", impair.collision)).string();
+    std::FILE* f = std::fopen(line_only.c_str(), "wb");
+    WaveOptions w;
+    w.pin_name = "DXL";
+    make_wave_writer("vcd")->write(f, draw_line(plan), w);
+    std::fclose(f);
+    struct Bytes final : SerialListener {
+      std::vector<int> got;
+      void on_packet(const dxl::Packet&, int) override {}
+      void on_byte(const UartByte& b) override { got.push_back(b.value); }
+    } measured, given;
+    SerialOptions o;
+    o.signal = "DXL";
+    const SerialCapture m = read_serial(line_only, o, measured);
+    EXPECT_NEAR(m.baud / 1e6, 1, 0.005);
+    o.baud = 1e6;
+    read_serial(line_only, o, given);
+    EXPECT_EQ(measured.got, given.got);
+    if (std::system("command -v sigrok-cli >/dev/null 2>&1") != 0) continue;
+    const std::string out = (test::temp_dir() / "sigrok-uart.txt").string();
+    ASSERT_EQ(std::system(fmt::format("sigrok-cli -i '{}' -P uart:rx=DXL:baudrate=1000000 -A uart=rx-data > '{}' 2>&1",
+                                      line_only, out).c_str()), 0);
+    std::vector<int> theirs;
+    std::istringstream in(test::read_file(out));
+    for (std::string l; std::getline(in, l);)
+      if (l.rfind("uart-1: ", 0) == 0) theirs.push_back(std::stoi(l.substr(8), nullptr, 16));
+    EXPECT_EQ(given.got, theirs);  // framing errors included: sigrok gives the data bits of those too
+    EXPECT_GT(theirs.size(), 100u);
+  }
+}
+
 // Each impairment the generator draws is found by its rule, and by no other.
 TEST(DynamixelRoundTrip, EachImpairmentByItsRuleAlone) {
   const Schedule sched = parse_schedule("0.2s state=1; 0.3s state=7", "--schedule");
