@@ -32,7 +32,7 @@ void render_goal_timeline(const SerialResult& r, const GoalRecorder& rec, const 
   Script s(out, 1100, 540);
   auto& g = s.cmd();
   const std::string verdict = r.verdict() == "pass" ? "pass" : r.verdict() == "uncertain" ? "UNCERTAIN"
-                                                                 : fmt::format("FAIL ({} violations)", r.total());
+                                                                 : fmt::format("FAIL ({} violation{})", r.total(), r.total() == 1 ? "" : "s");
   g << "set title " << q(fmt::format("{} — Dynamixel ID {} on {}: {} goal writes, {}",
                                      std::filesystem::path(c.file).filename().string(), d.id, c.signal, r.goals, verdict))
     << "\n";
