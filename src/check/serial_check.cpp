@@ -218,6 +218,12 @@ class SerialChecker final : public SerialListener {
       r_.doubts.push_back(fmt::format("states: the state signal held {} at {} s, which is no Para-analyzer state (1..12; "
                                       "other pins of the port in use?): goals written then were not judged by state",
                                       bad_state_->first, ts_.seconds(bad_state_->second)));
+    // one goal has no period: say so rather than pass it
+    for (auto rule : {SerialRule::update_period, SerialRule::update_gap})
+      if (r_.checked[idx(rule)] && r_.update.count() == 0 && r_.goals > 0) {
+        r_.checked[idx(rule)] = false;
+        r_.not_judged[idx(rule)] = "a single goal write: no update period to measure";
+      }
     // states asked for, none seen: the per-state rule has judged nothing
     if (r_.checked[idx(SerialRule::state_position)]) {
       std::uint64_t judged = 0;

@@ -540,6 +540,17 @@ TEST(DynamixelCheck, SaysWhyWhenTheEvidenceDoesNotFit) {
   EXPECT_FALSE(r.checked[static_cast<std::size_t>(SerialRule::state_position)]);
 }
 
+TEST(DynamixelCheck, OneGoalHasNoPeriodToPass) {
+  const Spec spec = dynamixel_spec(1e6);
+  const std::string file = write_bus(plan_dynamixel(parse_schedule("0.01s state=1", "--schedule"), spec, {}), "vcd", "one.vcd");
+  SerialOptions o;
+  o.signal = "DXL";
+  const SerialResult r = check_serial(file, o, spec);
+  EXPECT_EQ(r.goals, 1u);
+  EXPECT_FALSE(r.checked[static_cast<std::size_t>(SerialRule::update_period)]);
+  EXPECT_EQ(r.not_judged[static_cast<std::size_t>(SerialRule::update_period)], "a single goal write: no update period to measure");
+}
+
 TEST(DynamixelCheck, NoBusNeverPasses) {
   const Spec spec = dynamixel_spec(1e6);
   const std::string file = write_file("quiet.vcd", "$timescale 1ns $end\n$var wire 1 ! DXL $end\n$enddefinitions $end\n#0\n1!\n#5000000\n");
