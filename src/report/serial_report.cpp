@@ -193,8 +193,8 @@ void write_serial_text(std::ostream& out, const SerialResult& r, const Spec& spe
     const auto& f = r.states[static_cast<std::size_t>(s)];
     const StateSpec* ss = spec.state(s);
     if (!ss || (f.goals == 0 && f.settling == 0)) continue;
-    out << fmt::format("  {:<10} goal {}..{} (spec {}): {} judged, {} settling, {} violations\n", state_label(s),
-                       f.min, f.max, ss->position, f.goals, f.settling, f.violations);
+    out << fmt::format("  {:<10} goal {}..{} (spec {}): {} judged, {} settling, {} violation{}\n", state_label(s),
+                       f.min, f.max, ss->position, f.goals, f.settling, f.violations, f.violations == 1 ? "" : "s");
   }
   for (std::size_t i = 0; i < kSerialRuleCount; ++i) {
     const auto rule = static_cast<SerialRule>(i);
