@@ -7,8 +7,10 @@
 #include "harness.hpp"
 #include "pieces_check.hpp"
 #include "servoscope/check/analysis.hpp"
+#include "servoscope/check/serial_check.hpp"
 #include "servoscope/check/spec.hpp"
 #include "servoscope/report/report.hpp"
+#include "servoscope/report/serial_report.hpp"
 
 namespace fuzz {
 
@@ -46,6 +48,44 @@ void check_capture(std::string_view input, std::string_view format) {
     outcomes[0].error = e.what();  // the reports still carry the error, as the CLI's do
   }
   write_reports(outcomes, o.spec, chunks.draw());
+}
+
+void check_bus(std::string_view input, std::string_view format) {
+  static const Spec spec = load_spec(source_path("specs/corridor-dynamixel.toml"));
+  Chunks chunks(input);
+  if (chunks.draw() % 4) return;
+  MemorySource source(input, chunks.whole() ? std::function<std::size_t()>{} : [&chunks] { return chunks(); });
+  SerialOptions o;
+  o.format = std::string(format);
+  o.source = &source;
+  static constexpr const char* kLines[] = {"", "UDR0", "DXL", "TXD", "CH1", "0"};
+  o.signal = kLines[chunks.draw() % 6];
+  if (chunks.draw() % 4 == 0) o.rx = "RXD";
+  if (chunks.draw() % 4 == 0) o.state_signal = "PORTD";
+  if (chunks.draw() % 2) o.baud = 1e6;  // else check_serial takes the spec's; decode learns it
+  static std::ostringstream text;
+  text.str("");
+  try {
+    if (chunks.draw() % 3 == 0) {  // decode, the baud learnt when not given
+      struct Listing final : SerialListener {
+        const SerialCapture* c = nullptr;
+        void on_start(const SerialCapture& cap) override { c = &cap; }
+        void on_packet(const dxl::Packet& p, int state) override {
+          text << packet_line(*c, p, state) << packet_json(*c, p, state);
+        }
+      } listing;
+      text << decode_summary(read_serial("fuzz-input", o, listing));
+      return;
+    }
+    const SerialResult r = check_serial("fuzz-input", o, spec, 20);
+    switch (chunks.draw() % 3) {
+      case 0: write_serial_text(text, r, spec, 5); break;
+      case 1: text << serial_json(r, spec); break;
+      default: write_serial_junit_suite(text, r, spec, 0); break;
+    }
+  } catch (const InputError&) {
+    // documented: a located error, exit 2
+  }
 }
 
 void check_pieces(std::string_view input, std::string_view format) {

@@ -17,6 +17,10 @@ void check_capture(std::string_view input, std::string_view format);
 // from the input), and aborts when the sink hears anything the one-pass
 // read does not tell it.
 void check_pieces(std::string_view input, std::string_view format);
+// The capture as a Dynamixel bus (specs/corridor-dynamixel.toml), a time in
+// four: the line or a UDR0 trace, the baud given or learnt, a second line and
+// a state signal now and then, and one of the bus's reports.
+void check_bus(std::string_view input, std::string_view format);
 
 // One of the report formats for `outcomes` (text, JSON, JUnit), chosen by
 // `choice`; without a spec, the measure report.

@@ -1,7 +1,7 @@
 // libFuzzer harness: scope and logic-analyser CSV — dialect detection, the
 // dialect's header parser, the rows and, for analog channels, the level
-// estimation and edge finding — through check; and read in pieces on
-// several threads against one pass.
+// estimation and edge finding — through check; read in pieces on several
+// threads against one pass; and, a time in four, as a Dynamixel bus.
 #include <string>
 
 #include "capture_harness.hpp"
@@ -19,6 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (csv) {
     fuzz::check_capture(input, "");
     fuzz::check_pieces(input, "");
+    fuzz::check_bus(input, "");
   }
   return 0;
 }

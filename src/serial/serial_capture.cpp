@@ -237,7 +237,8 @@ SerialCapture read_serial(const std::string& file, const SerialOptions& options,
   SerialCapture r;
   r.file = capture_name(file);
   SerialPipeline pipeline(file, options, listener, r);
-  r.format = read_capture(file, options.format, pipeline, r.warnings, options.analog);
+  r.format = options.source ? read_capture(*options.source, file, options.format, pipeline, r.warnings, options.analog)
+                            : read_capture(file, options.format, pipeline, r.warnings, options.analog);
   return r;
 }
 

@@ -14,6 +14,7 @@
 #include "servoscope/base/diagnostic.hpp"
 #include "servoscope/base/time.hpp"
 #include "servoscope/read/analog_edges.hpp"
+#include "servoscope/read/byte_source.hpp"
 #include "servoscope/serial/dynamixel.hpp"
 
 namespace servoscope {
@@ -27,6 +28,7 @@ struct SerialOptions {
   Femtos gap = 0;            // longest pause inside a packet; 0 = 16 byte times
   Femtos response_window = 2'000'000'000'000;  // a status starts within this of its instruction: 2 ms
   AnalogOptions analog;
+  ByteSource* source = nullptr;  // read from here, not from the file (which then only names it)
 };
 
 struct SerialCapture {
