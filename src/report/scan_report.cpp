@@ -36,6 +36,11 @@ void write_scan_text(std::ostream& out, const ScanResult& r) {
                        freq, ms_range(r, c.width), duty, c.servo ? "yes" : c.why == "not scanned" ? "not scanned" : "no");
   }
   out << fmt::format("{} of {} channels look like a servo signal\n", servos, r.channels.size());
+  for (const ChannelScan& c : r.channels)
+    if (c.serial_baud > 0)
+      out << fmt::format("  {} looks like a {:.0f} bd serial line (its shortest pulse is one bit): servoscope decode {} "
+                         "--signal '{}' --baud {:.0f}\n",
+                         valid_utf8(c.name), c.serial_baud, r.file, valid_utf8(c.name), c.serial_baud);
 }
 
 std::string json_scan(const ScanResult& r) {

@@ -645,6 +645,23 @@ TEST(CheckCommand, ABusInJUnitAnnotationsAndTheSummary) {
   EXPECT_NE(md.find("| checksum | **FAIL** (1) |"), std::string::npos) << md;
 }
 
+// scan, which looks for servo signals, points at decode for a serial line
+TEST(ScanCommand, NamesASerialLine) {
+  const std::string dir = test::temp_dir().string();
+  for (const char* baud : {"1000000", "57600"}) {
+    const std::string spec = write_file(fmt::format("b{}.toml", baud), fmt::format("[dynamixel]\nbaud = {}\n", baud));
+    auto g = run_servoscope(fmt::format("generate --spec '{}' --schedule '0.05s angle=150' --to saleae -o '{}/s{}.csv'", spec, dir, baud));
+    ASSERT_EQ(g.status, 0) << g.err;
+    auto s = run_servoscope(fmt::format("scan '{}/s{}.csv'", dir, baud));
+    EXPECT_EQ(s.status, 0) << s.err;
+    EXPECT_NE(s.out.find(fmt::format("Channel 0 looks like a {} bd serial line (its shortest pulse is one bit): servoscope decode",
+                                     baud)), std::string::npos) << s.out;
+  }
+  // a servo's pulses are not taken for one
+  auto pwm = run_servoscope("scan captures/simavr/sweep.vcd");
+  EXPECT_EQ(pwm.out.find("serial line"), std::string::npos) << pwm.out;
+}
+
 TEST(PlotCommand, DrawsTheGoalTimelineWithItsViolations) {
   const std::string dir = test::temp_dir().string();
   auto g = run_servoscope("generate --spec specs/corridor-dynamixel.toml --schedule '0.2s state=1; 0.2s state=7' "

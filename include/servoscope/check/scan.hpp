@@ -20,6 +20,7 @@ struct ChannelScan {
   DurationStats width, period;
   bool servo = false;   // looks like a servo signal (servo_like)
   std::string why;      // what it looks like, in a few words
+  double serial_baud = 0;  // its shortest high run is one bit of this common baud: a serial line? (0: no)
 };
 
 struct ScanResult {
