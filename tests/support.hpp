@@ -12,6 +12,7 @@
 #include <string>
 
 #include "servoscope/read/capture.hpp"
+#include "text_match.hpp"
 
 namespace servoscope::test {
 
@@ -102,6 +103,27 @@ inline RunResult run_servoscope(const std::string& args, const std::string& cwd 
   r.err = read_file(err.string());
   keep_json(args, r);
   return r;
+}
+
+// A run's own time and clock, which JUnit records, as placeholders.
+inline std::string without_clock(const std::string& xml) {
+  return replace(replace(xml, R"( time="[0-9]+\.[0-9]+")", " time=\"T\""), R"( timestamp="[0-9T:-]+")",
+                 " timestamp=\"STAMP\"");
+}
+
+// A report against tests/golden/NAME (JUnit's clock blanked); with
+// SERVOSCOPE_UPDATE_GOLDEN set, the report becomes the golden file.
+inline void golden(const std::string& name, const std::string& raw) {
+  namespace fs = std::filesystem;
+  const std::string actual = name.ends_with(".xml") ? without_clock(raw) : raw;
+  const std::string path = source_path("tests/golden/" + name);
+  if (std::getenv("SERVOSCOPE_UPDATE_GOLDEN")) {
+    write_file("golden-tmp", actual);
+    fs::copy_file(temp_dir() / "golden-tmp", path, fs::copy_options::overwrite_existing);
+    return;
+  }
+  ASSERT_TRUE(fs::exists(path)) << "missing golden file " << path << " (run with SERVOSCOPE_UPDATE_GOLDEN=1)";
+  EXPECT_EQ(actual, read_file(path)) << "report differs from " << path;
 }
 
 }  // namespace servoscope::test

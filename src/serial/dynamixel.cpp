@@ -82,7 +82,8 @@ void PacketParser::emit(Packet::Problem problem, std::string why) {
   p_.problem = problem;
   p_.why = std::move(why);
   const bool answers = o_.direction ? o_.direction == 2
-                                    : asked_ && asked_->id == p_.id && p_.start - asked_->end <= o_.response_window;
+                                    : asked_ && asked_->id == p_.id && p_.start - asked_->end <= o_.response_window &&
+                                          p_.length == asked_->answer_length;
   if (o_.direction == 2) {  // a line of statuses: which READ it answers is the other line's to say
     p_.status = true;
     p_.read_address = -1;
@@ -91,7 +92,8 @@ void PacketParser::emit(Packet::Problem problem, std::string why) {
     p_.read_address = asked_->read_address;
     asked_.reset();
   } else if (p_.ok() && p_.id != kBroadcast && p_.code != sync_write) {
-    asked_ = Asked{p_.id, p_.end, p_.code == read && p_.params.size() == 2 ? p_.params[0] : -1};
+    const bool is_read = p_.code == read && p_.params.size() == 2;
+    asked_ = Asked{p_.id, p_.end, is_read ? p_.params[0] : -1, is_read ? 2u + p_.params[1] : 2u};
   } else {
     asked_.reset();
   }

@@ -59,23 +59,8 @@ struct Fixture : ::testing::Test {
   static std::string file(const std::string& name) { return test::read_file(dir + "/" + name); }
 };
 
-// A run's own time and clock, which JUnit records, as placeholders.
-std::string without_clock(const std::string& xml) {
-  return test::replace(test::replace(xml, R"( time="[0-9]+\.[0-9]+")", " time=\"T\""), R"( timestamp="[0-9T:-]+")",
-                       " timestamp=\"STAMP\"");
-}
-
-void golden(const std::string& name, const std::string& raw) {
-  const std::string actual = name.ends_with(".xml") ? without_clock(raw) : raw;
-  const std::string path = test::source_path("tests/golden/" + name);
-  if (std::getenv("SERVOSCOPE_UPDATE_GOLDEN")) {
-    test::write_file("golden-tmp", actual);
-    fs::copy_file(test::temp_dir() / "golden-tmp", path, fs::copy_options::overwrite_existing);
-    return;
-  }
-  ASSERT_TRUE(fs::exists(path)) << "missing golden file " << path << " (run with SERVOSCOPE_UPDATE_GOLDEN=1)";
-  EXPECT_EQ(actual, test::read_file(path)) << "report differs from " << path;
-}
+using test::golden;
+using test::without_clock;
 
 }  // namespace
 

@@ -183,6 +183,26 @@ TEST(Dynamixel, ParserNamesEveryProblem) {
   EXPECT_EQ(sink.strays, (std::vector<std::uint8_t>{0x12, 0xFF}));
 }
 
+// A READ soon after an unanswered WRITE to the same servo is the
+// controller's, not the servo's answer: a WRITE's status has LENGTH 2.
+TEST(Dynamixel, AnAnswerIsAsLongAsItsInstructionAsks) {
+  Packets sink;
+  dxl::ParserOptions o;
+  o.response_window = 10'000;
+  dxl::PacketParser p(sink, o);
+  Tick t = 0;
+  send(p, t, {0xFF, 0xFF, 0x01, 0x05, 0x03, 0x1E, 0x00, 0x02, 0xD6}, 1000);  // WRITE Goal Position 512
+  send(p, t, {0xFF, 0xFF, 0x01, 0x04, 0x02, 0x24, 0x02, 0xD2}, 500);         // READ Present Position, 2 bytes
+  send(p, t, {0xFF, 0xFF, 0x01, 0x04, 0x00, 0x00, 0x02, 0xF8}, 500);         // its answer: 512
+  p.finish();
+  ASSERT_EQ(sink.got.size(), 3u);
+  EXPECT_FALSE(sink.got[0].status);
+  EXPECT_FALSE(sink.got[1].status);
+  EXPECT_TRUE(sink.got[1].ok()) << sink.got[1].why;
+  EXPECT_TRUE(sink.got[2].status);
+  EXPECT_EQ(dxl::reported_position(sink.got[2]), 512);
+}
+
 dxl::Packet instruction(std::uint8_t id, std::uint8_t code, std::vector<std::uint8_t> params) {
   dxl::Packet p;
   p.id = id;
@@ -643,6 +663,30 @@ TEST(CheckCommand, ABusInJUnitAnnotationsAndTheSummary) {
   const std::string md = test::read_file(dir + "/sum.md");
   EXPECT_NE(md.find("| status-delay | **FAIL** (1) |"), std::string::npos) << md;
   EXPECT_NE(md.find("| checksum | **FAIL** (1) |"), std::string::npos) << md;
+}
+
+// The reports of a bus with two faults, against their golden files (run in
+// a scratch folder with relative names, so that the paths are the same in
+// every checkout); their truth beside them: the faults the generator was told.
+TEST(CheckCommand, GoldenReportsOfABus) {
+  const std::string dir = (test::temp_dir() / "golden").string();
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(test::source_path("specs/corridor-dynamixel.toml"), dir + "/dxl.toml");
+  auto g = run_servoscope("generate --spec dxl.toml --schedule '0.1s state=3; 0.1s state=7' --state-signal PORTD "
+                          "--drop-status 2 --bad-checksum 6 --read-present -o bus.vcd", dir);
+  ASSERT_EQ(g.status, 0) << g.err;
+  auto c = run_servoscope("check bus.vcd --spec dxl.toml --signal DXL --state-signal PORTD --json bus.json --junit bus.xml", dir);
+  EXPECT_EQ(c.status, 1) << c.err;
+  // update 2's WRITE ends at 41.09 ms: no answer (its READ 2 ms later is no status); update 6 is 121 ms in
+  EXPECT_NE(c.out.find("violation: status-delay at 0.04109000 s (state 3 ⊤): no status came"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("violation: checksum at 0.12100000 s"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("malformed       pass"), std::string::npos) << c.out;  // the READ's answer is not taken for an instruction
+  test::golden("dynamixel-check.txt", c.out);
+  test::golden("dynamixel-check.json", test::read_file(dir + "/bus.json"));
+  test::golden("dynamixel-check.junit.xml", test::read_file(dir + "/bus.xml"));
+  auto d = run_servoscope("decode bus.vcd --state-signal PORTD --baud 1M", dir);
+  EXPECT_EQ(d.status, 0) << d.err;
+  test::golden("dynamixel-decode.txt", d.out);
 }
 
 // scan, which looks for servo signals, points at decode for a serial line

@@ -6,8 +6,9 @@
 //   CHECKSUM = ~(ID + LENGTH + INSTRUCTION/ERROR + ΣPARAM) & 0xFF
 // Both kinds look alike on the wire; on one half-duplex line a packet is a
 // status when it comes from the ID the last instruction addressed, within
-// the response window after it (a controller does not address one servo
-// twice that fast).
+// the response window after it, and is as long as that instruction's answer
+// must be (LENGTH 2, or 2 + the count a READ asked for): a controller that
+// sends a READ soon after a WRITE is not taken for the servo answering.
 #pragma once
 #define SERVOSCOPE_HEADER_STAGE SERVOSCOPE_STAGE_SERIAL
 #include "servoscope/base/stage.hpp"
@@ -105,6 +106,7 @@ class PacketParser final : public ByteSink {
     std::uint8_t id;
     Tick end;
     int read_address;
+    unsigned answer_length;  // the LENGTH its status must have
   };
   std::optional<Asked> asked_;
 };
