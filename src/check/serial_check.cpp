@@ -48,15 +48,13 @@ class SerialChecker final : public SerialListener {
       on[idx(SerialRule::baud)] = on[idx(SerialRule::collision)] = true;
       on[idx(SerialRule::status_delay)] = d_.status;
     }
-    if (spec_.states.empty()) {
-      r_.not_judged[idx(SerialRule::state_position)] = "";
-    } else if (!states_known_) {
+    if (!spec_.states.empty() && !states_known_) {
       r_.not_judged[idx(SerialRule::state_position)] = "the spec has [[state]] positions but no state signal was given (--state-signal)";
-    } else {
+    } else if (!spec_.states.empty()) {
       on[idx(SerialRule::state_position)] = true;
     }
     if (spec_.has_end_dwell) {
-      zone_ = static_cast<int>(std::lround(spec_.zone_deg * 1023.0 / 300.0));
+      zone_ = dxl::units_of(spec_.zone_deg);
       dwell_ = ts_.floor_ticks(spec_.max_dwell);
     }
     latency_ = ts_.ceil_ticks(d_.update_nominal * spec_.latency_periods);

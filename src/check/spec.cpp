@@ -16,6 +16,7 @@
 #include <toml++/toml.h>
 
 #include "servoscope/base/diagnostic.hpp"
+#include "servoscope/serial/dynamixel.hpp"
 
 namespace servoscope {
 namespace {
@@ -310,11 +311,11 @@ Spec parse_spec(const std::string& text, const std::string& path) {
         if (angle) {
           if (*angle < 0 || *angle > 300) r.fail(t, fmt::format("state {}: angle_deg {} is outside the AX-12A's 0..300°", ss.id, *angle));
           ss.angle_deg = *angle;
-          ss.position = static_cast<int>(std::lround(*angle * 1023.0 / 300.0));
+          ss.position = dxl::units_of(*angle);
         } else {
           if (*pos < 0 || *pos > 1023 || *pos != std::floor(*pos)) r.fail(t, fmt::format("state {}: position must be a whole 0..1023", ss.id));
           ss.position = static_cast<int>(*pos);
-          ss.angle_deg = ss.position * 300.0 / 1023.0;
+          ss.angle_deg = dxl::degrees(ss.position);
         }
         if (ss.position < s.dynamixel->cw_limit || ss.position > s.dynamixel->ccw_limit)
           r.fail(t, fmt::format("state {} asks for position {}, outside the angle limits {}..{}", ss.id, ss.position,

@@ -8,6 +8,7 @@
 #include "servoscope/para/para.hpp"
 #include "servoscope/report/report.hpp"
 #include "servoscope/check/spec.hpp"
+#include "servoscope/serial/dynamixel.hpp"
 
 namespace servoscope::cli {
 namespace {
@@ -72,7 +73,7 @@ int dynamixel_header(const Spec& s) {
   for (int id = 0; id <= 12; ++id) {
     const StateSpec* st = s.state(id);
     const int pos = st ? st->position : 512;
-    fmt::print("    {}, /* {:>2} {}: {:.1f} deg */\n", pos, id, para::state_name(id), pos * 300.0 / 1023.0);
+    fmt::print("    {}, /* {:>2} {}: {:.1f} deg */\n", pos, id, para::state_name(id), dxl::degrees(pos));
   }
   fmt::print("}};\n\n#endif\n");
   return 0;

@@ -7,6 +7,7 @@
 
 #include "servoscope/base/diagnostic.hpp"
 #include "servoscope/generate/vcd_writer.hpp"
+#include "servoscope/serial/dynamixel.hpp"
 
 namespace servoscope {
 
@@ -24,7 +25,7 @@ int goal_of(const Segment& s, const Spec& spec) {
     case Segment::Kind::angle:
       if (s.angle_deg < 0 || s.angle_deg > 300)
         throw InputError(s.at, fmt::format("angle {}° is outside the AX-12A's 0..300°", s.angle_deg));
-      pos = static_cast<int>(std::lround(s.angle_deg * 1023.0 / 300.0));
+      pos = dxl::units_of(s.angle_deg);
       break;
     case Segment::Kind::state: {
       const StateSpec* st = spec.state(s.state);

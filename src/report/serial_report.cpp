@@ -125,8 +125,10 @@ std::string packet_json(const SerialCapture& c, const dxl::Packet& p, int state)
   return o.dump(-1, ' ', false, kReplace);
 }
 
-std::string decode_summary(const SerialCapture& c) {
-  std::string s = fmt::format("{}: {} ({}), {}: {} bytes, {} packets", c.file, c.signal, c.format,
+namespace {
+// The summary after the capture's name: the check's report opens with the name itself.
+std::string summary_body(const SerialCapture& c) {
+  std::string s = fmt::format("{} ({}), {}: {} bytes, {} packets", c.signal, c.format,
                               c.register_trace ? "bytes written to the USART data register" : "a UART line, 8N1",
                               c.bytes, c.packets);
   if (c.register_trace) {
@@ -142,14 +144,19 @@ std::string decode_summary(const SerialCapture& c) {
   return s;
 }
 
-std::string decode_summary_json(const SerialCapture& c) {
+json summary_object(const SerialCapture& c) {
   json o{{"file", c.file}, {"format", c.format}, {"signal", c.signal}, {"register_trace", c.register_trace},
          {"baud", c.baud}, {"baud_measured", c.baud_measured}, {"bytes", c.bytes}, {"packets", c.packets},
          {"framing_errors", c.framing_errors}, {"glitches", c.glitches}, {"strays", c.strays}};
   o["edges_baud"] = c.timing.bytes ? json(c.measured_baud()) : json(nullptr);
   o["doubts"] = c.doubts;
-  return o.dump(-1, ' ', false, kReplace);
+  return o;
 }
+}  // namespace
+
+std::string decode_summary(const SerialCapture& c) { return c.file + ": " + summary_body(c); }
+
+std::string decode_summary_json(const SerialCapture& c) { return summary_object(c).dump(-1, ' ', false, kReplace); }
 
 std::string serial_violation_line(const SerialResult& r, const SerialViolation& v) {
   const auto& c = r.capture;
@@ -174,7 +181,7 @@ void write_serial_text(std::ostream& out, const SerialResult& r, const Spec& spe
   out << fmt::format("{}: {}  Dynamixel ID {} on {} ({}): {} goal writes, {} instructions, {} status packets{}\n",
                      c.file, verdict_word(r), d.id, c.signal, c.format, r.goals, r.instructions, r.statuses,
                      r.presents ? fmt::format(", {} present positions reported", r.presents) : "");
-  out << decode_summary(c).substr(c.file.size() + 2).insert(0, "  ") << "\n";
+  out << "  " << summary_body(c) << "\n";
   if (r.goals)
     out << fmt::format("  goal positions {}..{} units ({:.1f}..{:.1f}°), limits {}..{}\n", r.min_goal, r.max_goal,
                        dxl::degrees(r.min_goal), dxl::degrees(r.max_goal), d.cw_limit, d.ccw_limit);
@@ -218,7 +225,7 @@ void write_serial_text(std::ostream& out, const SerialResult& r, const Spec& spe
 
 std::string serial_json(const SerialResult& r, const Spec& spec) {
   const auto& c = r.capture;
-  json o = json::parse(decode_summary_json(c));
+  json o = summary_object(c);
   o["protocol"] = "dynamixel";
   o["id"] = spec.dynamixel->id;
   o["spec"] = spec.path;

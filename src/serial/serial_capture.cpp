@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include "servoscope/base/text.hpp"
 #include "servoscope/read/formats.hpp"
 #include "servoscope/read/signal_select.hpp"
 
@@ -69,9 +70,8 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
   static std::string usart_register(const CaptureHeader& h) {
     std::string found;
     for (const auto& v : h.vars) {
-      std::string n = v.name;
-      for (auto& ch : n) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-      const bool udr = n == "UDR" || (n.size() == 4 && n.starts_with("UDR") && std::isdigit(static_cast<unsigned char>(n[3])));
+      const std::string_view n = v.name;
+      const bool udr = iequals(n, "UDR") || (n.size() == 4 && istarts_with(n, "UDR") && std::isdigit(static_cast<unsigned char>(n[3])));
       if (!udr || v.width != 8) continue;
       if (!found.empty() && found != v.path) return "";  // two USARTs: the user says which
       found = v.path;
@@ -82,13 +82,13 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
   void on_start(Tick start) override { r_.start = start; }
   void on_resolution(Femtos f) override { r_.resolution = f; }
   void on_levels(std::size_t probe, const AnalogLevels& l) override {
-    if (probe == 0 && !l.bimodal)
+    if (probe < state_probe_ && !l.bimodal)  // either line's (the state signal is digital)
       r_.doubts.push_back(fmt::format(
           "levels: the amplitude histogram has no two clear modes (separability {:.2f}, a clean line gives above {:.2f}): "
           "the bits were read at a reference that may not be between a line's two levels", l.separability, kBimodal));
   }
   void on_edge_metrics(std::size_t probe, const EdgeMetrics& m) override {
-    if (probe != 0 || m.transition < 0) return;
+    if (probe >= state_probe_ || m.transition < 0) return;
     transitions_ += static_cast<double>(m.transition);
     ++edges_;
   }

@@ -13,6 +13,7 @@
 #define SERVOSCOPE_HEADER_STAGE SERVOSCOPE_STAGE_SERIAL
 #include "servoscope/base/stage.hpp"
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -44,7 +45,7 @@ std::uint8_t checksum(std::uint8_t id, std::uint8_t length, std::uint8_t code, s
 
 // A position in units (0–1023) as degrees (0–300°: 1023 is 300°, a unit 0.2933°).
 inline double degrees(int units) { return units * 300.0 / 1023.0; }
-inline int units_of(double deg) { return static_cast<int>(deg * 1023.0 / 300.0 + 0.5); }
+inline int units_of(double deg) { return static_cast<int>(std::lround(deg * 1023.0 / 300.0)); }
 
 struct Packet {
   enum class Problem : std::uint8_t {
