@@ -73,6 +73,11 @@ function(servoscope_stage name)
   target_link_libraries(servoscope_${name} PUBLIC fmt::fmt ${S_LINKS})
 endfunction()
 
+# Boost statically: of boost_iostreams the plots need only the file
+# descriptor stream, and linked as shared libraries it and its compression
+# libraries (zlib, bzip2, lzma, zstd) cost every run of the tool about 2 ms
+# to map before main().
+set(Boost_USE_STATIC_LIBS ON)
 find_package(Boost REQUIRED COMPONENTS iostreams system filesystem)
 add_subdirectory(src/base)
 add_subdirectory(src/para)

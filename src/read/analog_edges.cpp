@@ -36,6 +36,8 @@ double otsu(const std::vector<std::uint64_t>& n, const std::vector<double>& sum)
   return best / total;
 }
 
+}  // namespace
+
 // The first window's amplitude histogram: 1000 bins over its finite range
 // (count and sum a bin); empty when the window holds one value or none.
 struct WindowHistogram {
@@ -63,9 +65,7 @@ struct WindowHistogram {
   bool empty() const { return count.empty(); }
 };
 
-}  // namespace
-
-void AnalogEdges::decide_levels() {
+void AnalogEdges::decide_levels(const WindowHistogram* window) {
   ready_ = true;
   std::uint64_t surveyed = 0;
   if (opt_.levels) {
@@ -75,7 +75,8 @@ void AnalogEdges::decide_levels() {
     // the finite samples only (invalid ones are NaN); no index below is
     // computed from a value that was not checked
     // histogram, then the mode of each half, refined to the mean of its bin
-    const WindowHistogram w(buffer_);
+    std::optional<WindowHistogram> own;
+    const WindowHistogram& w = window ? *window : own.emplace(buffer_);
     if (w.empty()) {
       flat_ = true;
       return;
@@ -95,7 +96,9 @@ void AnalogEdges::decide_levels() {
     high_ = mode(kBins / 2, kBins);
   }
   set_references(surveyed, false);
-  for (auto& b : buffer_) process(b.t, b.v, b.line);
+  // the window's samples as if they came now (the quiet ones, most of
+  // them, by the quiet path: what process() would do, done for less)
+  for (auto& b : buffer_) sample(b.t, b.v, b.line);
   buffer_.clear();
   buffer_.shrink_to_fit();
 }
@@ -219,6 +222,10 @@ void AnalogEdges::sample_any(Tick t, double v, std::uint32_t line) {
     if (!flat_) process(t, v, line);
     return;
   }
+  // the window's room at once: grown by doubling, it had been copied four
+  // megabytes' worth and faulted in afresh at each step (a fifth of reading
+  // a 10 MB record)
+  if (buffer_.empty()) buffer_.reserve(kLevelSamples);
   buffer_.push_back({t, static_cast<float>(v), line});
   if (buffer_.size() >= kLevelSamples) first_window_full();
 }
@@ -227,7 +234,7 @@ void AnalogEdges::sample_any(Tick t, double v, std::uint32_t line) {
 // else the survey goes on over the whole record.
 void AnalogEdges::first_window_full() {
   const WindowHistogram w(buffer_);
-  if (!w.empty() && otsu(w.count, w.sum) >= kBimodal) return decide_levels();
+  if (!w.empty() && otsu(w.count, w.sum) >= kBimodal) return decide_levels(&w);
   const float lo = w.lo, hi = w.hi;
   surveying_ = true;
   survey_.emplace();

@@ -37,7 +37,9 @@ struct Buffer {
 // pread into a buffer of about a piece, which the parse then finds in the
 // cache: on the 419 MB benchmark VCD on 2 threads this took 259 ms where
 // parsing a mapping of the file took 377 ms (a page fault per 4 KiB, and
-// the bytes cold), and 8 MiB pieces 466 ms.
+// the bytes cold), and 8 MiB pieces 466 ms. 256 KiB pieces (the default)
+// were 3–4 % faster than 512 KiB on the benchmark VCD and scope CSV: fewer
+// fresh pages to fault in at the start, and a finer share between threads.
 class Window {
  public:
   Window(const RandomAccess& in, Buffer& buf) : in_(in), buf_(buf) {}

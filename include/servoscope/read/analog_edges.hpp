@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "servoscope/read/capture.hpp"
+#include "servoscope/base/huge_pages.hpp"
 #include "servoscope/base/time.hpp"
 
 namespace servoscope {
@@ -63,6 +64,8 @@ struct AmplitudeSurvey {
   double separability() const;
   std::pair<double, double> modes() const;  // of the lower and upper half of [vmin, vmax]
 };
+
+struct WindowHistogram;
 
 class AnalogEdges {
  public:
@@ -108,6 +111,16 @@ class AnalogEdges {
   }
   void finish();
   bool flat() const { return flat_; }  // one level only: no edges
+  // The quiet bounds, once the levels are known and no tap watches: a
+  // reader's worker threads use them to tell which blocks of samples the
+  // edge pass will skip, and need not keep those samples. A guess only
+  // for them: skip_quiet() still decides.
+  bool quiet_bounds(double& lo, double& hi) const {
+    if (!ready_ || flat_ || tap_.tap) return false;
+    lo = quiet_lo_;
+    hi = quiet_hi_;
+    return true;
+  }
 
  private:
   struct Buffered {
@@ -116,7 +129,7 @@ class AnalogEdges {
     std::uint32_t line;
   };
   void sample_any(Tick t, double v, std::uint32_t line);
-  void decide_levels();
+  void decide_levels(const WindowHistogram* window = nullptr);  // the window's histogram, when made already
   void first_window_full();
   void set_references(std::uint64_t surveyed, bool late);
   void process(Tick t, double v, std::uint32_t line);
@@ -138,7 +151,7 @@ class AnalogEdges {
   double separability_ = 1;
   Output& out_;
   Tick min_width_;
-  std::vector<Buffered> buffer_;
+  std::vector<Buffered, HugePageAllocator<Buffered>> buffer_;  // the first window (4 MB), then the ring
   bool ready_ = false, flat_ = false;
   double low_ = 0, high_ = 0, mid_ = 0, upper_ = 0, lower_ = 0, r10_ = 0, r90_ = 0;
   double quiet_hi_ = 0, quiet_lo_ = 0;  // beyond these (both samples) nothing can cross

@@ -33,7 +33,7 @@ struct PieceStats {
 struct PieceOptions {
   unsigned jobs = 1;                       // worker threads; 0 = all cores
   std::uint64_t min_bytes = 32ull << 20;   // smaller files: one pass (the threads would cost more than they give)
-  std::size_t piece_bytes = 512u << 10;    // a piece's nominal size: read and parsed while in the cache
+  std::size_t piece_bytes = 256u << 10;    // a piece's nominal size: read and parsed while in the cache
   PieceStats* stats = nullptr;             // told what was done
 };
 

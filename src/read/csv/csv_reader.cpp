@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
 
@@ -18,18 +19,28 @@ constexpr std::size_t kMaxLine = 1u << 20;
 constexpr std::size_t kMaxChannels = 4096;  // instruments have 1 to 64; a data logger a few hundred
 constexpr Femtos kFsPerTick = 1000;        // CSV times are picoseconds
 
-// The fast path's rows of one piece, as a worker read them.
+// The fast path's rows of one piece, as a worker read them, in blocks of
+// kBlock rows (the last may be shorter). Each block has its value range,
+// so that the edge pass can skip one that stays beyond the quiet bound on
+// its settled level in one step. Once the levels are known, a worker keeps
+// the rows only of the blocks that can make an edge (the rest is most of a
+// servo record: a pulse's two edges in 20 000 samples); should the edge
+// pass not skip a block whose rows were not kept, it parses them again
+// from the piece's text, which is still in memory.
 struct CsvPiece final : ParsedPiece {
   struct Row {
     Tick t;
     double v;  // scaled
   };
-  // The lowest and highest value of each block of kBlock rows (the last
-  // may be shorter), and whether a value was NaN: a block beyond the quiet
-  // bound on its level's side is skipped by the edge pass in one step.
   static constexpr std::size_t kBlock = 32;
+  static constexpr std::size_t kNotKept = SIZE_MAX;
   struct Block {
     double lo, hi;
+    Tick t_last;
+    double v_last;
+    std::size_t begin;  // its first row's offset in the piece
+    std::size_t first;  // its first row in `rows`, or kNotKept
+    std::uint32_t n;    // rows
     bool nan;
   };
   std::vector<Row> rows;
@@ -187,58 +198,97 @@ class CsvReader final : public Reader, public Splittable {
     auto* out = static_cast<CsvPiece*>(parsed.get());
     out->rows.clear();
     out->blocks.clear();
+    // room for a piece of rows of 16 bytes or more at once: grown by
+    // doubling, the rows were copied and faulted in afresh at every step
+    out->rows.reserve(piece.size() / 16);
+    out->blocks.reserve(piece.size() / (16 * CsvPiece::kBlock) + 1);
+    // the quiet bounds, once the reading thread has published them
+    const bool bounds = quiet_known_.load(std::memory_order_acquire);
+    const double qlo = bounds ? quiet_lo_ : 0, qhi = bounds ? quiet_hi_ : 0;
     const double scale = chans_[0].scale;
     const char* p = piece.data();
     const char* const e = p + piece.size();
     Tick last = INT64_MIN;
-    CsvPiece::Block blk{0, 0, false};
-    std::size_t in_block = 0;
+    CsvPiece::Block blk{};
+    auto close = [&] {
+      // a block wholly beyond one quiet bound will be skipped: its rows go
+      const bool quiet = bounds && !blk.nan && (blk.lo > qhi || blk.hi < qlo);
+      if (quiet) {
+        out->rows.resize(blk.first);
+        blk.first = CsvPiece::kNotKept;
+      }
+      out->blocks.push_back(blk);
+    };
     for (Tick t; p < e; last = t) {
       double v;
       const char* q = fast_row(p, e, L_.sep, static_cast<int>(time_exp10_), t, v);
       if (!q || t < last) break;
       v *= scale;
+      if (blk.n == 0) blk = {v, v, t, v, static_cast<std::size_t>(p - piece.data()), out->rows.size(), 0, false};
       out->rows.push_back({t, v});
       // each block's range as the rows go by (one pass over the piece)
-      if (in_block == 0) blk = {v, v, false};
       blk.lo = v < blk.lo ? v : blk.lo;
       blk.hi = v > blk.hi ? v : blk.hi;
       blk.nan = blk.nan || std::isnan(v);
-      if (++in_block == CsvPiece::kBlock) {
-        out->blocks.push_back(blk);
-        in_block = 0;
+      blk.t_last = t;
+      blk.v_last = v;
+      if (++blk.n == CsvPiece::kBlock) {
+        close();
+        blk.n = 0;
       }
       p = q;
     }
-    if (in_block) out->blocks.push_back(blk);
+    if (blk.n) close();
     out->parsed = static_cast<std::size_t>(p - piece.data());
   }
 
   std::size_t replay(ParsedPiece& parsed, std::string_view piece) override {
     auto& p = static_cast<CsvPiece&>(parsed);
-    if (!can_split() || (!p.rows.empty() && p.rows.front().t < last_t_)) {
+    if (!can_split() || (!p.blocks.empty() && first_time(p, piece) < last_t_)) {
       feed(piece);
       return 0;
     }
     AnalogEdges& edges = *chans_[0].edges;
     // the edge pass, in file order; a block that stays on the settled level
     // in one step (what each of its samples would do, done once)
-    for (std::size_t b = 0, k = 0; b < p.rows.size(); b += CsvPiece::kBlock, ++k) {
-      const std::size_t end = std::min(p.rows.size(), b + CsvPiece::kBlock);
-      const CsvPiece::Block& blk = p.blocks[k];
-      const CsvPiece::Row& last = p.rows[end - 1];
-      if (!blk.nan && edges.skip_quiet(blk.lo, blk.hi, last.t, last.v)) {
-        line_ += static_cast<std::uint32_t>(end - b);
-        rows_ += end - b;
-        last_t_ = last.t;
+    for (const CsvPiece::Block& blk : p.blocks) {
+      if (!blk.nan && edges.skip_quiet(blk.lo, blk.hi, blk.t_last, blk.v_last)) {
+        line_ += blk.n;
+        rows_ += blk.n;
+        last_t_ = blk.t_last;
         continue;
       }
-      for (std::size_t i = b; i < end; ++i) fast_sample(edges, p.rows[i].t, p.rows[i].v);
+      if (blk.first != CsvPiece::kNotKept) {
+        for (std::size_t i = blk.first; i < blk.first + blk.n; ++i) fast_sample(edges, p.rows[i].t, p.rows[i].v);
+        continue;
+      }
+      // not skipped after all: its rows again from the text, as the worker read them
+      const char* r = piece.data() + blk.begin;
+      const char* const e = piece.data() + piece.size();
+      for (std::uint32_t i = 0; i < blk.n; ++i) {
+        Tick t;
+        double v;
+        r = fast_row(r, e, L_.sep, static_cast<int>(time_exp10_), t, v);
+        fast_sample(edges, t, v * chans_[0].scale);
+      }
     }
     // the rest (a row the fast path declines, or a last row without a
     // newline) as the one-pass reader reads it
     if (p.parsed < piece.size()) feed(piece.substr(p.parsed));
+    if (!quiet_known_.load(std::memory_order_relaxed) && edges.quiet_bounds(quiet_lo_, quiet_hi_))
+      quiet_known_.store(true, std::memory_order_release);
     return p.parsed;
+  }
+
+ private:
+  // The time of a piece's first row (it has one: a block has a row).
+  Tick first_time(const CsvPiece& p, std::string_view piece) const {
+    const CsvPiece::Block& b = p.blocks.front();
+    if (b.first != CsvPiece::kNotKept) return p.rows[b.first].t;
+    Tick t;
+    double v;
+    fast_row(piece.data() + b.begin, piece.data() + piece.size(), L_.sep, static_cast<int>(time_exp10_), t, v);
+    return t;
   }
 
  private:
@@ -537,6 +587,10 @@ class CsvReader final : public Reader, public Splittable {
   double time_exp10_ = 0;
   bool time_exp10_ok_ = false;
   bool fast_ = false;
+  // the edges' quiet bounds for the workers: written once by the reading
+  // thread, before quiet_known_ is set
+  double quiet_lo_ = 0, quiet_hi_ = 0;
+  std::atomic<bool> quiet_known_{false};
 };
 
 }  // namespace
