@@ -48,6 +48,15 @@ find_package(Threads REQUIRED)
 # CMake package insists on the zipcmp tools, which libzip-dev does not ship.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+# The tool loads libzip when a session is first opened (src/read/zip_library.hpp),
+# by the SONAME of the library found here.
+find_library(LIBZIP_FILE NAMES zip HINTS ${LIBZIP_LIBRARY_DIRS} REQUIRED)
+execute_process(COMMAND objdump -p "${LIBZIP_FILE}" OUTPUT_VARIABLE libzip_dynamic ERROR_QUIET)
+if(libzip_dynamic MATCHES "SONAME +([^ \n]+)")
+  set(LIBZIP_SONAME "${CMAKE_MATCH_1}")
+else()
+  message(FATAL_ERROR "servoscope: no SONAME found in ${LIBZIP_FILE} (objdump -p)")
+endif()
 
 include(GNUInstallDirs)
 
@@ -123,7 +132,8 @@ install(FILES ${CMAKE_BINARY_DIR}/servoscopeConfig.cmake ${CMAKE_BINARY_DIR}/ser
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/servoscope COMPONENT dev)
 
 # A Debian package of the tool (scripts/package): its Depends are computed by
-# dpkg-shlibdeps from the libraries the binary links, not listed by hand.
+# dpkg-shlibdeps from the libraries the binary links (and libzip's package,
+# which it loads), not listed by hand.
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME servoscope)
 set(CPACK_PACKAGE_VENDOR "servoscope")
@@ -139,6 +149,16 @@ set(CPACK_COMPONENTS_ALL tool)
 set(CPACK_DEBIAN_TOOL_PACKAGE_NAME servoscope)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# libzip is loaded, not linked (src/read/zip_library.hpp), so dpkg-shlibdeps
+# cannot see it: its package is named here, found from the library itself
+get_filename_component(libzip_real "${LIBZIP_FILE}" REALPATH)
+get_filename_component(libzip_dir "${libzip_real}" DIRECTORY)
+execute_process(COMMAND dpkg -S "${libzip_dir}/${LIBZIP_SONAME}" COMMAND cut -d: -f1 OUTPUT_VARIABLE libzip_package
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(libzip_package STREQUAL "")
+  set(libzip_package libzip4)
+endif()
+set(CPACK_DEBIAN_TOOL_PACKAGE_DEPENDS "${libzip_package}")
 set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "simavr, sigrok-cli")

@@ -39,6 +39,7 @@ servoscope_test(base test_time)
 servoscope_test(read test_vcd_reader)
 servoscope_test(read test_signal_select)
 servoscope_test(read test_sigrok_session)
+target_link_libraries(test_sigrok_session PRIVATE PkgConfig::LIBZIP)  # it writes sessions
 servoscope_test(measure test_pulse)
 servoscope_test(check test_spec)
 servoscope_test(check test_checker)

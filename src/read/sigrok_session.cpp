@@ -1,7 +1,6 @@
 #include "servoscope/read/sigrok_session.hpp"
 
 #include <fmt/format.h>
-#include <zip.h>
 
 #include <algorithm>
 #include <charconv>
@@ -13,6 +12,7 @@
 #include <vector>
 
 #include "servoscope/base/units.hpp"
+#include "zip_library.hpp"
 
 namespace servoscope {
 namespace {
@@ -45,11 +45,15 @@ bool whole(std::string_view s, std::uint32_t& v) {
   return r.ec == std::errc() && r.ptr == s.data() + s.size() && !s.empty();
 }
 
+// libzip (zip_library.hpp), loaded by the entry points at the end of this
+// file before anything here calls it
+const zip::Library& lz() { return zip::library({}); }
+
 struct ZipCloser {
-  void operator()(zip_t* z) const { zip_discard(z); }
+  void operator()(zip_t* z) const { lz().discard(z); }
 };
 struct FileCloser {
-  void operator()(zip_file_t* f) const { zip_fclose(f); }
+  void operator()(zip_file_t* f) const { lz().fclose(f); }
 };
 
 // One channel's samples, entry after entry of the archive, in blocks.
@@ -62,12 +66,12 @@ class EntryStream {
     while (true) {
       if (!f_) {
         if (entry_ == names_.size()) return {};
-        f_.reset(zip_fopen(z_, names_[entry_].c_str(), 0));
-        if (!f_) fail(file_, 0, fmt::format("the session's {} cannot be read: {}", names_[entry_], zip_strerror(z_)));
+        f_.reset(lz().fopen(z_, names_[entry_].c_str(), 0));
+        if (!f_) fail(file_, 0, fmt::format("the session's {} cannot be read: {}", names_[entry_], lz().strerror(z_)));
       }
-      const zip_int64_t n = zip_fread(f_.get(), buf_.data(), buf_.size());
+      const zip_int64_t n = lz().fread(f_.get(), buf_.data(), buf_.size());
       if (n < 0)
-        fail(file_, 0, fmt::format("the session's {} is damaged: {}", names_[entry_], zip_file_strerror(f_.get())));
+        fail(file_, 0, fmt::format("the session's {} is damaged: {}", names_[entry_], lz().file_strerror(f_.get())));
       if (n > 0) return {buf_.data(), static_cast<std::size_t>(n)};
       f_.reset();
       ++entry_;
@@ -147,17 +151,17 @@ class SessionReader {
 
   std::string entry_text(const char* name, std::size_t limit) {
     zip_stat_t st;
-    if (zip_stat(z_, name, 0, &st) != 0)
+    if (lz().stat(z_, name, 0, &st) != 0)
       fail(file_, 0, fmt::format("a zip archive without a '{}' entry: not a sigrok session (.sr)", name));
     if ((st.valid & ZIP_STAT_SIZE) && st.size > limit)
       fail(file_, 0, fmt::format("the session's {} is {} bytes, more than {}: not a sigrok session", name, st.size, limit));
-    std::unique_ptr<zip_file_t, FileCloser> f(zip_fopen(z_, name, 0));
-    if (!f) fail(file_, 0, fmt::format("the session's {} cannot be read: {}", name, zip_strerror(z_)));
+    std::unique_ptr<zip_file_t, FileCloser> f(lz().fopen(z_, name, 0));
+    if (!f) fail(file_, 0, fmt::format("the session's {} cannot be read: {}", name, lz().strerror(z_)));
     std::string text(limit + 1, '\0');
     zip_int64_t got = 0;
     while (static_cast<std::size_t>(got) < text.size()) {
-      const zip_int64_t n = zip_fread(f.get(), text.data() + got, text.size() - static_cast<std::size_t>(got));
-      if (n < 0) fail(file_, 0, fmt::format("the session's {} is damaged: {}", name, zip_file_strerror(f.get())));
+      const zip_int64_t n = lz().fread(f.get(), text.data() + got, text.size() - static_cast<std::size_t>(got));
+      if (n < 0) fail(file_, 0, fmt::format("the session's {} is damaged: {}", name, lz().file_strerror(f.get())));
       if (n == 0) break;
       got += n;
     }
@@ -222,10 +226,10 @@ class SessionReader {
   // The chunk files of one channel: NAME-1, NAME-2, … (or NAME alone).
   std::vector<std::string> chunks(const std::string& name) {
     std::vector<std::string> out;
-    if (zip_name_locate(z_, name.c_str(), 0) >= 0) return {name};
+    if (lz().name_locate(z_, name.c_str(), 0) >= 0) return {name};
     for (std::uint32_t k = 1; k <= kMaxChunks; ++k) {
       std::string n = fmt::format("{}-{}", name, k);
-      if (zip_name_locate(z_, n.c_str(), 0) < 0) break;
+      if (lz().name_locate(z_, n.c_str(), 0) < 0) break;
       out.push_back(std::move(n));
     }
     if (out.empty()) fail(file_, 0, fmt::format("the session has no {} or {}-1 data", name, name));
@@ -371,38 +375,40 @@ void read_archive(zip_t* z, const std::string& file, CaptureSink& sink, Warnings
 
 std::string zip_error_text(int code) {
   zip_error_t e;
-  zip_error_init_with_code(&e, code);
-  std::string s = zip_error_strerror(&e);
-  zip_error_fini(&e);
+  lz().error_init_with_code(&e, code);
+  std::string s = lz().error_strerror(&e);
+  lz().error_fini(&e);
   return s;
 }
 
 }  // namespace
 
 void read_sigrok_session(const std::string& file, CaptureSink& sink, Warnings& warnings, const AnalogOptions& analog) {
+  zip::library(file);
   int err = 0;
-  zip_t* z = zip_open(file.c_str(), ZIP_RDONLY, &err);
+  zip_t* z = lz().open(file.c_str(), ZIP_RDONLY, &err);
   if (!z) fail(file, 0, fmt::format("not a readable zip archive (a sigrok session is one): {}", zip_error_text(err)));
   read_archive(z, file, sink, warnings, analog);
 }
 
 void read_sigrok_session_bytes(std::string_view bytes, const std::string& file, CaptureSink& sink, Warnings& warnings,
                                const AnalogOptions& analog) {
+  zip::library(file);
   zip_error_t e;
-  zip_error_init(&e);
-  zip_source_t* src = zip_source_buffer_create(bytes.data(), bytes.size(), 0, &e);
+  lz().error_init(&e);
+  zip_source_t* src = lz().source_buffer_create(bytes.data(), bytes.size(), 0, &e);
   if (!src) {
-    zip_error_fini(&e);
+    lz().error_fini(&e);
     fail(file, 0, "cannot read the archive from memory");
   }
-  zip_t* z = zip_open_from_source(src, ZIP_RDONLY, &e);
+  zip_t* z = lz().open_from_source(src, ZIP_RDONLY, &e);
   if (!z) {
-    zip_source_free(src);
-    const std::string why = zip_error_strerror(&e);
-    zip_error_fini(&e);
+    lz().source_free(src);
+    const std::string why = lz().error_strerror(&e);
+    lz().error_fini(&e);
     fail(file, 0, "not a readable zip archive (a sigrok session is one): " + why);
   }
-  zip_error_fini(&e);
+  lz().error_fini(&e);
   read_archive(z, file, sink, warnings, analog);
 }
 

@@ -32,6 +32,33 @@ for lib in $(objdump -p "$bin" | awk '$1 == "NEEDED" { print $2 }'); do
   [ -n "$pkg" ] || fail "no package of this machine holds $path"
   grep -qxF "$pkg" <<<"$named" || fail "the binary needs $lib ($pkg), which Depends does not name"
 done
+# libzip is loaded when a sigrok session is read, not linked: Depends names
+# its package too, and the packaged binary reads a session through it
+zipso=$(strings "$bin" | awk '/^libzip\.so\.[0-9]+$/ && !found { print; found = 1 }')  # (awk reads to the end, as above)
+[ -n "$zipso" ] || fail "the binary names no libzip SONAME to load"
+zippath=$(ldconfig -p | awk -v l="$zipso" '$1 == l && /x86-64/ && !found { print $NF; found = 1 }')
+zippkg=$(dpkg -S "$(readlink -f "$zippath")" 2>/dev/null | head -1 | cut -d: -f1) || true
+[ -n "$zippkg" ] || zippkg=$(dpkg -S "$zippath" 2>/dev/null | head -1 | cut -d: -f1) || true
+[ -n "$zippkg" ] || fail "no package of this machine holds $zipso"
+grep -qxF "$zippkg" <<<"$named" || fail "the binary loads $zipso ($zippkg), which Depends does not name"
+python3 - "$tmp/one.sr" <<'PY'
+import sys, zipfile
+# a session as libsigrok's srzip writes it: one logic probe at 1 MHz, a 1.5 ms pulse every 20 ms
+with zipfile.ZipFile(sys.argv[1], "w") as z:
+    z.writestr("version", "2")
+    z.writestr("metadata", "[global]\nsigrok version=0.5.2\n\n[device 1]\ncapturefile=logic-1\n"
+                           "total probes=1\nsamplerate=1 MHz\nunitsize=1\nprobe1=PWM\n")
+    z.writestr("logic-1-1", bytes((1 if i % 20000 < 1500 else 0) for i in range(200000)))
+PY
+"$bin" measure "$tmp/one.sr" --json - >"$tmp/one.json" || fail "the packaged binary could not read a sigrok session"
+# the script's own schedule: ten frames, the first high from the capture's
+# start (no rising edge seen), so nine pulses of 1.5 ms, 20 ms apart
+python3 - "$tmp/one.json" <<'PY' || fail "the session's pulses are not the ones written: $(head -c 300 "$tmp/one.json")"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["format"] == "sigrok-session" and r["count"] == 9, (r["format"], r["count"])
+assert abs(r["width_s"]["mean"] - 0.0015) < 1e-9 and abs(r["period_s"]["mean"] - 0.02) < 1e-9, r
+PY
 for f in usr/share/man/man1/servoscope.1 usr/share/bash-completion/completions/servoscope \
          usr/share/servoscope/specs/hobby-servo-180.toml; do
   [ -e "$tmp/root/$f" ] || fail "the package holds no /$f"
@@ -39,4 +66,4 @@ done
 [ ! -e "$tmp/root/usr/include" ] || fail "the tool's package holds the headers"
 "$bin" check "$src/captures/simavr/sweep.vcd" --signal OC1A --spec "$tmp/root/usr/share/servoscope/specs/hobby-servo-180.toml" \
   --quiet || fail "the packaged binary's check of sweep.vcd did not pass"
-echo "$(basename "$deb"): Depends computed, Recommends gnuplot-nox, the packaged binary passes sweep.vcd"
+echo "$(basename "$deb"): Depends computed (and $zippkg for the loaded $zipso), Recommends gnuplot-nox, the packaged binary passes sweep.vcd and reads a session"
