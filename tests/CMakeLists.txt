@@ -36,6 +36,7 @@ function(servoscope_test stage name)
 endfunction()
 
 servoscope_test(base test_time)
+servoscope_test(base test_huge_pages)
 servoscope_test(read test_vcd_reader)
 servoscope_test(read test_signal_select)
 servoscope_test(read test_sigrok_session)
