@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 
 #include <map>
+#include <fstream>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include "support.hpp"
@@ -220,6 +222,36 @@ TEST(Channels, SigrokSessionsGiveTheirExportsPulses) {
   for (const char* ch : {"4", "5"})  // the two that move (the other six stay high)
     same_pulses(measured(fmt::format("'{}' --signal {}", snippet, ch)), measured(fmt::format("'{}' --signal {}", csv, ch)),
                 1e-12, std::string("pwmtest channel ") + ch);
+}
+
+// libzip is loaded when a session is first read (src/read/zip_library.hpp).
+// Without it — hidden here in a mount namespace of this test's own, which
+// needs root — a session is an input error that names the library and its
+// package, exit 2, and every other capture still reads: nothing else needs it.
+TEST(Channels, WithoutLibzipASessionIsAnErrorAndTheRestStillReads) {
+  if (::geteuid() != 0 || std::system("unshare -m true >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "hiding libzip needs a mount namespace (root)";
+  const auto dir = temp_dir() / "nolibzip";
+  std::filesystem::create_directories(dir);
+  const std::string sr = (dir / "any.sr").string(), base = (dir / "run").string();
+  std::ofstream(sr, std::ios::binary) << std::string("PK\x03\x04", 4) << std::string(60, '\0');  // a zip's signature
+  std::ofstream(dir / "hide.sh") << R"sh(set -e
+so=$(strings "$BIN" | awk '/^libzip\.so\.[0-9]+$/ { print; exit }')
+lib=$(ldconfig -p | awk -v l="$so" '$1 == l && /x86-64/ { print $NF; exit }')
+[ -n "$lib" ] || { echo "no $so on this machine" >"$2.rc"; exit 0; }
+mount --bind /dev/null "$(readlink -f "$lib")"
+rc=0; "$BIN" measure "$1" >"$2.out" 2>"$2.err" || rc=$?; echo "$rc" >"$2.rc"
+rc=0; "$BIN" measure "$3" --signal OC1A >"$2.vcd.out" 2>&1 || rc=$?; echo "$rc" >"$2.vcd.rc"
+)sh";
+  const std::string cmd = fmt::format("BIN='{}' unshare -m sh '{}' '{}' '{}' '{}'", SERVOSCOPE_BINARY,
+                                      (dir / "hide.sh").string(), sr, base, source_path("captures/simavr/sweep.vcd"));
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  ASSERT_EQ(read_file(base + ".rc"), "2\n") << read_file(base + ".err");
+  const std::string err = read_file(base + ".err");
+  EXPECT_NE(err.find(sr + ": error: reading a sigrok session needs libzip (libzip.so."), std::string::npos) << err;
+  EXPECT_NE(err.find("Debian's libzip4"), std::string::npos) << err;
+  EXPECT_EQ(read_file(base + ".vcd.rc"), "0\n") << read_file(base + ".vcd.out");
+  EXPECT_NE(read_file(base + ".vcd.out").find("width"), std::string::npos) << read_file(base + ".vcd.out");
 }
 
 // A session whose enabled channels start at probe 4, as sigrok-cli saves one
