@@ -222,10 +222,13 @@ void AnalogEdges::sample_any(Tick t, double v, std::uint32_t line) {
     if (!flat_) process(t, v, line);
     return;
   }
-  // the window's room at once: grown by doubling, it had been copied four
-  // megabytes' worth and faulted in afresh at each step (a fifth of reading
-  // a 10 MB record)
-  if (buffer_.empty()) buffer_.reserve(kLevelSamples);
+  // the whole window's room at once, once the record is long enough to
+  // need it: grown by doubling, it had been copied four megabytes' worth
+  // and faulted in afresh at each step (a fifth of reading a 10 MB
+  // record). Not at the first sample: a short record of many channels
+  // would hold 2 MB a channel (a huge page).
+  if (buffer_.empty()) buffer_.reserve(kWindowAtOnce);
+  if (buffer_.size() == kWindowAtOnce) buffer_.reserve(kLevelSamples);
   buffer_.push_back({t, static_cast<float>(v), line});
   if (buffer_.size() >= kLevelSamples) first_window_full();
 }

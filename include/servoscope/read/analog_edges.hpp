@@ -70,6 +70,7 @@ struct WindowHistogram;
 class AnalogEdges {
  public:
   static constexpr std::size_t kLevelSamples = 1u << 18;
+  static constexpr std::size_t kWindowAtOnce = 1u << 14;  // samples after which the window's room is taken whole
   static constexpr std::uint64_t kSurveyCheck = 1u << 16;  // samples between two looks for two modes
 
   // `emit(t, level)` is called for each edge (level 0 or 1) and `metrics` for
