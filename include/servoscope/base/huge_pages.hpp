@@ -1,5 +1,5 @@
-// Memory for the few big buffers a read fills at once: the analog levels'
-// first window (4 MB), a piece's rows. The first touch of a 4 KiB page is
+// Memory for the few big buffers a read fills at once (the analog levels'
+// first window, 4 MB, is one). The first touch of a 4 KiB page is
 // a page fault, and on the virtual machines CI runs on one costs about
 // 10 µs: a 4 MB buffer took 10 ms to fill, a third of reading a 10 MB
 // record. Asked for transparent huge pages, the kernel maps 2 MiB at a

@@ -45,6 +45,7 @@ struct CsvPiece final : ParsedPiece {
   };
   std::vector<Row> rows;
   std::vector<Block> blocks;
+  Tick first_t = 0;        // the first row's time (when there is a block)
   std::size_t parsed = 0;  // bytes they span
 };
 
@@ -224,7 +225,10 @@ class CsvReader final : public Reader, public Splittable {
       const char* q = fast_row(p, e, L_.sep, static_cast<int>(time_exp10_), t, v);
       if (!q || t < last) break;
       v *= scale;
-      if (blk.n == 0) blk = {v, v, t, v, static_cast<std::size_t>(p - piece.data()), out->rows.size(), 0, false};
+      if (blk.n == 0) {
+        if (out->blocks.empty()) out->first_t = t;
+        blk = {v, v, t, v, static_cast<std::size_t>(p - piece.data()), out->rows.size(), 0, false};
+      }
       out->rows.push_back({t, v});
       // each block's range as the rows go by (one pass over the piece)
       blk.lo = v < blk.lo ? v : blk.lo;
@@ -244,7 +248,7 @@ class CsvReader final : public Reader, public Splittable {
 
   std::size_t replay(ParsedPiece& parsed, std::string_view piece) override {
     auto& p = static_cast<CsvPiece&>(parsed);
-    if (!can_split() || (!p.blocks.empty() && first_time(p, piece) < last_t_)) {
+    if (!can_split() || (!p.blocks.empty() && p.first_t < last_t_)) {
       feed(piece);
       return 0;
     }
@@ -278,17 +282,6 @@ class CsvReader final : public Reader, public Splittable {
     if (!quiet_known_.load(std::memory_order_relaxed) && edges.quiet_bounds(quiet_lo_, quiet_hi_))
       quiet_known_.store(true, std::memory_order_release);
     return p.parsed;
-  }
-
- private:
-  // The time of a piece's first row (it has one: a block has a row).
-  Tick first_time(const CsvPiece& p, std::string_view piece) const {
-    const CsvPiece::Block& b = p.blocks.front();
-    if (b.first != CsvPiece::kNotKept) return p.rows[b.first].t;
-    Tick t;
-    double v;
-    fast_row(piece.data() + b.begin, piece.data() + piece.size(), L_.sep, static_cast<int>(time_exp10_), t, v);
-    return t;
   }
 
  private:
