@@ -28,8 +28,47 @@ bool parse_decimal(std::string_view s, char point, Decimal& d);
 bool parse_exponent(const char* p, const char* e, Decimal& d);
 
 // The decimal × 10^scale_exp10 seconds in femtoseconds, exactly (rounded half
-// up below a femtosecond); false when it does not fit 64 bits.
-bool femtos_of(const Decimal& d, double scale_exp10, Femtos& out);
+// up below a femtosecond); false when it does not fit 64 bits. Inline: the
+// CSV hot path calls it for every row.
+inline bool femtos_of(const Decimal& d, double scale_exp10, Femtos& out) {
+  // value × 10^(15 + scale) femtoseconds, in integers when it is exact
+  static constexpr std::int64_t pow10[19] = {1,
+                                             10,
+                                             100,
+                                             1000,
+                                             10000,
+                                             100000,
+                                             1000000,
+                                             10000000,
+                                             100000000,
+                                             1000000000,
+                                             10000000000,
+                                             100000000000,
+                                             1000000000000,
+                                             10000000000000,
+                                             100000000000000,
+                                             1000000000000000,
+                                             10000000000000000,
+                                             100000000000000000,
+                                             1000000000000000000};
+  const int e = d.exp10 + 15 + static_cast<int>(scale_exp10);
+  if (d.mantissa > static_cast<std::uint64_t>(INT64_MAX)) return false;
+  const auto m = static_cast<std::int64_t>(d.mantissa);
+  std::int64_t v;
+  if (e >= 0) {
+    if (e > 18 || __builtin_mul_overflow(m, pow10[e], &v)) return false;
+  } else {
+    if (-e > 18) {
+      v = 0;
+    } else {
+      const std::int64_t q = pow10[-e];
+      v = m / q;
+      if ((m % q) * 2 >= q) ++v;  // round half up
+    }
+  }
+  out = d.negative ? -v : v;
+  return true;
+}
 
 // a − b, exactly; false when the exponents lie too far apart or the
 // difference needs more than 64 bits of mantissa.

@@ -26,7 +26,9 @@ constexpr Femtos kFsPerTick = 1000;        // CSV times are picoseconds
 // the rows only of the blocks that can make an edge (the rest is most of a
 // servo record: a pulse's two edges in 20 000 samples); should the edge
 // pass not skip a block whose rows were not kept, it parses them again
-// from the piece's text, which is still in memory.
+// from the piece's text, which is still in memory. The fast path's values
+// are finite (a mantissa below 2^53, |exponent| ≤ 22, a scale the fast
+// path checked), so a block's range is never NaN.
 struct CsvPiece final : ParsedPiece {
   struct Row {
     Tick t;
@@ -41,12 +43,27 @@ struct CsvPiece final : ParsedPiece {
     std::size_t begin;  // its first row's offset in the piece
     std::size_t first;  // its first row in `rows`, or kNotKept
     std::uint32_t n;    // rows
-    bool nan;
   };
-  std::vector<Row> rows;
+  // The kept rows, rows[0, kept): a plain buffer, which a block's rows are
+  // written to before it is known whether they are kept (no size to keep
+  // up per row, as a vector's push_back has to).
+  std::unique_ptr<Row[]> rows;
+  std::size_t kept = 0, room = 0;
   std::vector<Block> blocks;
   Tick first_t = 0;        // the first row's time (when there is a block)
   std::size_t parsed = 0;  // bytes they span
+
+  // Room for n more rows after the kept ones.
+  Row* at_end(std::size_t n) {
+    if (kept + n > room) {
+      const std::size_t more = std::max(kept + n, 2 * room);
+      auto bigger = std::make_unique_for_overwrite<Row[]>(more);
+      if (kept) std::memcpy(bigger.get(), rows.get(), kept * sizeof(Row));
+      rows = std::move(bigger);
+      room = more;
+    }
+    return rows.get() + kept;
+  }
 };
 
 class CsvReader final : public Reader, public Splittable {
@@ -197,52 +214,47 @@ class CsvReader final : public Reader, public Splittable {
   void parse(std::string_view piece, std::unique_ptr<ParsedPiece>& parsed) const override {
     if (!parsed) parsed = std::make_unique<CsvPiece>();
     auto* out = static_cast<CsvPiece*>(parsed.get());
-    out->rows.clear();
+    out->kept = 0;
     out->blocks.clear();
     // room for a piece of rows of 16 bytes or more at once: grown by
     // doubling, the rows were copied and faulted in afresh at every step
-    out->rows.reserve(piece.size() / 16);
+    out->at_end(piece.size() / 16 + CsvPiece::kBlock);
     out->blocks.reserve(piece.size() / (16 * CsvPiece::kBlock) + 1);
     // the quiet bounds, once the reading thread has published them
     const bool bounds = quiet_known_.load(std::memory_order_acquire);
     const double qlo = bounds ? quiet_lo_ : 0, qhi = bounds ? quiet_hi_ : 0;
     const double scale = chans_[0].scale;
+    const char sep = L_.sep;
+    const int exp10 = static_cast<int>(time_exp10_);
     const char* p = piece.data();
     const char* const e = p + piece.size();
     Tick last = INT64_MIN;
-    CsvPiece::Block blk{};
-    auto close = [&] {
+    while (true) {
+      // a block's rows, written after the kept ones; its range as they go by
+      CsvPiece::Row* r = out->at_end(CsvPiece::kBlock);
+      const std::size_t begin = static_cast<std::size_t>(p - piece.data());
+      double lo = INFINITY, hi = -INFINITY;
+      std::uint32_t n = 0;
+      while (n < CsvPiece::kBlock) {
+        Tick t;
+        double v;
+        const char* q = fast_row(p, e, sep, exp10, t, v);
+        if (!q || t < last) break;
+        v *= scale;
+        r[n++] = {t, v};
+        lo = v < lo ? v : lo;
+        hi = v > hi ? v : hi;
+        last = t;
+        p = q;
+      }
+      if (n == 0) break;
+      if (out->blocks.empty()) out->first_t = r[0].t;
       // a block wholly beyond one quiet bound will be skipped: its rows go
-      const bool quiet = bounds && !blk.nan && (blk.lo > qhi || blk.hi < qlo);
-      if (quiet) {
-        out->rows.resize(blk.first);
-        blk.first = CsvPiece::kNotKept;
-      }
-      out->blocks.push_back(blk);
-    };
-    for (Tick t; p < e; last = t) {
-      double v;
-      const char* q = fast_row(p, e, L_.sep, static_cast<int>(time_exp10_), t, v);
-      if (!q || t < last) break;
-      v *= scale;
-      if (blk.n == 0) {
-        if (out->blocks.empty()) out->first_t = t;
-        blk = {v, v, t, v, static_cast<std::size_t>(p - piece.data()), out->rows.size(), 0, false};
-      }
-      out->rows.push_back({t, v});
-      // each block's range as the rows go by (one pass over the piece)
-      blk.lo = v < blk.lo ? v : blk.lo;
-      blk.hi = v > blk.hi ? v : blk.hi;
-      blk.nan = blk.nan || std::isnan(v);
-      blk.t_last = t;
-      blk.v_last = v;
-      if (++blk.n == CsvPiece::kBlock) {
-        close();
-        blk.n = 0;
-      }
-      p = q;
+      const bool quiet = bounds && (lo > qhi || hi < qlo);
+      out->blocks.push_back({lo, hi, r[n - 1].t, r[n - 1].v, begin, quiet ? CsvPiece::kNotKept : out->kept, n});
+      if (!quiet) out->kept += n;
+      if (n < CsvPiece::kBlock) break;
     }
-    if (blk.n) close();
     out->parsed = static_cast<std::size_t>(p - piece.data());
   }
 
@@ -256,7 +268,7 @@ class CsvReader final : public Reader, public Splittable {
     // the edge pass, in file order; a block that stays on the settled level
     // in one step (what each of its samples would do, done once)
     for (const CsvPiece::Block& blk : p.blocks) {
-      if (!blk.nan && edges.skip_quiet(blk.lo, blk.hi, blk.t_last, blk.v_last)) {
+      if (edges.skip_quiet(blk.lo, blk.hi, blk.t_last, blk.v_last)) {
         line_ += blk.n;
         rows_ += blk.n;
         last_t_ = blk.t_last;
@@ -358,8 +370,9 @@ class CsvReader final : public Reader, public Splittable {
       sink_.on_resolution(L_.dt);
     }
     // the hot path: one analog channel right after a time column in units of 10^k s
+    // (a scale well inside a double's range keeps every value it makes finite)
     fast_ = !L_.digital && !L_.uniform && L_.has_time_col && L_.time_col == 0 && !L_.decimal_comma && chans_.size() == 1 &&
-            chans_[0].col == 1 && chans_[0].edges && time_exp10_ok_;
+            chans_[0].col == 1 && chans_[0].edges && time_exp10_ok_ && std::fabs(chans_[0].scale) < 1e200;
     for (std::size_t i = L_.first_data; i < head_text_.size(); ++i) data(head_text_[i], static_cast<std::uint32_t>(i + 1));
     head_text_.clear();
     head_text_.shrink_to_fit();
