@@ -256,17 +256,25 @@ void read_in_pieces(const RandomAccess& input, std::uint64_t from, Reader& reade
   // the one-pass reads: blocks no larger than a piece, so that a small file
   // cut into small pieces (the tests) is cut right after its header
   const std::size_t block_bytes = std::clamp<std::size_t>(options.piece_bytes, 64, kBlock);
+  // While the reader may yet be cut, the reads start small and double, so
+  // that the pieces start once the header is read: 16 KiB of a scope CSV,
+  // where a whole block (256 KiB, about 2 ms) had been read on one thread first.
+  // Their buffer is taken once, with the window's room: fresh pages cost a
+  // fault each.
+  std::size_t want = may_split ? std::min<std::size_t>(block_bytes, 16u << 10) : block_bytes;
+  if (may_split) block.reserve(block_bytes + 2 * kBlock);
   std::uint64_t pos = from;
   while (pos < size) {
     if (may_split && s->can_split()) {
       Window w(input, block);
-      w.start(pos > 0 ? pos - 1 : 0, block_bytes);
+      w.start(pos > 0 ? pos - 1 : 0, want);
       const std::uint64_t limit = std::min(size, w.end());
       const std::uint64_t b = boundary(w, *s, pos, limit);
       if (b == pos) {
         Pool pool(input, *s, pos, options.piece_bytes, jobs, stats);
         pos = pool.replay_all(progress);
         may_split = false;  // all done, or the rest in one pass
+        want = block_bytes;
         continue;
       }
       // up to the boundary in one pass (the rest of a $comment, say)
@@ -277,8 +285,9 @@ void read_in_pieces(const RandomAccess& input, std::uint64_t from, Reader& reade
       if (reader.done()) return;
       continue;
     }
-    block.reserve(block_bytes);
-    const std::size_t got = input.read_at(block.data.get(), block_bytes, pos);
+    block.reserve(want);
+    const std::size_t got = input.read_at(block.data.get(), want, pos);
+    want = std::min(block_bytes, 2 * want);
     const char* bytes = block.data.get();
     if (got == 0) break;
     std::size_t n = got;
