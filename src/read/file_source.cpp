@@ -8,7 +8,6 @@
 #include <cstring>
 #include <fmt/format.h>
 #include <memory>
-#include <vector>
 
 #include "servoscope/read/formats.hpp"
 #include "servoscope/read/pieces.hpp"
@@ -28,7 +27,9 @@ constexpr std::size_t kDetectHead = 64u << 10;
 
 class FileSource : public ByteSource {
  public:
-  explicit FileSource(const std::string& file) : file_(file), buf_(kChunk) {
+  // (the buffer is not zeroed: a vector's 1 MiB of zeros was a fault per
+  // 4 KiB page and 2–3 ms for every file, a 3000-row export too)
+  explicit FileSource(const std::string& file) : file_(file), buf_(std::make_unique_for_overwrite<char[]>(kChunk)) {
     if (file == "-") {  // standard input: a pipe from a logic analyser, or a file redirected
       fd_ = STDIN_FILENO;
       owned_ = false;
@@ -52,15 +53,15 @@ class FileSource : public ByteSource {
 
   std::string_view next() override {
     while (true) {
-      ssize_t r = ::read(fd_, buf_.data(), buf_.size());
-      if (r >= 0) return {buf_.data(), static_cast<std::size_t>(r)};
+      ssize_t r = ::read(fd_, buf_.get(), kChunk);
+      if (r >= 0) return {buf_.get(), static_cast<std::size_t>(r)};
       if (errno != EINTR) os_error(file_, "cannot read");
     }
   }
 
  private:
   std::string file_;
-  std::vector<char> buf_;
+  std::unique_ptr<char[]> buf_;
   int fd_ = -1;
   bool owned_ = true;
 };
