@@ -84,13 +84,14 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
   void on_levels(std::size_t probe, const AnalogLevels& l) override {
     if (probe < state_probe_ && !l.bimodal)  // either line's (the state signal is digital)
       r_.doubts.push_back(fmt::format(
-          "levels: the amplitude histogram has no two clear modes (separability {:.2f}, a clean line gives above {:.2f}): "
-          "the bits were read at a reference that may not be between a line's two levels", l.separability, kBimodal));
+          "levels: {}the amplitude histogram has no two clear modes (separability {:.2f}, a clean line gives above {:.2f}): "
+          "the bits were read at a reference that may not be between a line's two levels",
+          on_line(probe), l.separability, kBimodal));
   }
   void on_edge_metrics(std::size_t probe, const EdgeMetrics& m) override {
     if (probe >= state_probe_ || m.transition < 0) return;
-    transitions_ += static_cast<double>(m.transition);
-    ++edges_;
+    transitions_[probe] += static_cast<double>(m.transition);
+    ++edges_[probe];
   }
   void on_doubt(std::string_view figure, const std::string& reason, std::uint32_t line) override {
     r_.doubts.push_back(line ? fmt::format("{}: {} (line {})", figure, reason, line) : fmt::format("{}: {}", figure, reason));
@@ -149,11 +150,19 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
     parser(0).finish();
     if (uart2_) parser(1).finish();
     // a bit is sampled at its centre: an edge that takes a good part of a
-    // bit to settle leaves the centre's level to chance
+    // bit to settle leaves the centre's level to chance. Each line on its
+    // own: a slow line averaged with a fast one was not said at all.
     const double bit = uart_ && uart_->bit_ticks() > 0 ? uart_->bit_ticks() : bit_;
-    if (edges_ && bit > 0 && transitions_ / static_cast<double>(edges_) > kSlowEdge * bit)
-      r_.doubts.push_back(fmt::format("edges: a 10–90 % transition takes {:.0f} % of a bit on average, so a bit's centre "
-                                      "may fall on an edge", 100 * transitions_ / static_cast<double>(edges_) / bit));
+    for (std::size_t k = 0; k < 2; ++k) {
+      const double mean = edges_[k] ? transitions_[k] / static_cast<double>(edges_[k]) : 0;
+      if (bit > 0 && mean > kSlowEdge * bit)
+        r_.doubts.push_back(fmt::format("edges: {}a 10–90 % transition takes {:.0f} % of a bit on average, so a bit's "
+                                        "centre may fall on an edge", on_line(k), 100 * mean / bit));
+    }
+  }
+  // "on RX, " where a line each side was read (the doubt names its line)
+  std::string on_line(std::size_t probe) const {
+    return uart2_ ? fmt::format("on {}, ", probe ? r_.rx_signal : r_.signal) : std::string();
   }
   static constexpr double kSlowEdge = 0.3;  // a transition beyond 30 % of a bit
 
@@ -225,8 +234,8 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
   dxl::ServoModel model_;
   std::vector<dxl::GoalWrite> goals_;
   Tick wire_free_ = 0;
-  double transitions_ = 0;
-  std::uint64_t edges_ = 0;
+  std::array<double, 2> transitions_{};  // each line's 10–90 % times, added
+  std::array<std::uint64_t, 2> edges_{};
   int state_ = -1;
   bool started_ = false;
 };

@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <set>
+#include <sstream>
 
 #include "servoscope/check/serial_check.hpp"
 #include "servoscope/generate/dynamixel_line.hpp"
@@ -352,6 +353,59 @@ TEST(DynamixelRoundTrip, AScopeRecordThroughItsEdges) {
     if (rise > 1e-7) {
       ASSERT_EQ(r.doubts.size(), 1u);
       EXPECT_EQ(r.doubts[0].rfind("edges: a 10–90 % transition takes 4", 0), 0u) << r.doubts[0];
+    }
+  }
+}
+
+// A scope on both sides of a bus, one probe each: a slow edge on the
+// servo's side alone is said, and of that line. Judged on both lines
+// together, its 40 % of a bit had averaged with the controller's 5 % into a
+// figure under the 30 % that calls a bit's centre in doubt: a pass.
+TEST(DynamixelRoundTrip, AScopeOnEachLineJudgesEachLinesEdges) {
+  const Spec spec = dynamixel_spec(1e6);
+  const DynamixelPlan plan = plan_dynamixel(parse_schedule("0.002s state=7", "--schedule"), spec, {}, 0, false, true);
+  auto lane = [&](int k, double rise) {
+    const std::string path = (test::temp_dir() / fmt::format("lane-{}-{}.csv", k, rise)).string();
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    WaveOptions w;
+    w.sample_interval = 50'000'000;  // 20 MS/s
+    w.rise_time = rise;
+    w.noise = 0.05;
+    w.seed = static_cast<std::uint64_t>(k + 1);
+    make_wave_writer("generic")->write(f, draw_line(plan, k), w);
+    std::fclose(f);
+    std::vector<std::string> lines;
+    std::istringstream in(test::read_file(path));
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    return lines;
+  };
+  for (const double rx_rise : {50e-9, 400e-9}) {
+    SCOPED_TRACE(rx_rise);
+    // the generic writer's time,servo rows, side by side: time,TX,RX
+    const std::vector<std::string> tx = lane(0, 50e-9), rx = lane(1, rx_rise);
+    ASSERT_EQ(tx.size(), rx.size());
+    std::string csv = "time,TX,RX\n";
+    for (std::size_t i = 1; i < tx.size(); ++i) {
+      const auto a = tx[i].find(','), b = rx[i].find(',');
+      ASSERT_EQ(tx[i].substr(0, a), rx[i].substr(0, b)) << i;  // one time grid
+      csv += tx[i] + rx[i].substr(b) + "\n";
+    }
+    const std::string path = write_file(fmt::format("two-scope-{}.csv", rx_rise), csv);
+    SerialOptions o;
+    o.signal = "TX";
+    o.rx = "RX";
+    o.baud = 1e6;
+    o.response_window = 2'000'000'000'000;
+    const SerialResult r = check_serial(path, o, spec);
+    EXPECT_EQ(r.total(), 0u);
+    EXPECT_EQ(r.statuses, 1u);
+    if (rx_rise < 1e-7) {
+      EXPECT_EQ(r.verdict(), "pass");
+      EXPECT_TRUE(r.doubts.empty()) << r.doubts[0];
+    } else {
+      EXPECT_EQ(r.verdict(), "uncertain");
+      ASSERT_EQ(r.doubts.size(), 1u);
+      EXPECT_EQ(r.doubts[0].rfind("edges: on RX, a 10–90 % transition takes 4", 0), 0u) << r.doubts[0];
     }
   }
 }
