@@ -150,6 +150,9 @@ json summary_object(const SerialCapture& c) {
          {"framing_errors", c.framing_errors}, {"glitches", c.glitches}, {"strays", c.strays}};
   o["edges_baud"] = c.timing.bytes ? json(c.measured_baud()) : json(nullptr);
   o["doubts"] = c.doubts;
+  json warnings = json::array();  // what the reader said of the file (rows skipped, a line low at the end…)
+  for (const auto& w : c.warnings.list()) warnings.push_back({{"line", w.at.line}, {"message", w.message}});
+  o["warnings"] = warnings;
   return o;
 }
 }  // namespace
@@ -212,6 +215,9 @@ void write_serial_text(std::ostream& out, const SerialResult& r, const Spec& spe
     }
   }
   for (std::size_t i = c.doubts.size(); i < r.doubts.size(); ++i) out << "  UNCERTAIN: " << r.doubts[i] << "\n";
+  // the reader's warnings, as a PWM check prints them (a bus check had kept them to itself)
+  for (const auto& w : c.warnings.list()) out << w.to_string() << "\n";
+  if (c.warnings.dropped()) out << fmt::format("{}: … {} more warnings\n", c.file, c.warnings.dropped());
   std::array<std::size_t, kSerialRuleCount> shown{};
   for (const auto& v : r.kept) {
     auto& n = shown[static_cast<std::size_t>(v.rule)];

@@ -149,6 +149,16 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
     }
     parser(0).finish();
     if (uart2_) parser(1).finish();
+    for (std::size_t k = 0; k < 2; ++k) {
+      const std::optional<UartDecoder>& u = k ? uart2_ : uart_;
+      if (!u || !u->low_to_end()) continue;
+      const auto& low = *u->low_to_end();
+      r_.warnings.add({file_, low.line, 0},
+                      fmt::format("{} fell at {:.7f} s and stayed low to the capture's end, {:.3f} ms later: the bus "
+                                  "released or powered down, not read as a byte (a byte's low stop bit would be a "
+                                  "collision)", k ? r_.rx_signal : r_.signal, r_.timescale.seconds(low.at),
+                                  1e3 * r_.timescale.seconds(end - low.at)));
+    }
     // a bit is sampled at its centre: an edge that takes a good part of a
     // bit to settle leaves the centre's level to chance. Each line on its
     // own: a slow line averaged with a fast one was not said at all.

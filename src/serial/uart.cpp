@@ -105,8 +105,12 @@ void UartDecoder::sample_until(Tick t) {
         const double k = std::round(span / bit_);
         if (k >= 1) timing_.add(span / k);
       }
-      ++bytes_;
       state_ = high_ ? State::idle : State::wait_high;
+      if (b.framing_error && b.value == 0 && last_edge_ == start_) {
+        held_low_ = b;  // low all along: does the line rise again?
+        return;
+      }
+      ++bytes_;
       sink_.on_byte(b);
       return;
     }
@@ -117,6 +121,11 @@ void UartDecoder::sample_until(Tick t) {
 void UartDecoder::apply(Tick t, Value v, std::uint32_t line) {
   sample_until(t);
   if (!v.known) {  // x or z: no edge can be trusted across it; a frame in progress is lost
+    if (held_low_) {  // a low frame ended by x: a byte with a low stop bit, as it was sampled
+      ++bytes_;
+      sink_.on_byte(*held_low_);
+      held_low_.reset();
+    }
     state_ = State::unknown;
     return;
   }
@@ -142,7 +151,14 @@ void UartDecoder::apply(Tick t, Value v, std::uint32_t line) {
       last_edge_ = t;
       break;
     case State::wait_high:
-      if (high) state_ = State::idle;
+      if (high) {
+        state_ = State::idle;
+        if (held_low_) {  // it rose: the frame was a byte of 0 with a low stop bit after all
+          ++bytes_;
+          sink_.on_byte(*held_low_);
+          held_low_.reset();
+        }
+      }
       break;
     case State::unknown:
       break;
@@ -152,6 +168,8 @@ void UartDecoder::apply(Tick t, Value v, std::uint32_t line) {
 void UartDecoder::finish(Tick end) {
   if (learn_ && bit_ == 0) learn();
   if (bit_ > 0) sample_until(end + 1);  // a byte whose stop bit the capture does not hold is not given
+  if (held_low_) low_to_end_ = LowToEnd{held_low_->start, held_low_->line};
+  held_low_.reset();
 }
 
 }  // namespace servoscope

@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "servoscope/check/analysis.hpp"
+#include "servoscope/check/serial_check.hpp"
+#include "servoscope/generate/dynamixel_line.hpp"
 #include "support.hpp"
 
 using namespace servoscope;
@@ -144,4 +146,41 @@ TEST(SigrokSession, RefusesWhatItCannotRead) {
   EXPECT_NE(error_of(rate).find("samplerate 'fast'"), std::string::npos) << error_of(rate);
   const std::string nodata = session("nodata.sr", {{"version", "2"}, {"metadata", kMeta8}});
   EXPECT_NE(error_of(nodata, "C").find("no logic-1 or logic-1-1 data"), std::string::npos) << error_of(nodata, "C");
+}
+
+// A Dynamixel bus in a session, as a logic analyser at 8 MHz records it:
+// the packets are the ones the plan wrote, at its times. The line falls when
+// the plan ends and the capture goes on 1 ms (the bus powered down before the
+// recording stopped): said in a warning, and no collision, where it had been
+// read as a byte whose stop bit was low (FAIL collision 1).
+TEST(SigrokSession, ADynamixelBusAndItsLineLowAtTheEnd) {
+  const Spec spec = load_spec(test::source_path("specs/corridor-dynamixel.toml"));
+  const DynamixelPlan plan = plan_dynamixel(parse_schedule("0.06s state=3", "--schedule"), spec, {});
+  const PulseTrain line = draw_line(plan);
+  constexpr Femtos kSample = 125'000'000;  // 8 MHz
+  const Femtos end = line.end + 1'000'000'000'000;
+  std::string samples(static_cast<std::size_t>(end / kSample), '\0');
+  for (const PlannedPulse& p : line.pulses)  // the line's high stretches
+    for (Femtos i = (p.rise + kSample - 1) / kSample; i * kSample < p.fall && i < static_cast<Femtos>(samples.size()); ++i)
+      samples[static_cast<std::size_t>(i)] = 1;
+  ASSERT_EQ(samples.back(), 0);  // low at the end
+  std::map<std::string, std::string> e{
+      {"version", "2"},
+      {"metadata", "[device 1]\ncapturefile=logic-1\ntotal probes=1\nsamplerate=8 MHz\nprobe1=DXL\nunitsize=1\n"}};
+  chunked(e, "logic-1", samples, 1u << 16);
+  const std::string f = session("bus.sr", e);
+  SerialOptions o;
+  const SerialResult r = check_serial(f, o, spec);
+  EXPECT_EQ(r.capture.format, "sigrok-session");
+  EXPECT_EQ(r.verdict(), "pass") << r.total();
+  EXPECT_EQ(r.capture.framing_errors, 0u);
+  EXPECT_EQ(r.instructions + r.statuses, plan.packets.size());
+  EXPECT_EQ(r.goals, 3u);
+  ASSERT_EQ(r.capture.warnings.list().size(), 1u);
+  EXPECT_NE(r.capture.warnings.list()[0].message.find("DXL fell at 0.0620000 s and stayed low to the capture's end, 1.000 ms later"),
+            std::string::npos)
+      << r.capture.warnings.list()[0].message;
+  // the status delay as planned: each status 500 µs after its instruction's end
+  ASSERT_EQ(r.response.count(), 3u);
+  EXPECT_NEAR(r.capture.timescale.seconds_f(r.response.mean()), 500e-6, 125e-9);
 }

@@ -115,6 +115,36 @@ TEST(Uart, ALowStopBitIsAFramingErrorAndAShortDipNoByte) {
   EXPECT_EQ(sink.glitches.size(), 1u);
 }
 
+// A line that falls and stays low is a byte of 0 with a low stop bit only
+// if it rises again; low to the capture's end it is the bus released or
+// powered down (a logic analyser still recording), said and never a byte.
+TEST(Uart, ALineLowToTheEndIsNoByte) {
+  for (const bool rises : {true, false}) {
+    SCOPED_TRACE(rises);
+    Line line;
+    line.byte(0x42);
+    line.level(line.t, false);  // falls 10 bits after the byte's start, at 2000
+    if (rises) line.level(line.t + 30 * line.bit, true);
+    line.t += 40 * line.bit;
+    Bytes sink;
+    UartDecoder d(100, sink);
+    line.feed(d);
+    ASSERT_EQ(sink.got.size(), rises ? 2u : 1u);
+    EXPECT_EQ(sink.got[0].value, 0x42);
+    if (rises) {
+      EXPECT_TRUE(sink.got[1].framing_error);  // held low through its stop bit: two drivers, or a break
+      EXPECT_EQ(sink.got[1].value, 0);
+      EXPECT_EQ(sink.got[1].start, 2000);
+      EXPECT_FALSE(d.low_to_end());
+    } else {
+      ASSERT_TRUE(d.low_to_end());
+      EXPECT_EQ(d.low_to_end()->at, 2000);
+      EXPECT_EQ(d.low_to_end()->line, 2000u);  // Line gives each change its time as its line
+    }
+    EXPECT_EQ(d.bytes(), sink.got.size());
+  }
+}
+
 TEST(Uart, ALineFirstSeenLowWaitsForItsIdleLevel) {
   // the capture opens in the middle of a byte: no start bit is assumed
   Bytes sink;
@@ -693,6 +723,30 @@ TEST(DecodeCommand, ListsPacketsAndRefusesNonsense) {
   auto pwm = run_servoscope("check '" + dir + "/d.csv' --spec specs/corridor-dynamixel.toml --sensors x.csv");
   EXPECT_EQ(pwm.status, 2);
   EXPECT_NE(pwm.err.find("does not apply to a [dynamixel] spec"), std::string::npos) << pwm.err;
+}
+
+// What the reader warned of a bus's file is in the check's report, text
+// and JSON, as in a PWM check's (a bus check had kept it to itself): here a
+// row without a value, which the logic CSV reader skips.
+TEST(CheckCommand, ABusCheckSaysWhatTheReaderWarned) {
+  const std::string dir = test::temp_dir().string();
+  ASSERT_EQ(run_servoscope("generate --spec specs/corridor-dynamixel.toml --schedule '0.05s state=3' --to saleae -o '" + dir +
+                           "/w.csv'").status, 0);
+  std::istringstream in(test::read_file(dir + "/w.csv"));
+  std::string csv;
+  int n = 0;
+  for (std::string l; std::getline(in, l); ++n) {
+    csv += l + "\n";
+    if (n == 3) csv += l.substr(0, l.find(',')) + ",\n";  // line 5: the time of line 4 again, no value
+  }
+  write_file("w2.csv", csv);
+  auto c = run_servoscope("check '" + dir + "/w2.csv' --spec specs/corridor-dynamixel.toml --json '" + dir + "/w2.json'");
+  EXPECT_EQ(c.status, 0) << c.out;  // the row held no change: nothing is lost
+  EXPECT_NE(c.out.find(dir + "/w2.csv:5:13: warning: empty value: row skipped"), std::string::npos) << c.out;
+  const auto j = nlohmann::json::parse(test::read_file(dir + "/w2.json"));
+  ASSERT_EQ(j["files"][0]["warnings"].size(), 1u) << j.dump();
+  EXPECT_EQ(j["files"][0]["warnings"][0]["line"], 5);
+  EXPECT_EQ(j["files"][0]["warnings"][0]["message"], "empty value: row skipped");
 }
 
 TEST(CheckCommand, ABusInJUnitAnnotationsAndTheSummary) {

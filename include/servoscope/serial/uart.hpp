@@ -8,6 +8,7 @@
 #define SERVOSCOPE_HEADER_STAGE SERVOSCOPE_STAGE_SERIAL
 #include "servoscope/base/stage.hpp"
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "servoscope/base/time.hpp"
@@ -56,6 +57,14 @@ class UartDecoder {
     if (bit_ > 0 && held_.empty()) sample_until(t);
   }
 
+  // A line that fell and stayed low to the capture's end: where it fell,
+  // and the source line of that edge (after finish()).
+  struct LowToEnd {
+    Tick at = 0;
+    std::uint32_t line = 0;
+  };
+  const std::optional<LowToEnd>& low_to_end() const { return low_to_end_; }
+
   double bit_ticks() const { return bit_; }      // 0 until known
   bool measured() const { return learn_; }        // the bit time came from the line
   const BitTiming& timing() const { return timing_; }
@@ -78,6 +87,12 @@ class UartDecoder {
   int lane_;
   bool learn_ = false;
   std::vector<Change> held_;  // edges held back while the bit time is learnt
+  // A frame low from its start bit through its stop bit, without an edge:
+  // a byte of 0 with a low stop bit if the line rises again (given then),
+  // or the line released for good if it does not (the bus powered down, or
+  // the probe's channel dropping at the end: never a byte, nor a collision).
+  std::optional<UartByte> held_low_;
+  std::optional<LowToEnd> low_to_end_;
 
   enum class State : std::uint8_t { unknown, idle, frame, wait_high };
   State state_ = State::unknown;
