@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "servoscope/base/diagnostic.hpp"
+#include "servoscope/check/scan.hpp"
 #include "servoscope/para/para.hpp"
 
 namespace servoscope {
@@ -37,6 +38,7 @@ RunFigures run_figures(const FileResult& r) {
     f.width_max = ticks_fs(r, static_cast<double>(r.width.max()));
   }
   if (r.period.count() > 1) f.period_jitter = ticks_fs(r, r.period.stddev());
+  if (r.period.count()) f.period_mean = ticks_fs(r, r.period.mean());
   for (std::size_t i = 0; i < kRuleCount; ++i) f.violations[i] = r.violations.count(static_cast<Rule>(i));
   f.states_known = !r.state_source.empty();
   if (f.states_known)
@@ -115,6 +117,7 @@ class JsonRun {
     }
     const json& p = object(o, "period_s", where);
     if (count(p, "count", where + ".period_s") > 1) f.period_jitter = seconds(p, "stddev", where + ".period_s");
+    if (count(p, "count", where + ".period_s") > 0) f.period_mean = seconds(p, "mean", where + ".period_s");
     if (const auto it = o.find("violation_counts"); it != o.end()) {
       if (!it->is_object()) fail(where + ".violation_counts is not an object");
       for (std::size_t i = 0; i < kRuleCount; ++i) {
@@ -256,6 +259,16 @@ SignalDiff diff_runs(const RunFigures& base, const RunFigures& now, const Spec& 
     const RunFigures* run = k == 0 ? &base : &now;
     const char* which = k == 0 ? "the base run" : "the new run";
     if (run->pulses == 0) d.cannot_tell.push_back(fmt::format("{} has no pulse on {}: nothing to compare", which, run->signal));
+    // a serial line's "pulses" are runs of bits: their widths can stay put
+    // while every byte changes (two buses commanding other goals gave "no
+    // regression"). Its idle stretches outlast the mean period, which the
+    // bits' runs keep short; a servo's widths never do, a glitch or not.
+    if (run->width_min && run->width_max && run->period_mean && *run->width_max > *run->period_mean)
+      if (const double baud = serial_line_baud(seconds_from_femtos(*run->width_min), seconds_from_femtos(*run->width_max)))
+        d.cannot_tell.push_back(fmt::format(
+            "{} looks like a {:.0f} bd serial line on {}, not a servo's pulses: its widths are runs of bits, which do not "
+            "say what it sent (diff does not compare buses; check each run with a [dynamixel] spec)",
+            which, baud, run->signal));
     for (const auto& why : run->doubts) d.cannot_tell.push_back(fmt::format("{} is uncertain: {}", which, why));
   }
   return d;

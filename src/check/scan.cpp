@@ -98,18 +98,19 @@ ScanResult scan_capture(const std::string& file, const AnalysisOptions& options)
                         hi = fmt::format("{:.3g}", r.timescale.seconds(c.width.max()) * 1e3);
       c.why = fmt::format("{} pulses of {} ms every {}", c.width.count(), lo == hi ? lo : lo + "–" + hi,
                           ms(c.period.mean() * r.timescale.tick_seconds()));
-      // a serial line's shortest high run is one bit: a common baud's, and
-      // far shorter than its idle stretches
-      const double shortest = r.timescale.seconds(c.width.min()), longest = r.timescale.seconds(c.width.max());
-      for (const double baud : {1e6, 500e3, 250e3, 115200.0, 57600.0, 19200.0, 9600.0})
-        if (!c.servo && std::fabs(shortest * baud - 1) < 0.05 && longest > 8 * shortest) {
-          c.why += fmt::format("; a {:.0f} bd serial line? try `servoscope decode`", baud);
-          c.serial_baud = baud;
-          break;
-        }
+      if (!c.servo) c.serial_baud = serial_line_baud(r.timescale.seconds(c.width.min()), r.timescale.seconds(c.width.max()));
+      if (c.serial_baud > 0) c.why += fmt::format("; a {:.0f} bd serial line? try `servoscope decode`", c.serial_baud);
     }
   }
   return r;
+}
+
+double serial_line_baud(double shortest_s, double longest_s) {
+  // a serial line's shortest high run is one bit: a common baud's, and far
+  // shorter than its idle stretches
+  for (const double baud : {1e6, 500e3, 250e3, 115200.0, 57600.0, 19200.0, 9600.0})
+    if (std::fabs(shortest_s * baud - 1) < 0.05 && longest_s > 8 * shortest_s) return baud;
+  return 0;
 }
 
 }  // namespace servoscope

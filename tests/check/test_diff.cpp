@@ -170,3 +170,45 @@ TEST(Diff, TheCommandCannotTellOnSilentRuns) {
   EXPECT_NE(gha.out.find("::warning file="), std::string::npos) << gha.out;
   EXPECT_NE(gha.out.find("title=servoscope diff%3A CANNOT TELL"), std::string::npos) << gha.out;
 }
+
+// A serial line's high runs are no servo's pulses: two buses that commanded
+// other goals gave "no regression" (their runs of bits kept their widths).
+// Its shortest run is one bit of a common baud and its idle stretches
+// outlast the mean period; a servo whose record has a 1 µs glitch has the
+// first, never the second, and is compared as before.
+TEST(Diff, ASerialLineCannotTellAndAGlitchedServoIsCompared) {
+  RunFigures bus;
+  bus.file = "bus.csv";
+  bus.signal = "Channel 0";
+  bus.pulses = 82;
+  bus.width_mean = 752 * us;
+  bus.width_min = 1 * us;            // one bit at 1 Mbd
+  bus.width_max = 20'357 * us;       // the line idle between updates
+  bus.period_mean = 756 * us;        // rises a few bits apart inside packets
+  bus.period_jitter = 3'001 * us;
+  const SignalDiff d = diff_runs(bus, bus, Spec{});
+  ASSERT_EQ(d.cannot_tell.size(), 2u);
+  EXPECT_EQ(d.cannot_tell[0].rfind("the base run looks like a 1000000 bd serial line on Channel 0, not a servo's pulses", 0), 0u)
+      << d.cannot_tell[0];
+
+  RunFigures glitched = run(1500 * us);
+  glitched.width_min = 1 * us;  // one glitch among its pulses
+  glitched.period_mean = 19'900 * us;
+  EXPECT_TRUE(diff_runs(glitched, glitched, Spec{}).cannot_tell.empty());
+  RunFigures servo = run(1500 * us);
+  servo.period_mean = 20'000 * us;
+  EXPECT_TRUE(diff_runs(servo, servo, Spec{}).cannot_tell.empty());
+}
+
+// The command on two generated buses (goal 563 for state 3, 307 for
+// state 7): CANNOT TELL, exit 1, where it had said "no regression", exit 0.
+TEST(Diff, TheCommandCannotTellOnTwoBuses) {
+  const std::string dir = test::temp_dir().string();
+  for (int state : {3, 7})
+    ASSERT_EQ(test::run_servoscope(fmt::format("generate --spec specs/corridor-dynamixel.toml --schedule '0.06s state={}' "
+                                               "--to saleae -o '{}/bus{}.csv'", state, dir, state)).status, 0);
+  auto r = test::run_servoscope(fmt::format("diff '{0}/bus3.csv' '{0}/bus7.csv'", dir));
+  EXPECT_EQ(r.status, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("signal Channel 0: CANNOT TELL"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the new run looks like a 1000000 bd serial line on Channel 0"), std::string::npos) << r.out;
+}

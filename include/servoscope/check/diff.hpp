@@ -24,6 +24,7 @@ struct RunFigures {
   std::uint64_t pulses = 0;
   std::optional<Femtos> width_mean, width_min, width_max;  // nullopt: no pulse
   std::optional<Femtos> period_jitter;                     // the period's standard deviation
+  std::optional<Femtos> period_mean;
   std::array<std::uint64_t, kRuleCount> violations{};
   bool states_known = false;
   struct State {

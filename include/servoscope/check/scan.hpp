@@ -42,4 +42,9 @@ inline constexpr std::size_t kMaxScanned = 256;
 ScanResult scan_capture(const std::string& file, const AnalysisOptions& options);
 bool servo_like(const ChannelScan& c, Timescale ts, const Spec* spec);
 
+// The common baud (1 Mbd down to 9600 bd) of which `shortest_s` is one bit,
+// within 5 %, when the longest high run (an idle stretch) is more than eight
+// times it: the high runs of a serial line, not a pulse train. Else 0.
+double serial_line_baud(double shortest_s, double longest_s);
+
 }  // namespace servoscope
