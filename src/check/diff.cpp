@@ -261,10 +261,10 @@ SignalDiff diff_runs(const RunFigures& base, const RunFigures& now, const Spec& 
     if (run->pulses == 0) d.cannot_tell.push_back(fmt::format("{} has no pulse on {}: nothing to compare", which, run->signal));
     // a serial line's "pulses" are runs of bits: their widths can stay put
     // while every byte changes (two buses commanding other goals gave "no
-    // regression"). Its idle stretches outlast the mean period, which the
-    // bits' runs keep short; a servo's widths never do, a glitch or not.
-    if (run->width_min && run->width_max && run->period_mean && *run->width_max > *run->period_mean)
-      if (const double baud = serial_line_baud(seconds_from_femtos(*run->width_min), seconds_from_femtos(*run->width_max)))
+    // regression")
+    if (run->width_min && run->width_max && run->width_mean && run->period_mean && *run->period_mean > 0)
+      if (const double baud = serial_line_baud(seconds_from_femtos(*run->width_min), seconds_from_femtos(*run->width_max),
+                                               static_cast<double>(*run->width_mean) / static_cast<double>(*run->period_mean)))
         d.cannot_tell.push_back(fmt::format(
             "{} looks like a {:.0f} bd serial line on {}, not a servo's pulses: its widths are runs of bits, which do not "
             "say what it sent (diff does not compare buses; check each run with a [dynamixel] spec)",

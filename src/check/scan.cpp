@@ -98,16 +98,19 @@ ScanResult scan_capture(const std::string& file, const AnalysisOptions& options)
                         hi = fmt::format("{:.3g}", r.timescale.seconds(c.width.max()) * 1e3);
       c.why = fmt::format("{} pulses of {} ms every {}", c.width.count(), lo == hi ? lo : lo + "–" + hi,
                           ms(c.period.mean() * r.timescale.tick_seconds()));
-      if (!c.servo) c.serial_baud = serial_line_baud(r.timescale.seconds(c.width.min()), r.timescale.seconds(c.width.max()));
+      if (!c.servo)
+        c.serial_baud = serial_line_baud(r.timescale.seconds(c.width.min()), r.timescale.seconds(c.width.max()),
+                                         c.width.mean() / c.period.mean());
       if (c.serial_baud > 0) c.why += fmt::format("; a {:.0f} bd serial line? try `servoscope decode`", c.serial_baud);
     }
   }
   return r;
 }
 
-double serial_line_baud(double shortest_s, double longest_s) {
+double serial_line_baud(double shortest_s, double longest_s, double duty) {
   // a serial line's shortest high run is one bit: a common baud's, and far
   // shorter than its idle stretches
+  if (!(duty >= 0.5)) return 0;
   for (const double baud : {1e6, 500e3, 250e3, 115200.0, 57600.0, 19200.0, 9600.0})
     if (std::fabs(shortest_s * baud - 1) < 0.05 && longest_s > 8 * shortest_s) return baud;
   return 0;

@@ -173,9 +173,10 @@ TEST(Diff, TheCommandCannotTellOnSilentRuns) {
 
 // A serial line's high runs are no servo's pulses: two buses that commanded
 // other goals gave "no regression" (their runs of bits kept their widths).
-// Its shortest run is one bit of a common baud and its idle stretches
-// outlast the mean period; a servo whose record has a 1 µs glitch has the
-// first, never the second, and is compared as before.
+// Its shortest run is one bit of a common baud, its longest an idle stretch,
+// and it is high most of the time; a servo whose record has a 1 µs glitch,
+// or a LIDAR-Lite's PWM (18 µs to 669 ms, the real capture's figures), has
+// the first two, not the third, and is compared as before.
 TEST(Diff, ASerialLineCannotTellAndAGlitchedServoIsCompared) {
   RunFigures bus;
   bus.file = "bus.csv";
@@ -198,6 +199,24 @@ TEST(Diff, ASerialLineCannotTellAndAGlitchedServoIsCompared) {
   RunFigures servo = run(1500 * us);
   servo.period_mean = 20'000 * us;
   EXPECT_TRUE(diff_runs(servo, servo, Spec{}).cannot_tell.empty());
+  RunFigures lidar = run(2'151 * us);
+  lidar.width_min = 18 * us;
+  lidar.width_max = 669'108 * us;
+  lidar.period_mean = 11'097 * us;
+  EXPECT_TRUE(diff_runs(lidar, lidar, Spec{}).cannot_tell.empty());
+}
+
+// The LIDAR-Lite's PWM, as the Saleae recorded it, against itself: no
+// regression, every shift 0 (it had been taken for a 57 600 bd serial line).
+TEST(Diff, ARealPwmWithAShortPulseIsCompared) {
+  const std::string dir = test::real_captures();
+  if (dir.empty()) GTEST_SKIP() << "../shared/real-captures is absent";
+  const std::string f = dir + "/saleae-pwm/lidarlite_5mhz.vcd";
+  auto r = test::run_servoscope(fmt::format("diff '{0}' '{0}'", f));
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("signal libsigrok.PWM: no regression"), std::string::npos) << r.out;
+  auto s = test::run_servoscope(fmt::format("scan '{}'", f));
+  EXPECT_EQ(s.out.find("serial line"), std::string::npos) << s.out;
 }
 
 // The command on two generated buses (goal 563 for state 3, 307 for

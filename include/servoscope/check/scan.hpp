@@ -44,7 +44,10 @@ bool servo_like(const ChannelScan& c, Timescale ts, const Spec* spec);
 
 // The common baud (1 Mbd down to 9600 bd) of which `shortest_s` is one bit,
 // within 5 %, when the longest high run (an idle stretch) is more than eight
-// times it: the high runs of a serial line, not a pulse train. Else 0.
-double serial_line_baud(double shortest_s, double longest_s);
+// times it and the line is high at least half the time (`duty`: mean width
+// over mean period; a UART idles high): the high runs of a serial line, not
+// a pulse train. Else 0. A PWM with one short pulse has the first two (a
+// LIDAR-Lite's 18 µs against 669 ms, 57 600 bd's bit within 4 %), not the third.
+double serial_line_baud(double shortest_s, double longest_s, double duty);
 
 }  // namespace servoscope
