@@ -222,7 +222,7 @@ SignalDiff diff_runs(const RunFigures& base, const RunFigures& now, const Spec& 
     }
     d.changes.push_back(c);
   }
-  d.changes.push_back({"signal", "pulses", static_cast<Femtos>(base.pulses), static_cast<Femtos>(now.pulses), 0, false, false, "a count"});
+  d.changes.push_back({"signal", "pulses", static_cast<Femtos>(base.pulses), static_cast<Femtos>(now.pulses), 0, false, false, "a count", true});
   if (per_state) {
     auto find = [](const RunFigures& f, int id) -> const RunFigures::State* {
       for (const auto& s : f.states)
@@ -238,7 +238,7 @@ SignalDiff diff_runs(const RunFigures& base, const RunFigures& now, const Spec& 
         // a state one run shows and the other does not: its timing can no
         // longer be shown unchanged, and the firmware's behaviour changed
         FigureChange c{scope, "seen", b ? std::optional<Femtos>(static_cast<Femtos>(b->judged)) : std::nullopt,
-                       n ? std::optional<Femtos>(static_cast<Femtos>(n->judged)) : std::nullopt, 0, true, true, ""};
+                       n ? std::optional<Femtos>(static_cast<Femtos>(n->judged)) : std::nullopt, 0, true, true, "", true};
         c.note = (b && b->mean) ? "judged in the base run, not in the new one" : "judged in the new run, not in the base one";
         d.changes.push_back(c);
         continue;
@@ -249,10 +249,11 @@ SignalDiff diff_runs(const RunFigures& base, const RunFigures& now, const Spec& 
     }
   }
   for (std::size_t i = 0; i < kRuleCount; ++i)
-    d.violation_change[i] = static_cast<std::int64_t>(now.violations[i]) - static_cast<std::int64_t>(base.violations[i]);
+    d.violation_change.emplace_back(rule_name(static_cast<Rule>(i)),
+                                    static_cast<std::int64_t>(now.violations[i]) - static_cast<std::int64_t>(base.violations[i]));
   d.regression = false;
   for (const auto& c : d.changes) d.regression = d.regression || c.regression;
-  for (auto v : d.violation_change) d.regression = d.regression || v > 0;
+  for (const auto& [rule, v] : d.violation_change) d.regression = d.regression || v > 0;
   // what the evidence cannot show: unchanged figures prove nothing when
   // there were none, or when check doubted them
   for (int k = 0; k < 2; ++k) {
@@ -267,7 +268,7 @@ SignalDiff diff_runs(const RunFigures& base, const RunFigures& now, const Spec& 
                                                static_cast<double>(*run->width_mean) / static_cast<double>(*run->period_mean)))
         d.cannot_tell.push_back(fmt::format(
             "{} looks like a {:.0f} bd serial line on {}, not a servo's pulses: its widths are runs of bits, which do not "
-            "say what it sent (diff does not compare buses; check each run with a [dynamixel] spec)",
+            "say what it sent (with a [dynamixel] spec, diff compares the bus itself)",
             which, baud, run->signal));
     for (const auto& why : run->doubts) d.cannot_tell.push_back(fmt::format("{} is uncertain: {}", which, why));
   }

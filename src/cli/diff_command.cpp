@@ -21,7 +21,7 @@ namespace servoscope::cli {
 namespace {
 
 struct DiffOptions {
-  std::string base, now, spec;
+  std::string base, now, spec, rx;
   CaptureOptions capture;
   std::string state_signal, states, sensors;
   bool infer_states = false;
@@ -63,11 +63,49 @@ RunRead read_run(const std::string& path, AnalysisOptions a, bool plot) {
   return r;
 }
 
+// One signal each: compared whatever their names; else signal by signal.
+std::vector<SignalDiff> pair_runs(const DiffOptions& o, const std::vector<RunFigures>& base,
+                                  const std::vector<RunFigures>& now, const Spec& limits) {
+  if (base.size() == 1 && now.size() == 1) return {diff_runs(base[0], now[0], limits)};
+  std::vector<SignalDiff> diffs;
+  for (const auto& n : now) {
+    const RunFigures* b = nullptr;
+    for (const auto& c : base)
+      if (c.signal == n.signal && (!b || c.file == n.file)) b = &c;
+    if (!b) throw InputError({o.base, 0, 0}, fmt::format("holds no signal '{}' of {} to compare it with", n.signal, o.now));
+    diffs.push_back(diff_runs(*b, n, limits));
+  }
+  if (base.size() != now.size())
+    std::fprintf(stderr, "servoscope: warning: %s holds %zu signals, %s %zu: the signals of %s are compared\n", o.base.c_str(),
+                 base.size(), o.now.c_str(), now.size(), o.now.c_str());
+  return diffs;
+}
+
+// A Dynamixel bus, each run a capture checked against its [dynamixel] spec.
+std::vector<SignalDiff> diff_bus_runs(const DiffOptions& o, const Spec& spec) {
+  if (!o.plot.empty())
+    throw CLI::ValidationError("--plot", "overlays pulse widths; a bus's goal positions are drawn by `servoscope plot FILE --spec SPEC`");
+  if (!o.states.empty() || !o.sensors.empty() || o.infer_states)
+    throw CLI::ValidationError("--states", "a bus's states come from a state signal of its capture (--state-signal)");
+  for (const std::string& f : {o.base, o.now})
+    if (f != "-" && is_run_json(f))
+      throw InputError({f, 0, 0}, "a bus is compared from its two captures: diff does not read the JSON of a bus check");
+  SerialOptions so;
+  so.signal = o.capture.signal;
+  so.format = o.capture.format;
+  so.rx = o.rx;
+  so.state_signal = o.state_signal;
+  so.analog = analysis_options(o.capture).analog;
+  return {diff_buses(check_serial(o.base, so, spec), check_serial(o.now, so, spec), spec)};
+}
+
 int run(const DiffOptions& o) {
   if (o.base == "-" && o.now == "-") throw CLI::ValidationError("diff", "standard input (-) can be read once: give one of the runs as a file");
   std::optional<Spec> spec;
   if (!o.spec.empty()) spec = load_spec(o.spec);
   const Spec limits = spec ? *spec : Spec{};  // no spec: the [regression] defaults
+  const bool bus = spec && spec->dynamixel;
+  if (!bus && !o.rx.empty()) throw CLI::ValidationError("--rx", "is a Dynamixel bus's second line: give a spec with [dynamixel]");
   AnalysisOptions a = analysis_options(o.capture);
   a.spec = spec ? &*spec : nullptr;
   a.state_signal = o.state_signal;
@@ -79,35 +117,29 @@ int run(const DiffOptions& o) {
   if (!o.json.empty()) json = OutputFile(o.json);
   if (!o.junit.empty()) junit = OutputFile(o.junit);
   const bool annotate = annotations_wanted(o.annotations, o.quiet, o.json == "-");  // a conflict is refused before any work
-  if (!o.plot.empty()) check_plot_directory(o.plot);
-  const RunRead base_run = read_run(o.base, a, !o.plot.empty()), now_run = read_run(o.now, a, !o.plot.empty());
-  const std::vector<RunFigures>& base = base_run.figures;
-  const std::vector<RunFigures>& now = now_run.figures;
-
-  // one signal each: compared whatever their names; else signal by signal
+  if (!o.plot.empty() && !bus) check_plot_directory(o.plot);
   std::vector<SignalDiff> diffs;
-  if (base.size() == 1 && now.size() == 1) {
-    diffs.push_back(diff_runs(base[0], now[0], limits));
+  RunRead base_run, now_run;
+  if (bus) {
+    diffs = diff_bus_runs(o, *spec);
   } else {
-    for (const auto& n : now) {
-      const RunFigures* b = nullptr;
-      for (const auto& c : base)
-        if (c.signal == n.signal && (!b || c.file == n.file)) b = &c;
-      if (!b)
-        throw InputError({o.base, 0, 0}, fmt::format("holds no signal '{}' of {} to compare it with", n.signal, o.now));
-      diffs.push_back(diff_runs(*b, n, limits));
-    }
-    if (base.size() != now.size())
-      std::fprintf(stderr, "servoscope: warning: %s holds %zu signals, %s %zu: the signals of %s are compared\n", o.base.c_str(),
-                   base.size(), o.now.c_str(), now.size(), o.now.c_str());
+    base_run = read_run(o.base, a, !o.plot.empty());
+    now_run = read_run(o.now, a, !o.plot.empty());
+    diffs = pair_runs(o, base_run.figures, now_run.figures, limits);
   }
   bool regression = false;  // or a diff that cannot tell: exit 1 either way
   for (const auto& d : diffs) regression = regression || d.regression || d.uncertain();
   if (!o.quiet && !json.is_stdout()) {
-    std::cout << fmt::format("limits{}: mean width ±{:g} µs, shortest and longest ±{:g} µs, period jitter +{:g} µs\n",
-                             spec ? " (" + o.spec + " [regression])" : " (defaults; a spec's [regression] sets them)",
-                             seconds_from_femtos(limits.max_mean_shift) * 1e6, seconds_from_femtos(limits.max_extreme_shift) * 1e6,
-                             seconds_from_femtos(limits.max_jitter_increase) * 1e6);
+    const std::string from = spec ? " (" + o.spec + " [regression])" : " (defaults; a spec's [regression] sets them)";
+    if (bus)
+      std::cout << fmt::format("limits{}: goal positions exact, update period ±{:g} µs, update jitter +{:g} µs\n", from,
+                               seconds_from_femtos(limits.max_mean_shift) * 1e6,
+                               seconds_from_femtos(limits.max_jitter_increase) * 1e6);
+    else
+      std::cout << fmt::format("limits{}: mean width ±{:g} µs, shortest and longest ±{:g} µs, period jitter +{:g} µs\n", from,
+                               seconds_from_femtos(limits.max_mean_shift) * 1e6,
+                               seconds_from_femtos(limits.max_extreme_shift) * 1e6,
+                               seconds_from_femtos(limits.max_jitter_increase) * 1e6);
     write_diff_text(std::cout, diffs, o.all);
   }
   if (json.is_open()) {
@@ -146,6 +178,7 @@ Run setup_diff(CLI::App& app) {
   g->add_option("--states", o->states, "A log of time_s,state rows.");
   g->add_option("--sensors", o->sensors, "A log of the six ultrasonic distances: the states are computed from it.");
   g->add_flag("--infer-states", o->infer_states, "Classify each pulse to the state whose window holds it.");
+  app.add_option("--rx", o->rx, "A [dynamixel] spec: the servo's side on a line of its own (--signal is the controller's).");
   app.add_option("--clock", o->clock, "The MCU clock, for timer registers traced in a VCD (default 16MHz).");
   app.add_option("--json", o->json, "Write the comparison as JSON to this file (- for standard output).");
   app.add_option("--junit", o->junit, "Write JUnit XML: a testcase per judged figure, per signal and state.");
@@ -166,6 +199,10 @@ Run setup_diff(CLI::App& app) {
       "  servoscope diff base.json new.vcd --spec specs/corridor-robot.toml --state-signal PORTD\n"
       "A run with no pulse, or whose evidence check doubted (its verdict uncertain), cannot show that\n"
       "nothing moved: the diff then says CANNOT TELL and why.\n"
+      "With a [dynamixel] spec the runs are captures of the bus: the goal positions (per state with a state\n"
+      "signal; any change is a regression), the update period's mean and jitter, and new violations of\n"
+      "each bus rule are compared:\n"
+      "  servoscope diff old.vcd new.vcd --spec specs/corridor-dynamixel.toml --signal UDR0 --state-signal PORTD\n"
       "Exit status: 0 no regression on sound evidence, 1 a regression or cannot tell, 2 a run that cannot be read.");
   return [o] { return run(*o); };
 }

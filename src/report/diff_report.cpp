@@ -10,7 +10,7 @@
 namespace servoscope {
 namespace {
 
-bool is_count(const FigureChange& c) { return c.figure == "pulses" || c.figure == "seen"; }
+bool is_count(const FigureChange& c) { return c.count; }
 
 std::string figure_text(const FigureChange& c, std::optional<Femtos> v) {
   if (!v) return "-";
@@ -28,16 +28,13 @@ std::string shift_text(const FigureChange& c) {
 std::string limit_text(const FigureChange& c) {
   if (!c.judged || is_count(c)) return c.note;
   const double lim = seconds_from_femtos(c.limit) * 1e6;
-  return c.figure == "period jitter" ? fmt::format("≤ +{:g} µs", lim) : fmt::format("±{:g} µs", lim);
+  return c.figure == "period jitter" || c.figure == "update jitter" ? fmt::format("≤ +{:g} µs", lim) : fmt::format("±{:g} µs", lim);
 }
 
 std::string counts_text(const SignalDiff& d, bool appeared) {
   std::string s;
-  for (std::size_t i = 0; i < kRuleCount; ++i) {
-    const auto v = d.violation_change[i];
-    if (appeared ? v > 0 : v < 0)
-      s += fmt::format("{}{} {}", s.empty() ? "" : ", ", rule_name(static_cast<Rule>(i)), appeared ? v : -v);
-  }
+  for (const auto& [rule, v] : d.violation_change)
+    if (appeared ? v > 0 : v < 0) s += fmt::format("{}{} {}", s.empty() ? "" : ", ", rule, appeared ? v : -v);
   return s;
 }
 
@@ -66,7 +63,9 @@ void write_diff_text(std::ostream& out, const std::vector<SignalDiff>& diffs, bo
     out << fmt::format("  {:<22} {:<15} {:>14} {:>14} {:>13}  {}\n", "", "figure", "base", "new", "shift", "limit");
     for (const auto& c : d.changes) {
       // states whose figures stayed inside their limits are one line each unless --all
-      if (!all_figures && c.scope != "signal" && !c.regression && c.figure != "mean width") continue;
+      if (!all_figures && c.scope != "signal" && !c.regression && c.figure != "mean width" && c.figure != "lowest goal" &&
+          c.figure != "highest goal")
+        continue;
       out << fmt::format("  {:<22} {:<15} {:>14} {:>14} {:>13}  {}{}\n", c.scope, c.figure, figure_text(c, c.base),
                          figure_text(c, c.now), shift_text(c), limit_text(c), c.regression ? "  REGRESSION" : "");
     }
@@ -106,10 +105,9 @@ std::string json_diff(const std::vector<SignalDiff>& diffs) {
       changes.push_back(j);
     }
     json appeared = json::object(), vanished = json::object();
-    for (std::size_t i = 0; i < kRuleCount; ++i) {
-      const auto n = d.violation_change[i];
-      if (n > 0) appeared[std::string(rule_name(static_cast<Rule>(i)))] = n;
-      if (n < 0) vanished[std::string(rule_name(static_cast<Rule>(i)))] = -n;
+    for (const auto& [rule, n] : d.violation_change) {
+      if (n > 0) appeared[rule] = n;
+      if (n < 0) vanished[rule] = -n;
     }
     all.push_back({{"signal", d.signal}, {"base", d.base_file}, {"new", d.new_file}, {"regression", d.regression},
                    {"changes", changes}, {"new_violations", appeared}, {"vanished_violations", vanished},

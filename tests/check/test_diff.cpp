@@ -4,6 +4,9 @@
 
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+#include <set>
+
 #include "servoscope/base/diagnostic.hpp"
 #include "servoscope/check/diff.hpp"
 #include "support.hpp"
@@ -84,7 +87,7 @@ TEST(Diff, JitterNewViolationsAndLostStates) {
   b.violations[static_cast<std::size_t>(Rule::period)] = 3;
   const SignalDiff v = diff_runs(a, b, Spec{});
   EXPECT_TRUE(v.regression);
-  EXPECT_EQ(v.violation_change[static_cast<std::size_t>(Rule::period)], 3);
+  EXPECT_EQ(v.violation_change[static_cast<std::size_t>(Rule::period)], (std::pair<std::string, std::int64_t>{"period", 3}));
   EXPECT_FALSE(diff_runs(b, a, Spec{}).regression);  // vanished violations are an improvement
   const SignalDiff lost = diff_runs(run(1500 * us, {{1, 1500 * us}, {5, 1889 * us}}), run(1500 * us, {{1, 1500 * us}}), Spec{});
   EXPECT_TRUE(lost.regression);
@@ -230,4 +233,50 @@ TEST(Diff, TheCommandCannotTellOnTwoBuses) {
   EXPECT_EQ(r.status, 1) << r.out << r.err;
   EXPECT_NE(r.out.find("signal Channel 0: CANNOT TELL"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("the new run looks like a 1000000 bd serial line on Channel 0"), std::string::npos) << r.out;
+}
+
+// Two buses the generator wrote from two tables (state 7 at 90°, then at
+// 100°: goal 307, then 341): with the [dynamixel] spec, diff compares what
+// the firmware commanded, state by state. State 7's goal moved; state 1's,
+// the update period and the rest did not.
+TEST(Diff, TwoBusesStateByState) {
+  const std::string dir = test::temp_dir().string();
+  std::string table = test::read_file(test::source_path("specs/corridor-dynamixel.toml"));
+  const auto at = table.find("id = 7\n");
+  ASSERT_NE(at, std::string::npos);
+  const auto angle = table.find("angle_deg = 90\n", at);
+  ASSERT_NE(angle, std::string::npos);
+  table.replace(angle, 15, "angle_deg = 100\n");
+  test::write_file("moved.toml", table);
+  const std::string schedule = "--schedule '0.1s state=1; 0.2s state=7' --state-signal PORTD";
+  ASSERT_EQ(test::run_servoscope(fmt::format("generate --spec specs/corridor-dynamixel.toml {} -o '{}/b1.vcd'", schedule, dir)).status, 0);
+  ASSERT_EQ(test::run_servoscope(fmt::format("generate --spec '{0}/moved.toml' {1} -o '{0}/b2.vcd'", dir, schedule)).status, 0);
+  const std::string diff = fmt::format("diff '{0}/b1.vcd' '{0}/b2.vcd' --spec specs/corridor-dynamixel.toml --state-signal PORTD", dir);
+  auto r = test::run_servoscope(diff + " --json -");
+  EXPECT_EQ(r.status, 1) << r.out << r.err;
+  const auto s = nlohmann::json::parse(r.out)["signals"][0];
+  std::set<std::string> moved;
+  for (const auto& c : s["changes"])
+    if (c["regression"].get<bool>())
+      moved.insert(fmt::format("{} {} {}→{}", c["scope"].get<std::string>(), c["figure"].get<std::string>(), c["base"].get<int>(),
+                               c["new"].get<int>()));
+  EXPECT_EQ(moved, (std::set<std::string>{"state 7 QV→⊥ lowest goal 307→341", "state 7 QV→⊥ highest goal 307→341",
+                                          "signal lowest goal 307→341"}))
+      << r.out;
+  for (const auto& c : s["changes"]) {
+    if (c["figure"] == "update period") {
+      EXPECT_TRUE(c["judged"].get<bool>() && !c["regression"].get<bool>()) << c.dump();
+    }
+  }
+  EXPECT_EQ(s["new_violations"], nlohmann::json({{"state-position", s["new_violations"]["state-position"]}}));
+  // the same run: no regression, exit 0
+  EXPECT_EQ(test::run_servoscope(fmt::format("diff '{0}/b1.vcd' '{0}/b1.vcd' --spec specs/corridor-dynamixel.toml "
+                                             "--state-signal PORTD", dir)).status, 0);
+  // what a bus diff does not do is refused: the JSON of a run, an overlay plot
+  auto json_in = test::run_servoscope(fmt::format("diff '{0}/b1.vcd' '{1}' --spec specs/corridor-dynamixel.toml",
+                                                  dir, test::write_file("run.json", "{}")));
+  EXPECT_EQ(json_in.status, 2);
+  EXPECT_NE(json_in.err.find("diff does not read the JSON of a bus check"), std::string::npos) << json_in.err;
+  EXPECT_EQ(test::run_servoscope(diff + " --plot x.svg").status, 2);
+  EXPECT_EQ(test::run_servoscope(fmt::format("diff '{0}/b1.vcd' '{0}/b1.vcd' --rx RXD", dir)).status, 2);
 }

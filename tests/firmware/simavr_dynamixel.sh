@@ -67,3 +67,25 @@ rc=0
 [ "$(json "$out/fault.json" '[s["id"] for s in d["states"] if s["violations"]]')" = "[7]" ] || fail "violations outside state 7"
 [ "$(json "$out/fault.json" '{v["measured"] for v in d["violations"]}')" = "{409.0}" ] || fail "not the 409 the fault writes"
 echo "ok   corridor-dynamixel -DFAULT_STATE7: 13 state-position violations, all in state 7 (409 for 307)"
+
+# diff of the two builds' runs: state 7's goal moved from 307 to 409 (the
+# fault's write), every other state and the update period unchanged; the
+# good run against itself is no regression
+rc=0
+"$bin" diff "$out/corridor-dynamixel.vcd" "$out/corridor-dynamixel-state7.vcd" --spec "$spec" --signal UDR0 \
+  --state-signal PORTD --json "$out/diff.json" >"$out/diff.txt" || rc=$?
+[ "$rc" = 1 ] || { cat "$out/diff.txt" >&2; fail "the diff of the state-7 fault exits $rc, not 1"; }
+/usr/bin/python3 - "$out/diff.json" <<'PY' || fail "the diff's regressions are not state 7's 307 → 409: $(cat "$out/diff.txt")"
+import json, sys
+s = json.load(open(sys.argv[1]))["signals"][0]
+moved = {(c["scope"], c["figure"], c["base"], c["new"]) for c in s["changes"] if c["regression"]}
+assert moved == {("state 7 QV→⊥", "lowest goal", 307, 409), ("state 7 QV→⊥", "highest goal", 307, 409)}, moved
+states = {c["scope"] for c in s["changes"] if c["scope"].startswith("state")}
+assert len(states) == 12, states
+period = [c for c in s["changes"] if c["figure"] == "update period"][0]
+assert period["judged"] and not period["regression"], period
+assert s["new_violations"] == {"state-position": 13}, s["new_violations"]
+PY
+"$bin" diff "$out/corridor-dynamixel.vcd" "$out/corridor-dynamixel.vcd" --spec "$spec" --signal UDR0 --state-signal PORTD \
+  >"$out/same.txt" || { cat "$out/same.txt" >&2; fail "the same run against itself is not 'no regression'"; }
+echo "ok   diff of the two builds: state 7's goal 307 → 409, the other 11 states and the update period unchanged"

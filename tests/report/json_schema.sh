@@ -43,6 +43,8 @@ run check-signals check "$tmp/logic.csv" --signal "Channel 0=$spec" --signal "Ch
 dxl=specs/corridor-dynamixel.toml
 "$bin" generate --spec $dxl --schedule '0.2s state=1; 0.2s state=7' --state-signal PORTD --drop-status 2 -o "$tmp/dxl.vcd" >/dev/null 2>&1
 run check-dynamixel check "$tmp/dxl.vcd" --spec $dxl --signal DXL --state-signal PORTD
+"$bin" generate --spec $dxl --schedule '0.2s state=1; 0.2s state=7' --state-signal PORTD -o "$tmp/dxl-clean.vcd" >/dev/null 2>&1
+"$bin" diff "$tmp/dxl-clean.vcd" "$tmp/dxl.vcd" --spec $dxl --signal DXL --state-signal PORTD --json "$tmp/diff-bus.json" >/dev/null || true
 "$bin" scan captures/simavr/corridor.vcd --json "$tmp/scan.json" >/dev/null
 "$bin" diff captures/simavr/sweep.vcd "$tmp/check-pass.json" --json "$tmp/diff.json" >/dev/null
 "$bin" diff captures/simavr/corridor.vcd "$tmp/check-states.json" --spec specs/corridor-robot.toml --state-signal PORTD \

@@ -10,10 +10,12 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "servoscope/base/time.hpp"
 #include "servoscope/check/analysis.hpp"
+#include "servoscope/check/serial_check.hpp"
 #include "servoscope/check/spec.hpp"
 
 namespace servoscope {
@@ -47,17 +49,19 @@ std::vector<RunFigures> load_run_json(const std::string& path);
 
 struct FigureChange {
   std::string scope;   // "signal", or "state 5 QV→⊤"
-  std::string figure;  // "mean width", "shortest width", "longest width", "period jitter", "pulses", "seen"
+  std::string figure;  // "mean width", "shortest width", "longest width", "period jitter", "pulses", "seen";
+                       // a bus's "lowest goal", "highest goal", "update period", "update jitter", …
   std::optional<Femtos> base, now;  // a figure a run does not have is nullopt
   Femtos limit = 0;    // the largest allowed |shift| (jitter: increase); 0 with judged false
   bool judged = false, regression = false;
   std::string note;    // why it is not judged, or what the regression is
+  bool count = false;  // base and now are a count or a goal position, not femtoseconds
 };
 
 struct SignalDiff {
   std::string signal, base_file, new_file;
   std::vector<FigureChange> changes;
-  std::array<std::int64_t, kRuleCount> violation_change{};  // new − base, per rule
+  std::vector<std::pair<std::string, std::int64_t>> violation_change;  // each rule: new − base
   bool regression = false;
   // Why no "no regression" can be said: a run without a pulse, or a run
   // whose evidence check doubted. Either makes the diff's verdict uncertain.
@@ -72,5 +76,14 @@ struct SignalDiff {
 // table entry is that state's regression, not the signal's); the period's
 // jitter and new violations always count.
 SignalDiff diff_runs(const RunFigures& base, const RunFigures& now, const Spec& limits);
+
+// Two checks of a Dynamixel bus (a spec with [dynamixel]) judged the same
+// way: the goal positions, per state when both runs know the states (any
+// change is a regression: the firmware writes them from its table), the
+// update period's mean (the mean shift limit) and jitter (the jitter
+// increase), and each serial rule's new violations. The status delay is
+// shown, not judged: it is the servo's. A run without a goal write, or
+// whose evidence check doubted, cannot tell.
+SignalDiff diff_buses(const SerialResult& base, const SerialResult& now, const Spec& limits);
 
 }  // namespace servoscope
