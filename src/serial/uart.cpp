@@ -121,11 +121,7 @@ void UartDecoder::sample_until(Tick t) {
 void UartDecoder::apply(Tick t, Value v, std::uint32_t line) {
   sample_until(t);
   if (!v.known) {  // x or z: no edge can be trusted across it; a frame in progress is lost
-    if (held_low_) {  // a low frame ended by x: a byte with a low stop bit, as it was sampled
-      ++bytes_;
-      sink_.on_byte(*held_low_);
-      held_low_.reset();
-    }
+    give_held_low();  // a low frame ended by x: a byte with a low stop bit, as it was sampled
     state_ = State::unknown;
     return;
   }
@@ -153,16 +149,19 @@ void UartDecoder::apply(Tick t, Value v, std::uint32_t line) {
     case State::wait_high:
       if (high) {
         state_ = State::idle;
-        if (held_low_) {  // it rose: the frame was a byte of 0 with a low stop bit after all
-          ++bytes_;
-          sink_.on_byte(*held_low_);
-          held_low_.reset();
-        }
+        give_held_low();  // it rose: the frame was a byte of 0 with a low stop bit after all
       }
       break;
     case State::unknown:
       break;
   }
+}
+
+void UartDecoder::give_held_low() {
+  if (!held_low_) return;
+  ++bytes_;
+  sink_.on_byte(*held_low_);
+  held_low_.reset();
 }
 
 void UartDecoder::finish(Tick end) {

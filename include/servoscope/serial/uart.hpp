@@ -80,6 +80,7 @@ class UartDecoder {
   };
   void apply(Tick t, Value v, std::uint32_t line);
   void sample_until(Tick t);  // every bit centre before t, on the level in force
+  void give_held_low();       // the held low frame, if any, as the byte it was sampled as
   void learn();
 
   double bit_ = 0;
