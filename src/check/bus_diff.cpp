@@ -7,21 +7,112 @@
 
 #include <cmath>
 
+#include "report_json.hpp"
 #include "servoscope/check/diff.hpp"
 #include "servoscope/para/para.hpp"
 
 namespace servoscope {
 namespace {
 
-std::optional<Femtos> as_count(int v, bool have) { return have ? std::optional<Femtos>(v) : std::nullopt; }
+using report_json::json;
+
+std::optional<Femtos> position(int v, bool have) { return have ? std::optional<Femtos>(v) : std::nullopt; }
+
+// A goal position in check's JSON: an integer 0..1023, or null.
+std::optional<Femtos> position(const report_json::Reader& r, const json& o, const char* key, const std::string& where) {
+  const auto it = o.find(key);
+  if (it == o.end() || it->is_null()) return std::nullopt;
+  if (!it->is_number_integer() || it->get<std::int64_t>() < 0 || it->get<std::int64_t>() > 1023)
+    r.fail(fmt::format("{}.{} is not a goal position (0..1023)", where, key));
+  return it->get<std::int64_t>();
+}
 
 }  // namespace
 
-SignalDiff diff_buses(const SerialResult& base, const SerialResult& now, const Spec& limits) {
+BusFigures bus_figures(const SerialResult& r) {
+  BusFigures f;
+  f.file = r.capture.file;
+  f.signal = r.capture.signal;
+  f.goals = r.goals;
+  f.lowest = position(r.min_goal, r.goals > 0);
+  f.highest = position(r.max_goal, r.goals > 0);
+  auto fs = [&](double ticks) {
+    return static_cast<Femtos>(std::llround(ticks * static_cast<double>(r.capture.timescale.fs_per_tick)));
+  };
+  if (r.update.count()) f.update_mean = fs(r.update.mean());
+  if (r.update.count() > 1) f.update_jitter = fs(r.update.stddev());
+  if (r.response.count()) f.status_delay = fs(r.response.mean());
+  f.states_known = !r.state_source.empty();
+  for (std::size_t s = 0; s < f.states.size(); ++s) {
+    const auto& st = r.states[s];
+    f.states[s] = {st.goals, position(st.min, st.goals > 0), position(st.max, st.goals > 0)};
+  }
+  f.violations = r.counts;
+  f.doubts = r.doubts;
+  return f;
+}
+
+BusFigures parse_bus_json(const std::string& text, const std::string& path) {
+  const json doc = report_json::parse(text, path);
+  const report_json::Reader r(path);
+  if (!doc.is_object() || doc.value("protocol", "") != "dynamixel" || !doc.contains("files") || !doc["files"].is_array())
+    r.fail("not the JSON of `servoscope check` with a [dynamixel] spec (docs/schema/dynamixel.schema.json)");
+  if (doc["files"].size() != 1)
+    r.fail(fmt::format("holds {} buses: diff compares one (check each capture to a JSON of its own)", doc["files"].size()));
+  const json& o = doc["files"][0];
+  const std::string where = "files[0]";
+  if (!o.is_object()) r.fail(where + " is not an object");
+  if (o.contains("error"))
+    r.fail(fmt::format("{} records an error, not a run: {}", where, o["error"].is_string() ? o["error"].get<std::string>() : "?"));
+  BusFigures f;
+  for (const char* key : {"file", "signal"})
+    if (!o.contains(key) || !o[key].is_string()) r.fail(fmt::format("{} has no string '{}'", where, key));
+  f.file = o["file"].get<std::string>();
+  f.signal = o["signal"].get<std::string>();
+  f.goals = r.count(o, "goals", where);
+  f.lowest = position(r, o, "goal_min", where);
+  f.highest = position(r, o, "goal_max", where);
+  const json& u = r.object(o, "update_s", where);
+  if (r.count(u, "count", where + ".update_s") > 0) f.update_mean = r.seconds(u, "mean", where + ".update_s");
+  if (r.count(u, "count", where + ".update_s") > 1) f.update_jitter = r.seconds(u, "stddev", where + ".update_s");
+  const json& sd = r.object(o, "status_delay_s", where);
+  if (r.count(sd, "count", where + ".status_delay_s") > 0) f.status_delay = r.seconds(sd, "mean", where + ".status_delay_s");
+  const json& vc = r.object(o, "violation_counts", where);
+  for (std::size_t i = 0; i < kSerialRuleCount; ++i) {
+    const std::string name(serial_rule_name(static_cast<SerialRule>(i)));
+    f.violations[i] = r.count(vc, name.c_str(), where + ".violation_counts");
+  }
+  if (o.contains("state_source") && o["state_source"].is_string()) f.states_known = !o["state_source"].get<std::string>().empty();
+  if (const auto it = o.find("states"); it != o.end()) {
+    if (!it->is_array()) r.fail(where + ".states is not an array");
+    for (const json& s : *it) {
+      if (!s.is_object() || !s.contains("id") || !s["id"].is_number_integer()) r.fail(where + ".states holds an entry without an id");
+      const auto id = s["id"].get<std::int64_t>();
+      if (id < 0 || id > 12) r.fail(fmt::format("{}.states: state {} is not one of 0..12", where, id));
+      const std::string sw = fmt::format("{}.states[{}]", where, id);
+      auto& st = f.states[static_cast<std::size_t>(id)];
+      st.goals = r.count(s, "goals", sw);
+      st.lowest = position(r, s, "min", sw);
+      st.highest = position(r, s, "max", sw);
+    }
+  }
+  if (const auto it = o.find("doubts"); it != o.end()) {
+    if (!it->is_array()) r.fail(where + ".doubts is not an array");
+    for (const json& d : *it) {
+      if (!d.is_string()) r.fail(where + ".doubts holds something other than a sentence");
+      f.doubts.push_back(d.get<std::string>());
+    }
+  }
+  return f;
+}
+
+BusFigures load_bus_json(const std::string& path) { return parse_bus_json(report_json::read(path), path); }
+
+SignalDiff diff_buses(const BusFigures& base, const BusFigures& now, const Spec& limits) {
   SignalDiff d;
-  d.signal = now.capture.signal;
-  d.base_file = base.capture.file;
-  d.new_file = now.capture.file;
+  d.signal = now.signal;
+  d.base_file = base.file;
+  d.new_file = now.file;
   auto goal = [&](const std::string& scope, const char* figure, std::optional<Femtos> b, std::optional<Femtos> n) {
     FigureChange c{scope, figure, b, n, 0, b && n, false, "exact", true};
     if (!c.judged) c.note = "not in both runs";
@@ -33,21 +124,15 @@ SignalDiff diff_buses(const SerialResult& base, const SerialResult& now, const S
     d.changes.push_back(c);
   };
   // the whole run's extremes always (a state the spec does not list has
-  // no figures of its own), each state's too when both runs know the states
-  // (after the signal's figures)
-  goal("signal", "lowest goal", as_count(base.min_goal, base.goals > 0), as_count(now.min_goal, now.goals > 0));
-  goal("signal", "highest goal", as_count(base.max_goal, base.goals > 0), as_count(now.max_goal, now.goals > 0));
+  // no figures of its own); each state's after the signal's figures
+  goal("signal", "lowest goal", base.lowest, now.lowest);
+  goal("signal", "highest goal", base.highest, now.highest);
   // when: the update period's mean within the [regression] mean shift, its
   // jitter within the jitter increase, as a pulse train's
-  auto fs = [](const SerialResult& r, double ticks) {
-    return static_cast<Femtos>(std::llround(ticks * static_cast<double>(r.capture.timescale.fs_per_tick)));
-  };
-  const bool periods = base.update.count() && now.update.count();
   {
-    FigureChange c{"signal", "update period", base.update.count() ? std::optional(fs(base, base.update.mean())) : std::nullopt,
-                   now.update.count() ? std::optional(fs(now, now.update.mean())) : std::nullopt, limits.max_mean_shift,
-                   periods, false, ""};
-    if (!periods) c.note = "not in both runs";
+    FigureChange c{"signal", "update period", base.update_mean, now.update_mean, limits.max_mean_shift,
+                   base.update_mean && now.update_mean, false, ""};
+    if (!c.judged) c.note = "not in both runs";
     else if (std::llabs(*c.now - *c.base) > limits.max_mean_shift) {
       c.regression = true;
       c.note = fmt::format("moved {:+.3f} µs, more than ±{:g} µs", seconds_from_femtos(*c.now - *c.base) * 1e6,
@@ -56,11 +141,9 @@ SignalDiff diff_buses(const SerialResult& base, const SerialResult& now, const S
     d.changes.push_back(c);
   }
   {
-    const bool both = base.update.count() > 1 && now.update.count() > 1;
-    FigureChange c{"signal", "update jitter", base.update.count() > 1 ? std::optional(fs(base, base.update.stddev())) : std::nullopt,
-                   now.update.count() > 1 ? std::optional(fs(now, now.update.stddev())) : std::nullopt,
-                   limits.max_jitter_increase, both, false, ""};
-    if (!both) c.note = "not in both runs";
+    FigureChange c{"signal", "update jitter", base.update_jitter, now.update_jitter, limits.max_jitter_increase,
+                   base.update_jitter && now.update_jitter, false, ""};
+    if (!c.judged) c.note = "not in both runs";
     else if (*c.now - *c.base > limits.max_jitter_increase) {
       c.regression = true;
       c.note = fmt::format("grew {:+.3f} µs, more than {:g} µs", seconds_from_femtos(*c.now - *c.base) * 1e6,
@@ -69,13 +152,10 @@ SignalDiff diff_buses(const SerialResult& base, const SerialResult& now, const S
     d.changes.push_back(c);
   }
   // the servo's answer is the servo's, not the firmware's: shown, not judged
-  d.changes.push_back({"signal", "status delay",
-                       base.response.count() ? std::optional(fs(base, base.response.mean())) : std::nullopt,
-                       now.response.count() ? std::optional(fs(now, now.response.mean())) : std::nullopt, 0, false, false,
-                       "the servo's answer"});
+  d.changes.push_back({"signal", "status delay", base.status_delay, now.status_delay, 0, false, false, "the servo's answer"});
   d.changes.push_back({"signal", "goal writes", static_cast<Femtos>(base.goals), static_cast<Femtos>(now.goals), 0, false,
                        false, "a count", true});
-  if (!base.state_source.empty() && !now.state_source.empty()) {
+  if (base.states_known && now.states_known) {
     for (int id = 0; id <= 12; ++id) {
       const auto& b = base.states[static_cast<std::size_t>(id)];
       const auto& n = now.states[static_cast<std::size_t>(id)];
@@ -88,20 +168,20 @@ SignalDiff diff_buses(const SerialResult& base, const SerialResult& now, const S
         d.changes.push_back(c);
         continue;
       }
-      goal(scope, "lowest goal", b.min, n.min);
-      goal(scope, "highest goal", b.max, n.max);
+      goal(scope, "lowest goal", b.lowest, n.lowest);
+      goal(scope, "highest goal", b.highest, n.highest);
     }
   }
   for (std::size_t i = 0; i < kSerialRuleCount; ++i)
     d.violation_change.emplace_back(serial_rule_name(static_cast<SerialRule>(i)),
-                                    static_cast<std::int64_t>(now.counts[i]) - static_cast<std::int64_t>(base.counts[i]));
+                                    static_cast<std::int64_t>(now.violations[i]) - static_cast<std::int64_t>(base.violations[i]));
   for (const auto& c : d.changes) d.regression = d.regression || c.regression;
   for (const auto& [rule, v] : d.violation_change) d.regression = d.regression || v > 0;
   // what the evidence cannot show: no goal written, or a run check doubted
   for (int k = 0; k < 2; ++k) {
-    const SerialResult& run = k == 0 ? base : now;
+    const BusFigures& run = k == 0 ? base : now;
     const char* which = k == 0 ? "the base run" : "the new run";
-    if (run.goals == 0) d.cannot_tell.push_back(fmt::format("{} has no goal write on {}: nothing to compare", which, run.capture.signal));
+    if (run.goals == 0) d.cannot_tell.push_back(fmt::format("{} has no goal write on {}: nothing to compare", which, run.signal));
     for (const auto& why : run.doubts) d.cannot_tell.push_back(fmt::format("{} is uncertain: {}", which, why));
   }
   return d;

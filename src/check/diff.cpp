@@ -11,6 +11,7 @@
 
 #include "servoscope/base/diagnostic.hpp"
 #include "servoscope/check/scan.hpp"
+#include "report_json.hpp"
 #include "servoscope/para/para.hpp"
 
 namespace servoscope {
@@ -64,32 +65,10 @@ namespace {
 
 using nlohmann::json;
 
-// A JSON value as check writes it; anything else is the file's error.
-class JsonRun {
+// The figures of one entry of check's JSON.
+class JsonRun : public report_json::Reader {
  public:
-  JsonRun(const std::string& path) : path_(path) {}
-  [[noreturn]] void fail(const std::string& msg) const { throw InputError({path_, 0, 0}, msg); }
-
-  std::optional<Femtos> seconds(const json& o, const char* key, const std::string& where) const {
-    const auto it = o.find(key);
-    if (it == o.end() || it->is_null()) return std::nullopt;
-    if (!it->is_number()) fail(fmt::format("{}.{} is not a number", where, key));
-    const double s = it->get<double>();
-    if (!std::isfinite(s) || std::fabs(s) > 9000) fail(fmt::format("{}.{} = {} is not a duration servoscope writes", where, key, s));
-    return femtos_from_seconds(s);
-  }
-  std::uint64_t count(const json& o, const char* key, const std::string& where) const {
-    const auto it = o.find(key);
-    if (it == o.end()) return 0;
-    if (!it->is_number_unsigned() && !(it->is_number_integer() && it->get<std::int64_t>() >= 0))
-      fail(fmt::format("{}.{} is not a count", where, key));
-    return it->get<std::uint64_t>();
-  }
-  const json& object(const json& o, const char* key, const std::string& where) const {
-    const auto it = o.find(key);
-    if (it == o.end() || !it->is_object()) fail(fmt::format("{} has no object '{}': not the JSON of servoscope check", where, key));
-    return *it;
-  }
+  using Reader::Reader;
 
   RunFigures figures(const json& o, std::size_t k) const {
     const std::string where = fmt::format("entry {}", k + 1);
@@ -146,18 +125,16 @@ class JsonRun {
     }
     return f;
   }
-
- private:
-  std::string path_;
 };
 
 }  // namespace
 
-std::vector<RunFigures> parse_run_json(const std::string& text, const std::string& path) {
+namespace report_json {
+
+json parse(const std::string& text, const std::string& path) {
   if (text.size() > (std::size_t{256} << 20)) throw InputError({path, 0, 0}, "a JSON report larger than 256 MiB: not servoscope's");
-  json doc;
   try {
-    doc = json::parse(text);
+    return json::parse(text);
   } catch (const json::parse_error& e) {
     // nlohmann counts bytes; the line and column are found from the offset
     std::uint32_t line = 1, col = 1;
@@ -171,6 +148,43 @@ std::vector<RunFigures> parse_run_json(const std::string& text, const std::strin
   } catch (const json::exception& e) {  // a number beyond a double's range, and the like
     throw InputError({path, 0, 0}, std::string("not JSON servoscope wrote: ") + e.what());
   }
+}
+
+std::string read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({path, 0, 0}, std::string("cannot read: ") + std::strerror(errno));
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+void Reader::fail(const std::string& msg) const { throw InputError({path_, 0, 0}, msg); }
+
+std::optional<Femtos> Reader::seconds(const json& o, const char* key, const std::string& where) const {
+  const auto it = o.find(key);
+  if (it == o.end() || it->is_null()) return std::nullopt;
+  if (!it->is_number()) fail(fmt::format("{}.{} is not a number", where, key));
+  const double s = it->get<double>();
+  if (!std::isfinite(s) || std::fabs(s) > 9000) fail(fmt::format("{}.{} = {} is not a duration servoscope writes", where, key, s));
+  return femtos_from_seconds(s);
+}
+
+std::uint64_t Reader::count(const json& o, const char* key, const std::string& where) const {
+  const auto it = o.find(key);
+  if (it == o.end()) return 0;
+  if (!it->is_number_unsigned() && !(it->is_number_integer() && it->get<std::int64_t>() >= 0))
+    fail(fmt::format("{}.{} is not a count", where, key));
+  return it->get<std::uint64_t>();
+}
+
+const json& Reader::object(const json& o, const char* key, const std::string& where) const {
+  const auto it = o.find(key);
+  if (it == o.end() || !it->is_object()) fail(fmt::format("{} has no object '{}': not the JSON of servoscope check", where, key));
+  return *it;
+}
+
+}  // namespace report_json
+
+std::vector<RunFigures> parse_run_json(const std::string& text, const std::string& path) {
+  const json doc = report_json::parse(text, path);
   JsonRun r(path);
   std::vector<RunFigures> out;
   if (doc.is_array()) {
@@ -182,12 +196,7 @@ std::vector<RunFigures> parse_run_json(const std::string& text, const std::strin
   return out;
 }
 
-std::vector<RunFigures> load_run_json(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, 0}, std::string("cannot read: ") + std::strerror(errno));
-  std::string text((std::istreambuf_iterator<char>(in)), {});
-  return parse_run_json(text, path);
-}
+std::vector<RunFigures> load_run_json(const std::string& path) { return parse_run_json(report_json::read(path), path); }
 
 SignalDiff diff_runs(const RunFigures& base, const RunFigures& now, const Spec& limits) {
   SignalDiff d;

@@ -87,16 +87,18 @@ std::vector<SignalDiff> diff_bus_runs(const DiffOptions& o, const Spec& spec) {
     throw CLI::ValidationError("--plot", "overlays pulse widths; a bus's goal positions are drawn by `servoscope plot FILE --spec SPEC`");
   if (!o.states.empty() || !o.sensors.empty() || o.infer_states)
     throw CLI::ValidationError("--states", "a bus's states come from a state signal of its capture (--state-signal)");
-  for (const std::string& f : {o.base, o.now})
-    if (f != "-" && is_run_json(f))
-      throw InputError({f, 0, 0}, "a bus is compared from its two captures: diff does not read the JSON of a bus check");
   SerialOptions so;
   so.signal = o.capture.signal;
   so.format = o.capture.format;
   so.rx = o.rx;
   so.state_signal = o.state_signal;
   so.analog = analysis_options(o.capture).analog;
-  return {diff_buses(check_serial(o.base, so, spec), check_serial(o.now, so, spec), spec)};
+  // a capture, or the JSON `check --json` wrote for one
+  auto figures = [&](const std::string& f) {
+    return f != "-" && is_run_json(f) ? load_bus_json(f) : bus_figures(check_serial(f, so, spec));
+  };
+  const BusFigures base = figures(o.base);
+  return {diff_buses(base, figures(o.now), spec)};
 }
 
 int run(const DiffOptions& o) {
@@ -199,7 +201,7 @@ Run setup_diff(CLI::App& app) {
       "  servoscope diff base.json new.vcd --spec specs/corridor-robot.toml --state-signal PORTD\n"
       "A run with no pulse, or whose evidence check doubted (its verdict uncertain), cannot show that\n"
       "nothing moved: the diff then says CANNOT TELL and why.\n"
-      "With a [dynamixel] spec the runs are captures of the bus: the goal positions (per state with a state\n"
+      "With a [dynamixel] spec the runs are captures of the bus (or check's JSON of one): the goal positions (per state with a state\n"
       "signal; any change is a regression), the update period's mean and jitter, and new violations of\n"
       "each bus rule are compared:\n"
       "  servoscope diff old.vcd new.vcd --spec specs/corridor-dynamixel.toml --signal UDR0 --state-signal PORTD\n"

@@ -82,9 +82,9 @@ json rule_counts(const SerialResult& r) {
 }
 
 json stats(const SerialCapture& c, const DurationStats& d) {
-  if (d.count() == 0) return json{{"count", 0}, {"min", nullptr}, {"mean", nullptr}, {"max", nullptr}};
+  if (d.count() == 0) return json{{"count", 0}, {"min", nullptr}, {"mean", nullptr}, {"max", nullptr}, {"stddev", nullptr}};
   return json{{"count", d.count()}, {"min", c.timescale.seconds(d.min())}, {"mean", c.timescale.seconds_f(d.mean())},
-              {"max", c.timescale.seconds(d.max())}};
+              {"max", c.timescale.seconds(d.max())}, {"stddev", c.timescale.seconds_f(d.stddev())}};
 }
 
 std::string verdict_word(const SerialResult& r) {

@@ -272,11 +272,33 @@ TEST(Diff, TwoBusesStateByState) {
   // the same run: no regression, exit 0
   EXPECT_EQ(test::run_servoscope(fmt::format("diff '{0}/b1.vcd' '{0}/b1.vcd' --spec specs/corridor-dynamixel.toml "
                                              "--state-signal PORTD", dir)).status, 0);
-  // what a bus diff does not do is refused: the JSON of a run, an overlay plot
+  // the base run as the JSON check wrote for it (what CI keeps): the same figures, the same verdict
+  ASSERT_EQ(test::run_servoscope(fmt::format("check '{0}/b1.vcd' --spec specs/corridor-dynamixel.toml --state-signal PORTD "
+                                             "--json '{0}/b1.json' --quiet", dir)).status, 0);
+  auto from_json = test::run_servoscope(
+      fmt::format("diff '{0}/b1.json' '{0}/b2.vcd' --spec specs/corridor-dynamixel.toml --state-signal PORTD --json -", dir));
+  EXPECT_EQ(from_json.status, 1) << from_json.out << from_json.err;
+  const auto j = nlohmann::json::parse(from_json.out)["signals"][0];
+  ASSERT_EQ(j["changes"].size(), s["changes"].size()) << from_json.out;
+  for (std::size_t i = 0; i < j["changes"].size(); ++i) {
+    const auto& a = j["changes"][i];
+    const auto& b = s["changes"][i];
+    EXPECT_EQ(a["scope"], b["scope"]);
+    EXPECT_EQ(a["figure"], b["figure"]);
+    EXPECT_EQ(a["regression"], b["regression"]) << a.dump() << " " << b.dump();
+    if (a.contains("base")) {
+      EXPECT_EQ(a["base"], b["base"]) << a.dump();
+    }
+    if (a.contains("base_s") && !a["base_s"].is_null()) {
+      EXPECT_NEAR(a["base_s"].get<double>(), b["base_s"].get<double>(), 1e-12) << a.dump();
+    }
+  }
+  EXPECT_EQ(j["new_violations"], s["new_violations"]);
+  // what a bus diff does not do is refused: a JSON not of a bus check, an overlay plot
   auto json_in = test::run_servoscope(fmt::format("diff '{0}/b1.vcd' '{1}' --spec specs/corridor-dynamixel.toml",
                                                   dir, test::write_file("run.json", "{}")));
   EXPECT_EQ(json_in.status, 2);
-  EXPECT_NE(json_in.err.find("diff does not read the JSON of a bus check"), std::string::npos) << json_in.err;
+  EXPECT_NE(json_in.err.find("not the JSON of `servoscope check` with a [dynamixel] spec"), std::string::npos) << json_in.err;
   EXPECT_EQ(test::run_servoscope(diff + " --plot x.svg").status, 2);
   EXPECT_EQ(test::run_servoscope(fmt::format("diff '{0}/b1.vcd' '{0}/b1.vcd' --rx RXD", dir)).status, 2);
 }

@@ -77,13 +77,35 @@ struct SignalDiff {
 // jitter and new violations always count.
 SignalDiff diff_runs(const RunFigures& base, const RunFigures& now, const Spec& limits);
 
-// Two checks of a Dynamixel bus (a spec with [dynamixel]) judged the same
-// way: the goal positions, per state when both runs know the states (any
-// change is a regression: the firmware writes them from its table), the
-// update period's mean (the mean shift limit) and jitter (the jitter
-// increase), and each serial rule's new violations. The status delay is
-// shown, not judged: it is the servo's. A run without a goal write, or
-// whose evidence check doubted, cannot tell.
-SignalDiff diff_buses(const SerialResult& base, const SerialResult& now, const Spec& limits);
+// What a diff compares of one check of a Dynamixel bus (a spec with
+// [dynamixel]): from its capture, or from the JSON check wrote for it.
+struct BusFigures {
+  std::string file, signal;
+  std::uint64_t goals = 0;
+  std::optional<Femtos> lowest, highest;  // goal positions in units (a count, not femtoseconds)
+  std::optional<Femtos> update_mean, update_jitter, status_delay;
+  bool states_known = false;
+  struct State {
+    std::uint64_t goals = 0;  // judged
+    std::optional<Femtos> lowest, highest;
+  };
+  std::array<State, 13> states{};
+  std::array<std::uint64_t, kSerialRuleCount> violations{};
+  std::vector<std::string> doubts;
+};
+BusFigures bus_figures(const SerialResult& r);
+// The one bus of `check --json` output with a [dynamixel] spec
+// (docs/schema/dynamixel.schema.json); InputError for anything else.
+BusFigures parse_bus_json(const std::string& text, const std::string& path);
+BusFigures load_bus_json(const std::string& path);
+
+// Two checks of a bus judged the same way as two pulse trains: the goal
+// positions, per state when both runs know the states (any change is a
+// regression: the firmware writes them from its table), the update
+// period's mean (the mean shift limit) and jitter (the jitter increase),
+// and each bus rule's new violations. The status delay is shown, not
+// judged: it is the servo's. A run without a goal write, or whose evidence
+// check doubted, cannot tell.
+SignalDiff diff_buses(const BusFigures& base, const BusFigures& now, const Spec& limits);
 
 }  // namespace servoscope
