@@ -201,9 +201,9 @@ Run setup_diff(CLI::App& app) {
       "  servoscope diff base.json new.vcd --spec specs/corridor-robot.toml --state-signal PORTD\n"
       "A run with no pulse, or whose evidence check doubted (its verdict uncertain), cannot show that\n"
       "nothing moved: the diff then says CANNOT TELL and why.\n"
-      "With a [dynamixel] spec the runs are captures of the bus (or check's JSON of one): the goal positions (per state with a state\n"
-      "signal; any change is a regression), the update period's mean and jitter, and new violations of\n"
-      "each bus rule are compared:\n"
+      "With a [dynamixel] spec the runs are captures of the bus, or check's JSON of one: the goal\n"
+      "positions (per state with a state signal; any change is a regression), the update period's mean\n"
+      "and jitter, and new violations of each bus rule are compared:\n"
       "  servoscope diff old.vcd new.vcd --spec specs/corridor-dynamixel.toml --signal UDR0 --state-signal PORTD\n"
       "Exit status: 0 no regression on sound evidence, 1 a regression or cannot tell, 2 a run that cannot be read.");
   return [o] { return run(*o); };
