@@ -88,4 +88,15 @@ assert s["new_violations"] == {"state-position": 13}, s["new_violations"]
 PY
 "$bin" diff "$out/corridor-dynamixel.vcd" "$out/corridor-dynamixel.vcd" --spec "$spec" --signal UDR0 --state-signal PORTD \
   >"$out/same.txt" || { cat "$out/same.txt" >&2; fail "the same run against itself is not 'no regression'"; }
+# the good build's check JSON as the base (what a CI job keeps): the same regressions
+rc=0
+"$bin" diff "$out/pass.json" "$out/corridor-dynamixel-state7.vcd" --spec "$spec" --signal UDR0 --state-signal PORTD \
+  --json "$out/diff-json.json" >/dev/null || rc=$?
+[ "$rc" = 1 ] || fail "the diff from the good build's JSON exits $rc, not 1"
+/usr/bin/python3 - "$out/diff.json" "$out/diff-json.json" <<'PY' || fail "the diff from JSON differs from the diff of the captures"
+import json, sys
+a, b = (json.load(open(f))["signals"][0] for f in sys.argv[1:3])
+key = lambda s: sorted((c["scope"], c["figure"], c["regression"]) for c in s["changes"])
+assert key(a) == key(b) and a["new_violations"] == b["new_violations"], (key(a), key(b))
+PY
 echo "ok   diff of the two builds: state 7's goal 307 → 409, the other 11 states and the update period unchanged"
