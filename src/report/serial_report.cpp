@@ -44,9 +44,11 @@ std::string meaning(const dxl::Packet& p) {
     return out;
   };
   if (p.status) {
-    std::string s = p.code ? "status, error: " + error_names(p.code) : "status, no error";
+    // (appended, not "literal" + string: GCC 12 at -O3 warns of a -Wrestrict overlap it imagines)
+    std::string s = p.code ? fmt::format("status, error: {}", error_names(p.code)) : std::string("status, no error");
     if (!p.params.empty() && p.read_address >= 0 && p.ok()) {
-      s += ":" + regs(static_cast<std::uint8_t>(p.read_address), 0, p.params.size());
+      s += ':';
+      s += regs(static_cast<std::uint8_t>(p.read_address), 0, p.params.size());
     } else if (!p.params.empty()) {
       s += ", data";
       for (auto b : p.params) s += fmt::format(" {:02X}", b);
