@@ -177,7 +177,12 @@ SignalDiff diff_buses(const BusFigures& base, const BusFigures& now, const Spec&
                                     static_cast<std::int64_t>(now.violations[i]) - static_cast<std::int64_t>(base.violations[i]));
   for (const auto& c : d.changes) d.regression = d.regression || c.regression;
   for (const auto& [rule, v] : d.violation_change) d.regression = d.regression || v > 0;
-  // what the evidence cannot show: no goal written, or a run check doubted
+  // what the evidence cannot show: no goal written, or a run check doubted;
+  // and without the states, a goal between the run's extremes (state 7's
+  // 307 → 409 among 273..767 had given "no regression")
+  if (!(base.states_known && now.states_known))
+    d.cannot_tell.push_back("without a state signal in both runs only the lowest and highest goal are compared: a goal "
+                            "between them can move unseen (give --state-signal)");
   for (int k = 0; k < 2; ++k) {
     const BusFigures& run = k == 0 ? base : now;
     const char* which = k == 0 ? "the base run" : "the new run";

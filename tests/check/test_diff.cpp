@@ -272,6 +272,13 @@ TEST(Diff, TwoBusesStateByState) {
   // the same run: no regression, exit 0
   EXPECT_EQ(test::run_servoscope(fmt::format("diff '{0}/b1.vcd' '{0}/b1.vcd' --spec specs/corridor-dynamixel.toml "
                                              "--state-signal PORTD", dir)).status, 0);
+  // without the states, state 7's move is between the run's extremes (307..512 then 341..512): it
+  // shows only in the lowest goal here, and a same-run diff cannot say that nothing moved
+  auto stateless = test::run_servoscope(fmt::format("diff '{0}/b1.vcd' '{0}/b1.vcd' --spec specs/corridor-dynamixel.toml", dir));
+  EXPECT_EQ(stateless.status, 1) << stateless.out;
+  EXPECT_NE(stateless.out.find("CANNOT TELL: servoscope.DXL: without a state signal in both runs only the lowest and highest goal"),
+            std::string::npos)
+      << stateless.out;
   // the base run as the JSON check wrote for it (what CI keeps): the same figures, the same verdict
   ASSERT_EQ(test::run_servoscope(fmt::format("check '{0}/b1.vcd' --spec specs/corridor-dynamixel.toml --state-signal PORTD "
                                              "--json '{0}/b1.json' --quiet", dir)).status, 0);
