@@ -203,7 +203,8 @@ Run setup_diff(CLI::App& app) {
       "nothing moved: the diff then says CANNOT TELL and why.\n"
       "With a [dynamixel] spec the runs are captures of the bus, or check's JSON of one: the goal\n"
       "positions (per state with a state signal; any change is a regression), the update period's mean\n"
-      "and jitter, and new violations of each bus rule are compared:\n"
+      "and jitter, and new violations of each bus rule are compared (without a state signal only the\n"
+      "run's extremes, so it cannot tell that nothing moved):\n"
       "  servoscope diff old.vcd new.vcd --spec specs/corridor-dynamixel.toml --signal UDR0 --state-signal PORTD\n"
       "Exit status: 0 no regression on sound evidence, 1 a regression or cannot tell, 2 a run that cannot be read.");
   return [o] { return run(*o); };
