@@ -7,9 +7,9 @@
 
 #include <cmath>
 
+#include "figure_change.hpp"
 #include "report_json.hpp"
 #include "servoscope/check/diff.hpp"
-#include "servoscope/para/para.hpp"
 
 namespace servoscope {
 namespace {
@@ -129,28 +129,9 @@ SignalDiff diff_buses(const BusFigures& base, const BusFigures& now, const Spec&
   goal("signal", "highest goal", base.highest, now.highest);
   // when: the update period's mean within the [regression] mean shift, its
   // jitter within the jitter increase, as a pulse train's
-  {
-    FigureChange c{"signal", "update period", base.update_mean, now.update_mean, limits.max_mean_shift,
-                   base.update_mean && now.update_mean, false, ""};
-    if (!c.judged) c.note = "not in both runs";
-    else if (std::llabs(*c.now - *c.base) > limits.max_mean_shift) {
-      c.regression = true;
-      c.note = fmt::format("moved {:+.3f} µs, more than ±{:g} µs", seconds_from_femtos(*c.now - *c.base) * 1e6,
-                           seconds_from_femtos(limits.max_mean_shift) * 1e6);
-    }
-    d.changes.push_back(c);
-  }
-  {
-    FigureChange c{"signal", "update jitter", base.update_jitter, now.update_jitter, limits.max_jitter_increase,
-                   base.update_jitter && now.update_jitter, false, ""};
-    if (!c.judged) c.note = "not in both runs";
-    else if (*c.now - *c.base > limits.max_jitter_increase) {
-      c.regression = true;
-      c.note = fmt::format("grew {:+.3f} µs, more than {:g} µs", seconds_from_femtos(*c.now - *c.base) * 1e6,
-                           seconds_from_femtos(limits.max_jitter_increase) * 1e6);
-    }
-    d.changes.push_back(c);
-  }
+  d.changes.push_back(figure_change::shift("signal", "update period", base.update_mean, now.update_mean, limits.max_mean_shift));
+  d.changes.push_back(
+      figure_change::growth("signal", "update jitter", base.update_jitter, now.update_jitter, limits.max_jitter_increase));
   // the servo's answer is the servo's, not the firmware's: shown, not judged
   d.changes.push_back({"signal", "status delay", base.status_delay, now.status_delay, 0, false, false, "the servo's answer"});
   d.changes.push_back({"signal", "goal writes", static_cast<Femtos>(base.goals), static_cast<Femtos>(now.goals), 0, false,
@@ -160,12 +141,9 @@ SignalDiff diff_buses(const BusFigures& base, const BusFigures& now, const Spec&
       const auto& b = base.states[static_cast<std::size_t>(id)];
       const auto& n = now.states[static_cast<std::size_t>(id)];
       if (b.goals == 0 && n.goals == 0) continue;
-      const std::string scope = fmt::format("state {} {}", id, para::state_symbol(id));
-      if (b.goals == 0 || n.goals == 0) {
-        // a state one run commands and the other does not: the firmware's behaviour changed
-        FigureChange c{scope, "seen", static_cast<Femtos>(b.goals), static_cast<Femtos>(n.goals), 0, true, true, "", true};
-        c.note = b.goals ? "judged in the base run, not in the new one" : "judged in the new run, not in the base one";
-        d.changes.push_back(c);
+      const std::string scope = figure_change::state_scope(id);
+      if (b.goals == 0 || n.goals == 0) {  // a state one run commands and the other does not
+        d.changes.push_back(figure_change::seen(scope, static_cast<Femtos>(b.goals), static_cast<Femtos>(n.goals), b.goals > 0));
         continue;
       }
       goal(scope, "lowest goal", b.lowest, n.lowest);

@@ -11,8 +11,8 @@
 
 #include "servoscope/base/diagnostic.hpp"
 #include "servoscope/check/scan.hpp"
+#include "figure_change.hpp"
 #include "report_json.hpp"
-#include "servoscope/para/para.hpp"
 
 namespace servoscope {
 namespace {
@@ -20,11 +20,6 @@ namespace {
 std::optional<Femtos> ticks_fs(const FileResult& r, double ticks) {
   return static_cast<Femtos>(std::llround(ticks * static_cast<double>(r.timescale.fs_per_tick)));
 }
-
-std::string state_scope(int id) { return fmt::format("state {} {}", id, para::state_symbol(id)); }
-
-// |a − b| without overflow for any two figures servoscope records (±9223 s)
-Femtos distance(Femtos a, Femtos b) { return a > b ? a - b : b - a; }
 
 }  // namespace
 
@@ -206,31 +201,15 @@ SignalDiff diff_runs(const RunFigures& base, const RunFigures& now, const Spec& 
   const bool per_state = base.states_known && now.states_known;
   auto width = [&](const std::string& scope, const char* figure, std::optional<Femtos> b, std::optional<Femtos> n,
                    Femtos limit, bool judged, const char* why_not) {
-    FigureChange c{scope, figure, b, n, limit, judged && b && n, false, ""};
-    if (!judged) c.note = why_not;
-    else if (!b || !n) c.note = "not in both runs";
-    if (c.judged && distance(*n, *b) > limit) {
-      c.regression = true;
-      c.note = fmt::format("moved {:+.3f} µs, more than ±{:g} µs", seconds_from_femtos(*n - *b) * 1e6,
-                           seconds_from_femtos(limit) * 1e6);
-    }
-    d.changes.push_back(c);
+    d.changes.push_back(judged ? figure_change::shift(scope, figure, b, n, limit)
+                               : FigureChange{scope, figure, b, n, limit, false, false, why_not});
   };
   const char* by_state = "judged per state";
   width("signal", "mean width", base.width_mean, now.width_mean, limits.max_mean_shift, !per_state, by_state);
   width("signal", "shortest width", base.width_min, now.width_min, limits.max_extreme_shift, !per_state, by_state);
   width("signal", "longest width", base.width_max, now.width_max, limits.max_extreme_shift, !per_state, by_state);
-  {
-    FigureChange c{"signal", "period jitter", base.period_jitter, now.period_jitter, limits.max_jitter_increase,
-                   base.period_jitter && now.period_jitter, false, ""};
-    if (!c.judged) c.note = "not in both runs";
-    else if (*now.period_jitter - *base.period_jitter > limits.max_jitter_increase) {
-      c.regression = true;
-      c.note = fmt::format("grew {:+.3f} µs, more than {:g} µs", seconds_from_femtos(*now.period_jitter - *base.period_jitter) * 1e6,
-                           seconds_from_femtos(limits.max_jitter_increase) * 1e6);
-    }
-    d.changes.push_back(c);
-  }
+  d.changes.push_back(
+      figure_change::growth("signal", "period jitter", base.period_jitter, now.period_jitter, limits.max_jitter_increase));
   d.changes.push_back({"signal", "pulses", static_cast<Femtos>(base.pulses), static_cast<Femtos>(now.pulses), 0, false, false, "a count", true});
   if (per_state) {
     auto find = [](const RunFigures& f, int id) -> const RunFigures::State* {
@@ -242,14 +221,11 @@ SignalDiff diff_runs(const RunFigures& base, const RunFigures& now, const Spec& 
       const auto* b = find(base, id);
       const auto* n = find(now, id);
       if (!b && !n) continue;
-      const std::string scope = state_scope(id);
-      if (!b || !n || !b->mean || !n->mean) {
-        // a state one run shows and the other does not: its timing can no
-        // longer be shown unchanged, and the firmware's behaviour changed
-        FigureChange c{scope, "seen", b ? std::optional<Femtos>(static_cast<Femtos>(b->judged)) : std::nullopt,
-                       n ? std::optional<Femtos>(static_cast<Femtos>(n->judged)) : std::nullopt, 0, true, true, "", true};
-        c.note = (b && b->mean) ? "judged in the base run, not in the new one" : "judged in the new run, not in the base one";
-        d.changes.push_back(c);
+      const std::string scope = figure_change::state_scope(id);
+      if (!b || !n || !b->mean || !n->mean) {  // a state one run shows and the other does not
+        d.changes.push_back(figure_change::seen(scope, b ? std::optional<Femtos>(static_cast<Femtos>(b->judged)) : std::nullopt,
+                                                n ? std::optional<Femtos>(static_cast<Femtos>(n->judged)) : std::nullopt,
+                                                b && b->mean));
         continue;
       }
       width(scope, "mean width", b->mean, n->mean, limits.max_mean_shift, true, "");
