@@ -1,5 +1,7 @@
 #include "harness.hpp"
 
+#include "servoscope/avr/timer_pin.hpp"
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -10,6 +12,11 @@
 
 namespace fuzz {
 namespace {
+
+// The timer pin model's ceiling at its old fixed budget (1 Mi changes): a
+// month of servo frames is seconds of honest work, which libFuzzer's 2 s
+// time-out would report as a hang (avr/timer_pin.hpp).
+const bool kPinLimited = (servoscope::TimerPin::limit_changes(servoscope::TimerPin::kMaxChanges), true);
 
 std::uint64_t splitmix(std::uint64_t& s) {
   std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);

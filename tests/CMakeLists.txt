@@ -44,6 +44,7 @@ target_link_libraries(test_sigrok_session PRIVATE PkgConfig::LIBZIP)  # it write
 servoscope_test(measure test_pulse)
 servoscope_test(check test_spec)
 servoscope_test(check test_checker)
+servoscope_test(check test_long_captures)
 servoscope_test(cli test_cli)
 servoscope_test(cli test_trust)
 servoscope_test(cli test_regress)

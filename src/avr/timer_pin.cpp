@@ -15,7 +15,7 @@ std::uint32_t TimerPin::compare() const { return mode_.pwm() ? latched_[out_.uni
 
 void TimerPin::set_pin(std::uint64_t cycle, int level) {
   if (level == pin_) return;
-  if (changes_ >= kMaxChanges) {
+  if (changes_ >= most_changes_ || (changes_ >= kMaxChanges && changes_ - kMaxChanges >= cycle / kCyclesPerChange)) {
     exhausted_ = true;
     exhausted_at_ = cycle;
     running_ = false;

@@ -22,6 +22,13 @@ Tick Timescale::floor_ticks(Femtos d) const {
   return q;
 }
 
+Tick Timescale::floor_ticks_of_ps(Tick ps) const {
+  const __int128 fs = static_cast<__int128>(ps) * 1000;
+  __int128 q = fs / fs_per_tick;
+  if (fs % fs_per_tick != 0 && fs < 0) --q;
+  return static_cast<Tick>(q);
+}
+
 Tick Timescale::ceil_ticks(Femtos d) const {
   Tick q = d / fs_per_tick;
   if (d % fs_per_tick != 0 && d > 0) ++q;
@@ -85,9 +92,48 @@ int decimals_for(double resolution_in_unit, int min_decimals) {
   int d = static_cast<int>(std::ceil(-std::log10(resolution_in_unit) - 1e-9));
   return std::clamp(d, min_decimals, 12);
 }
+
+constexpr double kClockFrom = 3600;  // from an hour on, h:mm:ss
+
+// a double's seconds in femtoseconds, past the 9223 s that 64 bits hold
+__int128 femtos_wide(double seconds) {
+  seconds = std::clamp(seconds, -1e15, 1e15);  // 31 million years: beyond every capture
+  const double whole = std::floor(seconds);
+  return static_cast<__int128>(static_cast<std::int64_t>(whole)) * 1'000'000'000'000'000 +
+         std::llround((seconds - whole) * 1e15);
+}
+}  // namespace
+
+std::string format_clock(__int128 fs, int decimals) {
+  decimals = std::clamp(decimals, 0, 15);
+  std::string out;
+  if (fs < 0) {
+    out.push_back('-');
+    fs = -fs;
+  }
+  __int128 unit = 1;
+  for (int i = decimals; i < 15; ++i) unit *= 10;
+  fs = (fs + unit / 2) / unit;  // in units of 10^-decimals s, rounded half up
+  __int128 per_second = 1;
+  for (int i = 0; i < decimals; ++i) per_second *= 10;
+  const auto frac = static_cast<std::uint64_t>(fs % per_second);
+  auto secs = static_cast<std::uint64_t>(fs / per_second);
+  const std::uint64_t days = secs / 86400, h = secs / 3600 % 24, m = secs / 60 % 60, s = secs % 60;
+  if (days) out += fmt::format("{}d {:02}:{:02}:{:02}", days, h, m, s);
+  else out += fmt::format("{}:{:02}:{:02}", h, m, s);
+  if (decimals) out += fmt::format(".{:0{}}", frac, decimals);
+  return out;
+}
+
+namespace {
+std::string clock_duration(double seconds, double resolution_s, int min_decimals) {
+  // the digits a duration in seconds would have, on the clock's seconds
+  return format_clock(femtos_wide(seconds), decimals_for(resolution_s, min_decimals));
+}
 }  // namespace
 
 std::string format_duration(double seconds, double resolution_s, int min_decimals) {
+  if (std::isfinite(seconds) && std::fabs(seconds) >= kClockFrom) return clock_duration(seconds, resolution_s, min_decimals);
   Unit u = pick_unit(seconds);
   int d = decimals_for(resolution_s * u.scale, min_decimals);
   return trimmed(seconds * u.scale, min_decimals, d) + " " + u.name;
@@ -95,7 +141,16 @@ std::string format_duration(double seconds, double resolution_s, int min_decimal
 
 std::string format_instant(double seconds, double resolution_s) {
   // fixed digits, so that columns of time stamps line up
+  if (std::isfinite(seconds) && std::fabs(seconds) >= kClockFrom) return format_clock(femtos_wide(seconds), decimals_for(resolution_s, 6));
   return fmt::format("{:.{}f} s", seconds, decimals_for(resolution_s, 6));
+}
+
+std::string format_instant(Tick t, Timescale ts, double resolution_s) {
+  const __int128 fs = static_cast<__int128>(t) * ts.fs_per_tick;
+  // under an hour a double holds every digit shown (3600 s in ps is below 2^53)
+  if ((fs < 0 ? -fs : fs) < static_cast<__int128>(kClockFrom) * 1'000'000'000'000'000)
+    return format_instant(ts.seconds(t), resolution_s);
+  return format_clock(fs, decimals_for(resolution_s, 6));
 }
 
 std::string format_frequency(double hz) {

@@ -52,7 +52,9 @@ std::optional<Femtos> time_unit_femtos(std::string_view unit) {
 
 namespace {
 // A decimal and a time unit (seconds when none and `unit_needed` is false).
-std::optional<Femtos> decimal_with_unit(std::string_view text, bool negative_ok, bool unit_needed) {
+// In femtoseconds, or (`picos`) in picoseconds as picos_of floors them.
+std::optional<std::int64_t> decimal_with_unit(std::string_view text, bool negative_ok, bool unit_needed,
+                                              bool picos = false) {
   text = trim_blanks(text);
   const std::size_t cut = number_end(text);
   Decimal d;
@@ -66,8 +68,9 @@ std::optional<Femtos> decimal_with_unit(std::string_view text, bool negative_ok,
   int k = 0;
   Femtos m = *per_unit;
   for (; m % 10 == 0; m /= 10) ++k;
-  Femtos out = 0;
-  if (!femtos_of(d, k - 15, out) || __builtin_mul_overflow(out, m, &out)) return std::nullopt;
+  std::int64_t out = 0;
+  if (!(picos ? picos_of(d, k - 15, out) : femtos_of(d, k - 15, out)) || __builtin_mul_overflow(out, m, &out))
+    return std::nullopt;
   return out;
 }
 }  // namespace
@@ -75,6 +78,7 @@ std::optional<Femtos> decimal_with_unit(std::string_view text, bool negative_ok,
 std::optional<Femtos> parse_duration(std::string_view text) { return decimal_with_unit(text, false, false); }
 
 std::optional<Femtos> parse_time_with_unit(std::string_view text) { return decimal_with_unit(text, true, true); }
+std::optional<Tick> parse_time_with_unit_ps(std::string_view text) { return decimal_with_unit(text, true, true, true); }
 
 std::optional<double> parse_frequency(std::string_view text) {
   text = trim_blanks(text);

@@ -176,7 +176,7 @@ class Pipeline final : public CaptureSink, public PulseSink {
       if (until >= end) end = until;
       else
         r_.warnings.add({file_, 0, 0}, fmt::format("the capture runs to {}, past --until {}: its own end is used",
-                                                   format_instant(ts_.seconds(end), ts_.tick_seconds()),
+                                                   format_instant(end, ts_, ts_.tick_seconds()),
                                                    format_instant(seconds_from_femtos(opt_.until), ts_.tick_seconds())));
     }
     r_.start = start;
@@ -215,7 +215,7 @@ class Pipeline final : public CaptureSink, public PulseSink {
       } else if (registers_->exhausted()) {
         const std::string why = fmt::format(
             "past {} the {} registers toggle {} more than {} times: no servo signal, and more than servoscope "
-            "models", format_instant(ts_.seconds(registers_->exhausted_at()), ts_.tick_seconds()), timer, pin,
+            "models", format_instant(registers_->exhausted_at(), ts_, ts_.tick_seconds()), timer, pin,
             TimerPin::kMaxChanges);
         if (registers_->judged() == 0) {
           r_.checked[static_cast<std::size_t>(Rule::register_mismatch)] = false;

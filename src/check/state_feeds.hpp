@@ -41,7 +41,7 @@ class StateLogFeed final : public StateFeed {
         state_ = static_cast<int>(v);
         have_ = true;
       }
-      const Tick at = ts.floor_ticks(time_);
+      const Tick at = ts.floor_ticks_of_ps(time_);
       if (at > t) return;
       tr.change(at, state_);
       have_ = false;
@@ -52,7 +52,7 @@ class StateLogFeed final : public StateFeed {
   CsvLog log_;
   std::vector<std::string_view> f_;
   bool have_ = false;
-  Femtos time_ = 0, last_ = 0;
+  Tick time_ = 0, last_ = 0;  // picoseconds
   int state_ = 0;
 };
 
@@ -65,7 +65,7 @@ class SensorFeed final : public StateFeed {
         if (!log_.next(row_)) return;
         have_ = true;
       }
-      const Tick at = ts.floor_ticks(row_.time);
+      const Tick at = ts.floor_ticks_of_ps(row_.time);
       if (at > t) return;
       tr.change(at, para::state_of(row_.mu, row_.lambda, spec_.control, spec_.chain));
       have_ = false;

@@ -28,8 +28,8 @@ class TextPulseWriter final : public PulseListener {
   }
   void on_pulse(const Pulse& p) override {
     const double res = ts_.tick_seconds();
-    fmt::print("{:>16} {:>16} {:>14} {:>14}\n", format_instant(ts_.seconds(p.rise), res),
-               format_instant(ts_.seconds(p.fall), res), format_duration(ts_.seconds(p.width()), res),
+    fmt::print("{:>16} {:>16} {:>14} {:>14}\n", format_instant(p.rise, ts_, res),
+               format_instant(p.fall, ts_, res), format_duration(ts_.seconds(p.width()), res),
                p.period >= 0 ? format_duration(ts_.seconds(p.period), res) : "-");
   }
 

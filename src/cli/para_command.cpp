@@ -156,7 +156,7 @@ int run(const ParaOptions& o) {
     fmt::print("{:>12}  {:>6} {:>6} {:>6} {:>6}  {:>5} {:<6} {}\n", "time_s", "μ", "λ", "Gc", "Gct", "state", "", "action");
   while (log.next(row)) {
     const para::Evaluation e = para::evaluate(row.mu, row.lambda, c, chain);
-    const double t = seconds_from_femtos(row.time);
+    const double t = static_cast<double>(row.time) / 1e12;
     if (out.is_open()) {
       json j = state_json(e.state, sp);
       j["time_s"] = t;

@@ -58,13 +58,13 @@ class Listing final : public SerialListener {
   void on_byte(const UartByte& b) override {
     if (!bytes_ || json_) return;
     put(fmt::format("{}:{}:   byte 0x{:02X} at {}{}\n", c_->file, b.line, b.value,
-                    format_instant(c_->timescale.seconds(b.start), c_->shown_resolution()),
+                    format_instant(b.start, c_->timescale, c_->shown_resolution()),
                     b.framing_error ? "  framing error (stop bit low)" : ""));
   }
   void on_glitch(Tick t, std::uint32_t line) override {
     if (json_) return;
     put(fmt::format("{}:{}: glitch at {}: the line was high again at the start bit's centre\n", c_->file, line,
-                    format_instant(c_->timescale.seconds(t), c_->shown_resolution())));
+                    format_instant(t, c_->timescale, c_->shown_resolution())));
   }
   void put(const std::string& s) { std::fwrite(s.data(), 1, s.size(), out_); }
 

@@ -171,7 +171,12 @@ Schedule schedule_from_sensors(const std::string& path, const Spec& spec) {
     }
   };
   while (log.next(row)) {
-    if (have && row.time > prev.time) push(prev, row.time - prev.time);
+    if (have && row.time > prev.time) {
+      // the log's picoseconds in femtoseconds; a row hours on is beyond what
+      // a schedule draws, and plan_pulses says so
+      Femtos d;
+      push(prev, __builtin_mul_overflow(row.time - prev.time, Femtos{1000}, &d) ? INT64_MAX / 4 : d);
+    }
     prev = row;
     have = true;
   }

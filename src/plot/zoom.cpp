@@ -44,7 +44,7 @@ void zoom(const PlotContext& c, const std::string& out) {
   for (auto [t, level] : z.crossings) {
     g << fmt::format("set arrow from {0}, graph 0 to {0}, graph 1 nohead lc rgb '{1}' front\n", rel(t), kViolationColour);
     g << fmt::format("set label {} at {}, graph 0.06 {} offset {},0 tc rgb '{}' front\n",
-                     q(fmt::format("{} {}", level ? "rise" : "fall", format_instant(ts.seconds(t), res_s))), rel(t),
+                     q(fmt::format("{} {}", level ? "rise" : "fall", format_instant(t, ts, res_s))), rel(t),
                      level ? "left" : "right", level ? "0.4" : "-0.4", kViolationColour);
   }
   std::vector<std::tuple<double, double, double, double>> rows;

@@ -11,7 +11,8 @@ namespace servoscope {
 namespace {
 
 constexpr Femtos kFsPerTick = 1000;  // picoseconds, as the CSV readers' ticks
-constexpr double kMaxSeconds = 9223;  // the longest capture 64 bits of femtoseconds time
+// the latest instant, in seconds, that kMaxTick picoseconds hold (53 days)
+constexpr double kMaxSeconds = static_cast<double>(kMaxTick) / 1e12 * (1 - 1e-9);
 
 class SaleaeBinaryReader final : public Reader {
  public:
@@ -63,7 +64,7 @@ class SaleaeBinaryReader final : public Reader {
 
   Tick tick_of(double seconds, const char* what) const {
     if (!std::isfinite(seconds) || std::fabs(seconds) > kMaxSeconds)
-      fail(offset_, fmt::format("{} {} s is not a time servoscope can hold (finite, within 9223 s)", what, seconds));
+      fail(offset_, fmt::format("{} {} s is not a time servoscope can hold (finite, within 53 days)", what, seconds));
     return static_cast<Tick>(std::llround(seconds * 1e12));
   }
 

@@ -80,10 +80,12 @@ double CsvLog::number_of(std::string_view f, std::size_t column) const {
   return d;
 }
 
-Femtos CsvLog::time_of(std::string_view f, std::size_t column) const {
+Tick CsvLog::time_of(std::string_view f, std::size_t column) const {
   const double t = number_of(f, column);
-  if (t < 0 || t > 9000) fail(column, fmt::format("time {} s is out of range (0..9000 s)", t));
-  return femtos_from_seconds(t);
+  // 40 days: a month's soak and its log, in picoseconds well inside 64 bits
+  if (t < 0 || t > kMaxLogSeconds)
+    fail(column, fmt::format("time {} s is out of range (0..{} s, 40 days)", t, kMaxLogSeconds));
+  return static_cast<Tick>(std::llround(t * 1e12));
 }
 
 SensorLog::SensorLog(const std::string& path, const EvidenceSpec& evidence) : log_(path), ev_(evidence) {

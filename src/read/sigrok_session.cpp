@@ -17,6 +17,9 @@
 namespace servoscope {
 namespace {
 
+constexpr std::uint64_t kFsPerTick = 1000;  // picoseconds, when a sample is no whole number of femtoseconds
+constexpr std::uint64_t kPsPerSecond = 1'000'000'000'000;
+
 constexpr std::size_t kMaxMetadata = 64u << 10;
 constexpr std::uint32_t kMaxProbes = 4096;      // as the CSV reader's channels
 constexpr std::size_t kChunk = 1u << 20;        // bytes read from an entry at a time
@@ -240,10 +243,11 @@ class SessionReader {
     CaptureHeader h;
     h.format = "sigrok-session";
     // a whole number of femtoseconds a sample: ticks are samples; else (and
-    // for analog channels, whose edges fall between samples) femtoseconds
+    // for analog channels, whose edges fall between samples) picoseconds, as
+    // the CSV readers' (femtoseconds would end a session at 77 minutes)
     const bool exact = 1'000'000'000'000'000ull % rate_ == 0 && analogs_.empty();
     period_fs_ = exact ? 1'000'000'000'000'000ull / rate_ : 0;
-    h.timescale = Timescale{exact ? static_cast<Femtos>(period_fs_) : 1};
+    h.timescale = Timescale{static_cast<Femtos>(exact ? period_fs_ : kFsPerTick)};
     struct Chan {
       bool analog;
       std::uint32_t n;
@@ -320,7 +324,8 @@ class SessionReader {
       }
       if (!any) break;
       if (i >= max_samples)
-        fail(file_, 0, fmt::format("the session runs past 9223 s at {} Hz: longer than servoscope times exactly", rate_));
+        fail(file_, 0, fmt::format("the session runs past 2^62 ticks at {} Hz ({}): longer than servoscope holds", rate_,
+                                 format_clock(static_cast<__int128>(kMaxTick) * h_timescale_fs(), 0)));
     }
     for (auto& a : analog_chans_) a->edges->finish();
     if (logic_samples && logic_samples->cut())
@@ -339,13 +344,16 @@ class SessionReader {
   }
 
   std::uint64_t max_sample_count() const {
-    // the last sample must fit 9223 s (int64 femtoseconds)
-    return static_cast<std::uint64_t>(static_cast<unsigned __int128>(INT64_MAX) * rate_ / 1'000'000'000'000'000ull);
+    // the last sample's tick within kMaxTick (base/time.hpp)
+    if (period_fs_) return static_cast<std::uint64_t>(kMaxTick);
+    return static_cast<std::uint64_t>(static_cast<unsigned __int128>(kMaxTick) * rate_ / kPsPerSecond);
   }
+
+  std::uint64_t h_timescale_fs() const { return period_fs_ ? period_fs_ : kFsPerTick; }
 
   Tick tick_of(std::uint64_t i) const {
     if (period_fs_) return static_cast<Tick>(i);
-    return static_cast<Tick>(static_cast<unsigned __int128>(i) * 1'000'000'000'000'000ull / rate_);
+    return static_cast<Tick>(static_cast<unsigned __int128>(i) * kPsPerSecond / rate_);
   }
 
   struct Analog {

@@ -81,9 +81,9 @@ class TimerTraceReader final : public Reader {
   void check_budget() const {
     if (!pin_.exhausted()) return;
     throw InputError({file_, line_, 0},
-                     fmt::format("the registers toggle the pin more than {} times by cycle {} ({:.6f} s): no servo "
-                                 "signal, and more than servoscope rebuilds",
-                                 TimerPin::kMaxChanges, pin_.exhausted_at(),
+                     fmt::format("the registers toggle the pin more than {} times, and more often than once per "
+                                 "{} cycles, by cycle {} ({:.6f} s): no servo signal, and more than servoscope rebuilds",
+                                 TimerPin::kMaxChanges, TimerPin::kCyclesPerChange, pin_.exhausted_at(),
                                  static_cast<double>(pin_.exhausted_at()) / static_cast<double>(clock_)));
   }
 
@@ -105,9 +105,10 @@ class TimerTraceReader final : public Reader {
     std::uint64_t cycle = 0, value = 0;
     if (!integer(cyc, cycle)) fail(1, fmt::format("cycle '{}' is not a whole number", cyc));
     if (cycle < last_) fail(1, fmt::format("cycle {} goes back from {}", cycle, last_));
-    // every instant must fit 64 bits of femtoseconds (9223 s), as in a VCD
-    if (cycle > static_cast<std::uint64_t>(INT64_MAX) / (1'000'000'000'000'000ull / clock_))
-      fail(1, fmt::format("cycle {} at {} Hz is beyond 9223 s, the longest capture servoscope times exactly", cycle,
+    // every instant within 2^62 ticks (cycles), as in a VCD (base/time.hpp)
+    if (cycle > static_cast<std::uint64_t>(kMaxTick))
+      fail(1, fmt::format("cycle {} is beyond 2^62 cycles ({} at {} Hz), the longest capture servoscope holds", cycle,
+                          format_clock(static_cast<__int128>(kMaxTick) * static_cast<Femtos>(1'000'000'000'000'000ull / clock_), 0),
                           clock_));
     if (!integer(val, value)) fail(c2 + 2, fmt::format("value '{}' is not a number", val));
     last_ = cycle;

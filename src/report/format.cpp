@@ -42,7 +42,7 @@ std::string verdict_word(const FileResult& r) {
 std::string violation_line(const FileResult& r, const Violation& v) {
   const double res = shown_time_resolution(r);
   const std::string where = v.line ? fmt::format("{}:{}", r.file, v.line) : r.file;
-  const std::string at = format_instant(r.timescale.seconds(v.at), res);
+  const std::string at = format_instant(v.at, r.timescale, res);
   const std::string measured = format_duration(r.timescale.seconds(v.measured), res);
   std::string what;
   if (v.rule == Rule::signal)

@@ -171,7 +171,7 @@ void write_html_report(std::ostream& out, const std::vector<FileOutcome>& outcom
         const std::string line = violation_line(r, *v);
         const auto what = line.find("violation: ");
         out << fmt::format("<tr><td class=\"l\">{}</td><td>{}</td><td>{}</td><td class=\"l\">{}</td></tr>\n", rule_name(v->rule),
-                           esc(format_instant(r.timescale.seconds(v->at), r.timescale.tick_seconds())), v->line,
+                           esc(format_instant(v->at, r.timescale, r.timescale.tick_seconds())), v->line,
                            esc(what == std::string::npos ? line : line.substr(what + 11)));
       }
       out << "</table>\n";

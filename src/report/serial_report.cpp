@@ -18,7 +18,7 @@ using nlohmann::json;
 constexpr auto kReplace = nlohmann::json::error_handler_t::replace;
 
 double res_of(const SerialCapture& c) { return c.shown_resolution(); }
-std::string at_text(const SerialCapture& c, Tick t) { return format_instant(c.timescale.seconds(t), res_of(c)); }
+std::string at_text(const SerialCapture& c, Tick t) { return format_instant(t, c.timescale, res_of(c)); }
 
 // What a packet says, in words: the instruction and its registers, or the status's errors.
 std::string meaning(const dxl::Packet& p) {

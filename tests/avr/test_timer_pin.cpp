@@ -125,8 +125,9 @@ TEST(TimerPin, CtcTogglesAndGlitchesWhenOcrDropsBelowTheCount) {
   EXPECT_EQ(g.edges[1].first, 1000 + 65536 + 100u);
 }
 
-// Registers that toggle the pin every few cycles: the model stops after
-// kMaxChanges pin changes, where it got to, instead of running for hours.
+// Registers that toggle the pin every few cycles: the model stops once past
+// kMaxChanges pin changes they come faster than once per kCyclesPerChange
+// cycles, where it got to, instead of running for hours.
 TEST(TimerPin, StopsAfterItsBudgetOfChanges) {
   PinRun r;
   r.pin.write16(0, TimerReg::icr_l, 10);  // TOP = 10: an 11-cycle period at prescaler 1
@@ -135,16 +136,19 @@ TEST(TimerPin, StopsAfterItsBudgetOfChanges) {
   r.pin.write(0, TimerReg::ctrl_b, 0x19);  // mode 14, CS10
   r.pin.run_until(64'000'000);          // 4 s at 16 MHz: 11.6 M changes asked
   EXPECT_TRUE(r.pin.exhausted());
-  EXPECT_EQ(r.edges.size(), TimerPin::kMaxChanges);
-  // the last change is where the budget ran out, about 1 Mi × 5.5 cycles in
-  EXPECT_NEAR(static_cast<double>(r.pin.exhausted_at()), TimerPin::kMaxChanges * 5.5, 11.0);
+  // 1 Mi changes by cycle 5.77 M, whose 5.77 M / 8192 = 704 more are allowed
+  const std::size_t n = r.edges.size();
+  EXPECT_GE(n, TimerPin::kMaxChanges + 700);
+  EXPECT_LE(n, TimerPin::kMaxChanges + 710);
+  // the last change is where the budget ran out, about 5.5 cycles a change in
+  EXPECT_NEAR(static_cast<double>(r.pin.exhausted_at()), static_cast<double>(n) * 5.5, 11.0);
   r.pin.write(70'000'000, TimerReg::ctrl_b, 0x1a);  // later writes are ignored
   r.pin.run_until(80'000'000);
-  EXPECT_EQ(r.edges.size(), TimerPin::kMaxChanges);
+  EXPECT_EQ(r.edges.size(), n);
 }
 
-// A servo frame for the longest capture (9223 s, 461 k frames) stays well
-// inside the budget.
+// A servo frame for 9223 s (461 k frames, 922 k changes) stays inside the
+// budget; for longer, tests/check/test_long_captures.cpp (30 days).
 TEST(TimerPin, AServoFrameNeverReachesTheBudget) {
   PinRun r;
   servo_mode14(r, 2999);

@@ -44,15 +44,15 @@ TEST(Limits, VcdIdentifiersAndNamesAtMost4KiB) {
                  ":1:1: error: an identifier or a name longer than 4096 bytes");
 }
 
-TEST(Limits, VcdTimeStampsFit64BitsOfFemtoseconds) {
-  // 2^63 is no int64; 2^63 - 1 s is beyond 9223 s — after a first stamp too
-  // (the body's fast path), where the check was once missing
+TEST(Limits, VcdTimeStampsWithin2To62Ticks) {
+  // 2^63 is no int64; 2^63 - 1 and 2^62 + 1 are beyond 2^62 ticks — after a
+  // first stamp too (the body's fast path), where the check was once missing
   expect_refused("t63.vcd", std::string(kVcdHead) + "#9223372036854775808\n0!\n", "measure '{f}'",
                  ":4:1: error: bad time stamp '#9223372036854775808'");
   expect_refused("t63b.vcd", std::string(kVcdHead) + "#0\n0!\n#9223372036854775807\n1!\n", "measure '{f}'",
-                 ":6:1: error: time stamp #9223372036854775807 at 1 s is beyond 9223 s");
-  expect_refused("t9224.vcd", std::string(kVcdHead) + "#0\n0!\n#9224\n1!\n", "measure '{f}'",
-                 ":6:1: error: time stamp #9224 at 1 s is beyond 9223 s");
+                 ":6:1: error: time stamp #9223372036854775807 at 1 s is beyond 2^62 ticks");
+  expect_refused("t62.vcd", std::string(kVcdHead) + "#0\n0!\n#4611686018427387905\n1!\n", "measure '{f}'",
+                 ":6:1: error: time stamp #4611686018427387905 at 1 s is beyond 2^62 ticks (53375995583650d 07:45:04)");
 }
 
 TEST(Limits, CsvLineWithoutANewlineStopsAt1MiB) {
@@ -102,10 +102,14 @@ TEST(Limits, GeneratedRecordAtMost200MegaSamples) {
   EXPECT_NE(r.err.find("1000000001 samples is more than a scope records (200000000 at most)"), std::string::npos) << r.err;
 }
 
-TEST(Limits, TimerTraceRebuildsAtMost1MiPinChanges) {
-  // mode 14 with TOP = 10 at 16 MHz: an 11-cycle PWM, 1.45 M changes a second
+TEST(Limits, TimerTraceRebuildsAtMost1MiPinChangesFasterThanAServo) {
+  // mode 14 with TOP = 10 at 16 MHz: an 11-cycle PWM, 1.45 M changes a
+  // second; past 1 Mi changes, one per 8192 cycles more is allowed (5.77 M
+  // cycles / 8192 = 704 more)
   expect_refused("fast.txt",
                  "# servoscope timer-trace 1\n# clock_hz 16000000\ncycle,register,value\n0,ICR1,10\n0,OCR1A,5\n"
                  "0,TCCR1A,0x82\n0,TCCR1B,0x19\n64000000,TCCR1B,0\n",
-                 "measure '{f}'", ":8: error: the registers toggle the pin more than 1048576 times by cycle 5767163");
+                 "measure '{f}'",
+                 ":8: error: the registers toggle the pin more than 1048576 times, and more often than once per 8192 "
+                 "cycles, by cycle 5771035 (0.360690 s)");
 }

@@ -279,7 +279,7 @@ TEST(Trust, PerStateTablesNeverContradictTheirVerdict) {
 }
 
 // Exact time at every timescale: 1 s and 100 s ticks over spans of hours,
-// a time stamp past what 64 bits of femtoseconds hold is a located error,
+// a time stamp past 2^62 ticks is a located error,
 // and time columns name their unit or are refused with the units listed.
 TEST(Trust, LongSpansAndTimeUnitsAreExactOrRefused) {
   for (const auto& [scale, tick_s] : {std::pair{"1 s", 1.0}, std::pair{"100 s", 100.0}}) {
@@ -301,7 +301,7 @@ TEST(Trust, LongSpansAndTimeUnitsAreExactOrRefused) {
                                                         "#0\n0!\n#9223372036854775807\n1!\n");
   auto e = run_servoscope(fmt::format("measure '{}'", huge));
   EXPECT_EQ(e.status, 2);
-  EXPECT_NE(e.err.find("huge.vcd:6:1: error: time stamp #9223372036854775807 at 1 s is beyond 9223 s"), std::string::npos)
+  EXPECT_NE(e.err.find("huge.vcd:6:1: error: time stamp #9223372036854775807 at 1 s is beyond 2^62 ticks"), std::string::npos)
       << e.err;
   // time columns: usual unit spellings are read, a column without a known unit is refused
   for (const auto& [name, step] : {std::pair{"time_usec", 1e-6}, std::pair{"Time (min)", 60.0}, std::pair{"time_ms", 1e-3}}) {

@@ -27,46 +27,75 @@ bool parse_decimal(std::string_view s, char point, Decimal& d);
 // An exponent part, if any, added to d.exp10; the rest must be empty.
 bool parse_exponent(const char* p, const char* e, Decimal& d);
 
+namespace detail {
+inline constexpr std::int64_t kPow10[19] = {1,
+                                            10,
+                                            100,
+                                            1000,
+                                            10000,
+                                            100000,
+                                            1000000,
+                                            10000000,
+                                            100000000,
+                                            1000000000,
+                                            10000000000,
+                                            100000000000,
+                                            1000000000000,
+                                            10000000000000,
+                                            100000000000000,
+                                            1000000000000000,
+                                            10000000000000000,
+                                            100000000000000000,
+                                            1000000000000000000};
+
+// m × 10^e (e < 0: rounded half up), false when it does not fit 64 bits
+inline bool scaled(std::int64_t m, int e, std::int64_t& v) {
+  if (e >= 0) return e <= 18 && !__builtin_mul_overflow(m, kPow10[e], &v);
+  if (-e > 18) {
+    v = 0;
+  } else {
+    const std::int64_t q = kPow10[-e];
+    v = m / q;
+    if ((m % q) * 2 >= q) ++v;  // round half up
+  }
+  return true;
+}
+}  // namespace detail
+
 // The decimal × 10^scale_exp10 seconds in femtoseconds, exactly (rounded half
-// up below a femtosecond); false when it does not fit 64 bits. Inline: the
-// CSV hot path calls it for every row.
+// up below a femtosecond); false when it does not fit 64 bits (±9223 s).
+// Inline: the CSV hot path calls it for every row.
 inline bool femtos_of(const Decimal& d, double scale_exp10, Femtos& out) {
-  // value × 10^(15 + scale) femtoseconds, in integers when it is exact
-  static constexpr std::int64_t pow10[19] = {1,
-                                             10,
-                                             100,
-                                             1000,
-                                             10000,
-                                             100000,
-                                             1000000,
-                                             10000000,
-                                             100000000,
-                                             1000000000,
-                                             10000000000,
-                                             100000000000,
-                                             1000000000000,
-                                             10000000000000,
-                                             100000000000000,
-                                             1000000000000000,
-                                             10000000000000000,
-                                             100000000000000000,
-                                             1000000000000000000};
-  const int e = d.exp10 + 15 + static_cast<int>(scale_exp10);
+  if (d.mantissa > static_cast<std::uint64_t>(INT64_MAX)) return false;
+  std::int64_t v;
+  if (!detail::scaled(static_cast<std::int64_t>(d.mantissa), d.exp10 + 15 + static_cast<int>(scale_exp10), v))
+    return false;
+  out = d.negative ? -v : v;
+  return true;
+}
+
+// The same instant in picoseconds, the CSV readers' ticks: the femtoseconds
+// femtos_of gives, floored to a picosecond, so that both agree wherever
+// femtoseconds fit; false beyond 64 bits of picoseconds (±106 days).
+inline bool picos_of(const Decimal& d, double scale_exp10, Tick& out) {
   if (d.mantissa > static_cast<std::uint64_t>(INT64_MAX)) return false;
   const auto m = static_cast<std::int64_t>(d.mantissa);
+  const int e = d.exp10 + 12 + static_cast<int>(scale_exp10);  // value × 10^e ps
   std::int64_t v;
-  if (e >= 0) {
-    if (e > 18 || __builtin_mul_overflow(m, pow10[e], &v)) return false;
-  } else {
-    if (-e > 18) {
-      v = 0;
-    } else {
-      const std::int64_t q = pow10[-e];
-      v = m / q;
-      if ((m % q) * 2 >= q) ++v;  // round half up
-    }
+  if (e >= 0) {  // whole picoseconds: nothing to round
+    if (!detail::scaled(m, e, v)) return false;
+    out = d.negative ? -v : v;
+    return true;
   }
-  out = d.negative ? -v : v;
+  // digits below a picosecond: rounded to a femtosecond, then floored
+  if (e + 3 >= 0) {
+    const __int128 fs = static_cast<__int128>(m) * detail::kPow10[e + 3] * (d.negative ? -1 : 1);
+    out = static_cast<Tick>(fs >= 0 ? fs / 1000 : -((-fs + 999) / 1000));
+    return true;
+  }
+  detail::scaled(m, e + 3, v);
+  if (d.negative) v = -v;
+  out = v >= 0 ? v / 1000 : -((-v + 999) / 1000);
   return true;
 }
 

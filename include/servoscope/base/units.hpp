@@ -29,6 +29,8 @@ std::optional<Femtos> parse_duration(std::string_view text);
 // ("0 ns", "-1.25 us", "20.5ms"): signed, exact to the femtosecond. nullopt
 // without a unit, or when it does not fit (±9223 s).
 std::optional<Femtos> parse_time_with_unit(std::string_view text);
+// The same instant in picoseconds (the CSV readers' ticks; ±106 days).
+std::optional<Tick> parse_time_with_unit_ps(std::string_view text);
 
 // A frequency: "16MHz", "8 MHz", "250 kHz", "16e6" (Hz when no unit).
 // nullopt when it is not a positive finite one.

@@ -26,7 +26,9 @@ class CsvLog {
   [[noreturn]] void fail(std::size_t column, const std::string& message) const;
 
   // Field parsers that fail with the field's location.
-  Femtos time_of(std::string_view field, std::size_t column) const;
+  // A time in seconds, in picoseconds (0..kMaxLogSeconds).
+  Tick time_of(std::string_view field, std::size_t column) const;
+  static constexpr double kMaxLogSeconds = 40 * 86400;
   double number_of(std::string_view field, std::size_t column) const;
 
  private:
@@ -42,7 +44,7 @@ class CsvLog {
 
 // One row of a sensor log turned into evidence.
 struct EvidenceRow {
-  Femtos time = 0;
+  Tick time = 0;  // picoseconds
   int mu = 0, lambda = 0;  // per-mille
   std::uint32_t line = 0;
 };
@@ -60,7 +62,7 @@ class SensorLog {
   std::size_t time_col_ = 0;
   std::vector<std::size_t> left_, right_;
   std::vector<std::string_view> fields_;
-  Femtos last_time_ = -1;
+  Tick last_time_ = -1;
 };
 
 // A sensor log's (μ, λ) trajectory through the spec's [evidence], thinned to

@@ -199,9 +199,7 @@ class CsvReader final : public Reader, public Splittable {
       q = static_cast<const char*>(std::memchr(q, '\n', static_cast<std::size_t>(e - q)));
       if (!q) return nullptr;
     }
-    Femtos fs;
-    if (!femtos_of(dt, exp10, fs) || !decimal_to_double(dv, v)) return nullptr;
-    t = fs >= 0 ? fs / kFsPerTick : -((-fs + kFsPerTick - 1) / kFsPerTick);
+    if (!picos_of(dt, exp10, t) || !decimal_to_double(dv, v)) return nullptr;
     return q + 1;
   }
 
@@ -361,13 +359,14 @@ class CsvReader final : public Reader, public Splittable {
       if (!(L_.dt > 0) || L_.dt > kMaxInterval)
         fail(0, 0, fmt::format("the header gives a sample interval {}: not one of a capture (0 < interval ≤ 1000 s)",
                                L_.dt > 0 ? "of more than 1000 s" : "of 0 s or less"));
-      if (L_.t0 <= -kMaxAbsoluteFs || L_.t0 >= kMaxAbsoluteFs)
+      if (L_.t0 <= -kMaxT0Fs || L_.t0 >= kMaxT0Fs)
         fail(0, 0, L_.t0 == INT64_MAX || L_.t0 == -INT64_MAX
                        ? std::string("the header puts the record's start more than 9200 s from its trigger: beyond the "
                                      "longest capture servoscope times exactly")
                        : fmt::format("the header puts the record's start at {} s: beyond ±9200 s, the longest capture "
                                      "servoscope times exactly", seconds_from_femtos(L_.t0)));
       sink_.on_resolution(L_.dt);
+      t0_fs_ = L_.t0;
     }
     // the hot path: one analog channel right after a time column in units of 10^k s
     // (a scale well inside a double's range keeps every value it makes finite)
@@ -436,21 +435,23 @@ class CsvReader final : public Reader, public Splittable {
     }
     Tick t = 0;
     if (L_.uniform) {
-      if (L_.t0_from_first_row && rows_ == 0) L_.t0 = sample_time(time_field(line), -static_cast<Femtos>(holes_), line);
-      const Femtos fs = sample_time(L_.t0, static_cast<Femtos>(rows_ + holes_), line);
-      t = fs >= 0 ? fs / kFsPerTick : -((-fs + kFsPerTick - 1) / kFsPerTick);
+      if (L_.t0_from_first_row && rows_ == 0)
+        t0_fs_ = static_cast<__int128>(time_field(line)) * kFsPerTick - static_cast<__int128>(holes_) * L_.dt;
+      t = sample_time(static_cast<std::uint64_t>(rows_ + holes_), line);
       if (L_.has_time_col) {
         last_time_text_.assign(fields_[L_.time_col]);
         last_time_line_ = line;
-        last_rebuilt_ = fs;
+        last_rebuilt_ = t;
       }
     } else {
-      const Femtos fs = time_field(line);
-      t = fs >= 0 ? fs / kFsPerTick : -((-fs + kFsPerTick - 1) / kFsPerTick);
+      t = time_field(line);
       if (rows_ > 0 && t < last_t_) fail(line, starts_[L_.time_col] + 1, "time goes backwards");
       if (rows_ > 0 && t == last_t_ && !L_.digital && repeats_++ == 0) first_repeat_ = line;
       if (rows_ == 0 && L_.resolution > 0) sink_.on_resolution(L_.resolution);
-      if (rows_ == 1 && !L_.digital && !L_.resolution) sink_.on_resolution((t - last_t_) * kFsPerTick);
+      if (rows_ == 1 && !L_.digital && !L_.resolution) {
+        Femtos step;  // the rows' spacing; two rows hours apart: beyond every interval
+        sink_.on_resolution(__builtin_mul_overflow(t - last_t_, kFsPerTick, &step) ? INT64_MAX / 2 : step);
+      }
       if (rows_ == 0 && L_.digital && !L_.resolution) sink_.on_resolution(decimals_resolution(fields_[L_.time_col]));
     }
     if (rows_ == 0) {
@@ -482,29 +483,32 @@ class CsvReader final : public Reader, public Splittable {
     if (L_.uniform) ++holes_;
   }
 
-  // from + n sample intervals, refused beyond ±9200 s rather than wrapped
-  Femtos sample_time(Femtos from, Femtos n, std::uint32_t line) const {
-    Femtos fs = 0;
-    if (__builtin_mul_overflow(n, L_.dt, &fs) || __builtin_add_overflow(fs, from, &fs) || fs <= -kMaxAbsoluteFs ||
-        fs >= kMaxAbsoluteFs)
-      fail(line, 0, fmt::format("sample {} of the record, at the header's interval of {} s, is beyond ±9200 s", n,
-                                seconds_from_femtos(L_.dt)));
-    return fs;
+  // Sample n of a record timed by its header: its start plus n intervals, in
+  // 128-bit femtoseconds (an interval need not be whole picoseconds), floored
+  // to a tick; refused beyond kMaxTick rather than wrapped.
+  Tick sample_time(std::uint64_t n, std::uint32_t line) const {
+    const __int128 fs = t0_fs_ + static_cast<__int128>(n) * L_.dt;
+    const __int128 ps = fs >= 0 ? fs / kFsPerTick : -((-fs + kFsPerTick - 1) / kFsPerTick);
+    if (ps <= -kMaxTick || ps >= kMaxTick)
+      fail(line, 0, fmt::format("sample {} of the record, at the header's interval of {} s, is beyond 2^62 ps (53 days)",
+                                n, seconds_from_femtos(L_.dt)));
+    return static_cast<Tick>(ps);
   }
 
-  Femtos time_field(std::uint32_t line) {
+  // The row's time in ticks (picoseconds).
+  Tick time_field(std::uint32_t line) {
     std::string_view f = fields_[L_.time_col];
     // exact decimal → femtoseconds when the unit is a power of ten (it always is)
     Decimal d;
-    Femtos fs;
+    Tick t;
     if (time_exp10_ok_ && parse_decimal(f, L_.decimal_comma ? ',' : '.', d)) {
       // time stamps of epoch size (1.7e9 s in µs steps) are kept exact as
       // offsets from the first stamp, taken in decimal before any rounding
       if (offset_) {
         Decimal rel;
-        if (decimal_difference(d, origin_, rel) && femtos_of(rel, time_exp10_, fs)) return fs;
-      } else if (femtos_of(d, time_exp10_, fs) && std::llabs(fs) < kMaxAbsoluteFs) {
-        return fs;
+        if (decimal_difference(d, origin_, rel) && picos_of(rel, time_exp10_, t) && std::llabs(t) < kMaxTick) return t;
+      } else if (picos_of(d, time_exp10_, t) && std::llabs(t) < kMaxTick) {
+        return t;
       } else if (rows_ == 0 && !L_.uniform) {
         offset_ = true;
         origin_ = d;
@@ -521,13 +525,13 @@ class CsvReader final : public Reader, public Splittable {
       // a time printed with its unit ("0 ns", "20.5 us": Ikalogic
       // ScanaStudio's export) is that instant, whatever the header's unit
       if (!L_.decimal_comma && !offset_)
-        if (auto t = parse_time_with_unit(f); t && std::llabs(*t) < kMaxAbsoluteFs) return *t;
+        if (auto u = parse_time_with_unit_ps(f); u && std::llabs(*u) < kMaxTick) return *u;
       fail(line, starts_[L_.time_col] + 1, fmt::format("time '{}' is not a number", f.substr(0, 40)));
     }
-    if (!(std::fabs(v * L_.time_scale) < 9.2e3))
+    if (!(std::fabs(v * L_.time_scale) < kMaxSeconds))
       fail(line, starts_[L_.time_col] + 1,
-           fmt::format("time '{}' is beyond ±9200 s, the longest span servoscope times exactly", f.substr(0, 40)));
-    return femtos_from_seconds(v * L_.time_scale);
+           fmt::format("time '{}' is beyond ±53 days (2^62 ps), the longest span servoscope holds", f.substr(0, 40)));
+    return static_cast<Tick>(std::llround(v * L_.time_scale * 1e12));
   }
 
   // The precision a time column is printed with: 10^-decimals seconds.
@@ -554,11 +558,12 @@ class CsvReader final : public Reader, public Splittable {
     if (!parse_number(last_time_text_, L_.decimal_comma, v)) return;
     // in seconds, not femtoseconds: the column may say anything, 1e300 too
     const double data = v * L_.time_scale;
-    if (!(std::fabs(data - seconds_from_femtos(last_rebuilt_)) <= seconds_from_femtos(L_.dt)))
+    const double rebuilt = static_cast<double>(last_rebuilt_) / 1e12;
+    if (!(std::fabs(data - rebuilt) <= seconds_from_femtos(L_.dt)))
       warnings_.add({file_, last_time_line_, 0},
                     fmt::format("the time column says {:.9g} s where the header's sample interval gives {:.9g} s; "
                                 "the header's timing is used",
-                                v * L_.time_scale, seconds_from_femtos(last_rebuilt_)));
+                                v * L_.time_scale, rebuilt));
   }
 
   std::string dialect_, file_;
@@ -579,7 +584,10 @@ class CsvReader final : public Reader, public Splittable {
   std::uint64_t holes_ = 0;
   bool offset_ = false;                     // times counted from the first stamp (epoch-scale stamps)
   Decimal origin_;
-  static constexpr Femtos kMaxAbsoluteFs = 9'200'000'000'000'000'000;  // ±9200 s: beyond, stamps are offsets
+  // a header's record start, in its femtoseconds: within ±9200 s of the trigger
+  static constexpr Femtos kMaxT0Fs = 9'200'000'000'000'000'000;
+  // a time stamp's reach (kMaxTick picoseconds, 53 days): beyond, stamps are offsets
+  static constexpr double kMaxSeconds = static_cast<double>(kMaxTick) / 1e12 * (1 - 1e-9);
   static constexpr Femtos kMaxInterval = 1'000'000'000'000'000'000;     // 1000 s between samples
   std::uint64_t repeats_ = 0;               // rows whose time equals the row before (a coarse time column)
   std::uint32_t first_repeat_ = 0;                 // skipped rows of a header-timed record
@@ -589,7 +597,8 @@ class CsvReader final : public Reader, public Splittable {
   Tick first_t_ = 0, last_t_ = 0;
   std::string last_time_text_;
   std::uint32_t last_time_line_ = 0;
-  Femtos last_rebuilt_ = 0;
+  Tick last_rebuilt_ = 0;      // the last row's time, as the header's interval gives it
+  __int128 t0_fs_ = 0;         // a header-timed record's start, in femtoseconds
   double time_exp10_ = 0;
   bool time_exp10_ok_ = false;
   bool fast_ = false;

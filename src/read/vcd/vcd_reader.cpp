@@ -225,7 +225,7 @@ class VcdReader final : public Reader, public Splittable {
   // The reader of one piece of `parent`'s body: the parent's tables (its
   // identifier map shared, read only), at a time stamp, nothing open.
   VcdReader(const VcdReader& parent, CaptureSink& sink, Warnings& warnings)
-      : file_(parent.file_), sink_(&sink), warnings_(&warnings), mode_(Mode::body), max_tick_(parent.max_tick_),
+      : file_(parent.file_), sink_(&sink), warnings_(&warnings), mode_(Mode::body),
         id1_(parent.id1_), fast1_(parent.fast1_), ids_(parent.ids_), have_time_(true),
         values_before_time_(parent.values_before_time_), probes_(parent.probes_), probe_head_(parent.probe_head_),
         probe_next_(parent.probe_next_) {
@@ -379,11 +379,12 @@ class VcdReader final : public Reader, public Splittable {
     if (r.ec != std::errc() || r.ptr != e || v > static_cast<std::uint64_t>(INT64_MAX))
       fail(t, fmt::format("bad time stamp '{}'", printable(std::string_view(t, static_cast<std::size_t>(e - t)))));
     const Tick now = static_cast<Tick>(v);
-    // every instant must fit 64 bits of femtoseconds, so that no duration
-    // the reports compute from it can wrap
+    // every instant within 2^62 ticks, so that an instant plus a limit in
+    // ticks cannot wrap (reports format instants from the ticks, in 128 bits)
     if (now > max_tick_)
-      fail(t, fmt::format("time stamp #{} at {} is beyond {} s, the longest capture servoscope times exactly", now,
-                          header_.timescale.to_string(), INT64_MAX / 1'000'000'000'000'000));
+      fail(t, fmt::format("time stamp #{} at {} is beyond 2^62 ticks ({}), the longest capture servoscope holds", now,
+                          header_.timescale.to_string(),
+                          format_clock(static_cast<__int128>(max_tick_) * header_.timescale.fs_per_tick, 0)));
     if (!have_time_) {
       have_time_ = true;
       start_ = values_before_time_ ? 0 : now;
@@ -522,7 +523,6 @@ class VcdReader final : public Reader, public Splittable {
         auto ts = parse_timescale(std::string_view(s).substr(0, digits), std::string_view(s).substr(digits));
         if (!ts) fail_cmd(fmt::format("bad $timescale '{}': expected 1, 10 or 100 and s, ms, us, ns, ps or fs", printable(s)));
         header_.timescale = *ts;
-        max_tick_ = INT64_MAX / ts->fs_per_tick;
         break;
       }
       case Cmd::scope:
@@ -656,7 +656,7 @@ class VcdReader final : public Reader, public Splittable {
   std::vector<std::string> scopes_;
   CaptureHeader header_;
   bool unterminated_ = false;  // reading the last line, which had no newline
-  Tick max_tick_ = INT64_MAX / Timescale{}.fs_per_tick;  // the last instant 64 bits of femtoseconds hold, set with the timescale
+  static constexpr Tick max_tick_ = kMaxTick;  // the latest instant a capture holds (base/time.hpp)
   std::array<std::int32_t, 256> id1_;
   std::array<std::int32_t, 256> fast1_;
   IdMap own_ids_;                // multi-character ids (a piece's reader has none: it reads its parent's)
