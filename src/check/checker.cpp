@@ -21,6 +21,7 @@ void ViolationLog::add(const Violation& v) {
   if (cap_ == 0 || counts_[static_cast<std::size_t>(v.rule)] < cap_) kept_.push_back(v);
   ++counts_[static_cast<std::size_t>(v.rule)];
   if (v.state >= 0 && v.state <= 12) ++by_state_[static_cast<std::size_t>(v.state)][static_cast<std::size_t>(v.rule)];
+  if (observer_) observer_(v);
 }
 
 std::uint64_t ViolationLog::count_in_state(int s) const {

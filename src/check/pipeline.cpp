@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cctype>
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -54,9 +55,24 @@ class Pipeline final : public CaptureSink, public PulseSink {
     else if (!o.states_log.empty()) r_.state_source = "log " + o.states_log;
     else if (o.infer_states) r_.state_source = "inferred from widths";
     else if (!o.sensors_log.empty()) r_.state_source = "Para-analyzer on " + o.sensors_log;
+    if (o.hooks) r_.violations.set_observer([this](const Violation& v) { opt_.hooks->on_violation(r_, v); });
+  }
+  ~Pipeline() override { r_.violations.set_observer({}); }
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
+
+  // The read stopped before the input's end: what was read is judged up to
+  // its last value, as if the capture ended there. False when not even the
+  // header was read (nothing to judge).
+  bool cut_short() {
+    if (!header_seen_) return false;
+    on_end(started_ ? start_ : last_t_, last_t_);
+    return true;
   }
 
   std::vector<Probe> on_header(const CaptureHeader& h) override {
+    header_seen_ = true;
+    r_.format = h.format;  // (the reader's id, once the read ends)
     ts_ = h.timescale;
     r_.timescale = h.timescale;
     r_.resolution = std::max(r_.resolution, h.timescale.fs_per_tick);
@@ -123,10 +139,12 @@ class Pipeline final : public CaptureSink, public PulseSink {
       }
     }
     if (opt_.listener) opt_.listener->on_start(r_.signal, h.timescale);
+    if (opt_.hooks) opt_.hooks->on_start(r_);
     return probes;
   }
 
   void on_value(std::size_t probe, Tick t, Value v, std::uint32_t line) override {
+    last_t_ = t;
     if (probe >= reg_first_) {
       const TimerReg reg = reg_of_[probe - reg_first_].second;
       if (v.known && registers_) registers_->write(t, reg, static_cast<std::uint8_t>(v.bits));
@@ -146,6 +164,8 @@ class Pipeline final : public CaptureSink, public PulseSink {
   }
 
   void on_start(Tick start) override {
+    started_ = true;
+    start_ = last_t_ = start;
     if (checker_) checker_->begin(start);
   }
 
@@ -420,7 +440,43 @@ class Pipeline final : public CaptureSink, public PulseSink {
   std::optional<RegisterCheck> registers_;
   std::optional<ChipPin> chip_;  // --chip-pin: the registers' pin is the one judged
   std::uint32_t chip_line_ = 0;   // the register write the chip's edges follow from
+  bool header_seen_ = false, started_ = false;
+  Tick start_ = 0, last_t_ = 0;   // the capture's first instant; the latest value's (cut_short)
 };
+
+// What a read stopped early did to a result: the doubt or warning that says
+// so, in every report. `live`: a watch, which a stop ends normally.
+void mark_cut(FileResult& r, FileResult::Cut cut, bool live) {
+  const std::string read = fmt::format("{} of input{}, to {} of the capture",
+                                       cut.bytes ? fmt::format("{} bytes", cut.bytes) : std::string("part"),
+                                       cut.bytes ? " read" : "", format_instant(r.end, r.timescale, r.timescale.tick_seconds()));
+  if (cut.error) {
+    r.doubts.push_back({"input", fmt::format("the stream broke off: {}: error: {}; judged on the {} before it",
+                                             format_location(cut.at), cut.why, read),
+                        cut.at.line});
+  } else if (live) {
+    r.warnings.add({r.file, 0, 0}, fmt::format("watched until {}: {}", cut.why == "--duration" ? "--duration ran out" : cut.why, read));
+  } else {
+    r.doubts.push_back({"interrupted", fmt::format("the run was interrupted by {} after {}: the rest was not judged", cut.why, read), 0});
+  }
+  r.cut = std::move(cut);
+}
+
+// Reads the capture into `p`; a read stopped early (Interrupted, or on a
+// live stream an input error) is judged as far as it got. Returns the format.
+template <class Cut>
+std::string read_judged(const std::string& name, const AnalysisOptions& options, Cut&& cut_short,
+                        const std::function<std::string()>& read) {
+  try {
+    return read();
+  } catch (const Interrupted& e) {
+    if (!cut_short(FileResult::Cut{e.why(), e.bytes(), false, {}}))
+      throw InputError({name, 0, 0}, fmt::format("interrupted by {} before the capture's header was read: nothing to judge", e.why()));
+  } catch (const InputError& e) {
+    if (!options.live || !cut_short(FileResult::Cut{e.message(), options.source ? options.source->given() : 0, true, e.where()})) throw;
+  }
+  return "";
+}
 
 }  // namespace
 
@@ -429,7 +485,8 @@ namespace {
 // The capture through `sink`: from options.source when the caller holds it
 // in memory, else from the file (standard input for "-").
 std::string read_into(const std::string& file, const AnalysisOptions& options, CaptureSink& sink, Warnings& warnings) {
-  return options.source ? read_capture(*options.source, capture_name(file), options.format, sink, warnings, options.analog)
+  return options.source ? read_capture(*options.source, capture_name(file), options.format, sink, warnings, options.analog,
+                                      options.live)
                         : read_capture(file, options.format, sink, warnings, options.analog, options.progress, options.pieces);
 }
 
@@ -439,7 +496,15 @@ FileResult analyse_once(const std::string& file, const AnalysisOptions& options)
   r.file = name;
   r.violations = ViolationLog(options.max_violations);
   Pipeline p(name, options, r);
-  r.format = read_into(file, options, p, r.warnings);
+  std::optional<FileResult::Cut> cut;
+  const std::string format = read_judged(name, options, [&](FileResult::Cut c) {
+    if (!p.cut_short()) return false;
+    cut = std::move(c);
+    return true;
+  }, [&] { return read_into(file, options, p, r.warnings); });
+  if (cut) mark_cut(r, std::move(*cut), options.live);
+  else r.format = format;
+  r.violations.set_observer({});  // it names the pipeline, which is gone once r is returned
   return r;
 }
 
@@ -548,7 +613,7 @@ FileResult analyse(const std::string& file, const AnalysisOptions& options) {
   // memory or on standard input cannot be read twice: it keeps the
   // simulator's verdict.)
   // (A clock off by a constant factor is the user's to correct: the warning names it.)
-  if (options.chip_pin || mismatches == 0 || options.source || file == "-" || sim.clock_ratio > 0) return sim;
+  if (options.chip_pin || mismatches == 0 || options.source || file == "-" || sim.clock_ratio > 0 || sim.cut) return sim;
   AnalysisOptions o = options;
   o.chip_pin = true;
   o.signal = sim.signal;  // as chosen, however
@@ -598,9 +663,17 @@ std::vector<FileResult> analyse_signals(const std::string& file, const AnalysisO
   }
   Fanout fan(pipelines);
   Warnings warnings;
-  const std::string format = read_into(file, options, fan, warnings);
+  std::optional<FileResult::Cut> cut;
+  const std::string format = read_judged(name, options, [&](FileResult::Cut c) {
+    for (auto& p : pipelines)
+      if (!p->cut_short()) return false;
+    cut = std::move(c);
+    return true;
+  }, [&] { return read_into(file, options, fan, warnings); });
+  pipelines.clear();  // (their violation observers go with them)
   for (FileResult& r : results) {
-    r.format = format;
+    if (cut) mark_cut(r, *cut, options.live);
+    else r.format = format;
     for (const Warning& w : warnings.list()) r.warnings.add(w.at, w.message);  // the reader's, for every signal
   }
   return results;

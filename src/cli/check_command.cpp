@@ -30,8 +30,125 @@
 #include "servoscope/report/report_html.hpp"
 #include "serial_command.hpp"
 
+#include <csignal>
+#include <unistd.h>
+
 namespace servoscope::cli {
 namespace {
+
+// servoscope watch: a stream with no end, checked as it arrives.
+struct WatchOptions {
+  bool on = false;
+  bool follow = false;
+  std::string duration;      // "8h": stop after this much wall-clock time
+  std::string every = "10s";  // not on a terminal: a summary line this often
+};
+
+// SIGINT and SIGTERM stop the read (the reports of what was read are still
+// written); a second SIGINT quits at once.
+std::atomic<int> g_stop_signal{0};
+extern "C" void on_stop_signal(int sig) {
+  if (g_stop_signal.load() != 0 && sig == SIGINT) _exit(130);
+  g_stop_signal.store(sig);
+}
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: a blocked read() returns, and the read stops
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  set_stop_flag(&g_stop_signal);
+}
+
+// Seconds from "8h", "90m", "10s", "500ms" (a duration as everywhere else).
+double seconds_option(const std::string& text, const char* option) {
+  const Femtos f = parse_duration(text, option);
+  if (f <= 0) throw CLI::ValidationError(option, fmt::format("'{}' is not a duration longer than 0 (10s, 90m, 8h…)", text));
+  return seconds_from_femtos(f);
+}
+double hours_option(const std::string& text, const char* option) {
+  // parse_duration stops at 9223 s; hours and days are read here
+  for (auto [unit, s] : {std::pair{"d", 86400.0}, std::pair{"h", 3600.0}})
+    if (text.size() > 1 && text.ends_with(unit)) {
+      double v = 0;
+      const auto r = std::from_chars(text.data(), text.data() + text.size() - 1, v);
+      if (r.ec != std::errc() || r.ptr != text.data() + text.size() - 1 || !(v > 0))
+        throw CLI::ValidationError(option, fmt::format("'{}' is not a duration (10s, 90m, 8h, 2d)", text));
+      return v * s;
+    }
+  return seconds_option(text, option);
+}
+
+// Says what a watch sees: each violation at once on standard output; a
+// status line on a terminal (standard error, redrawn at most 4 times a
+// second), else a plain summary line every --every.
+class WatchMonitor final : public LiveHooks, public PulseListener {
+ public:
+  WatchMonitor(double every_s, bool quiet) : every_s_(every_s), quiet_(quiet), tty_(::isatty(STDERR_FILENO) != 0) {
+    if (std::getenv("CI")) tty_ = false;
+  }
+  ~WatchMonitor() override { erase(); }
+  void on_start(const FileResult& r) override { r_ = &r; }
+  void on_violation(const FileResult& r, const Violation& v) override {
+    ++violations_;
+    if (quiet_) return;
+    erase();
+    std::fputs((violation_line(r, v) + "\n").c_str(), stdout);
+    std::fflush(stdout);
+  }
+  void on_start(const std::string&, Timescale) override {}
+  void on_pulse(const Pulse& p) override {
+    last_ = p;
+    ++pulses_;
+    if (p.period >= 0) last_period_ = p.period;
+    if (next_) next_->on_pulse(p);
+  }
+  void on_state(int s) override {
+    if (next_) next_->on_state(s);
+  }
+  void chain(PulseListener* next) { next_ = next; }
+  void tick() {
+    if (quiet_ || !r_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (tty_) {
+      std::fprintf(stderr, "\r\033[K%s", status().c_str());
+      std::fflush(stderr);
+      shown_ = true;
+    } else if (std::chrono::duration<double>(now - last_summary_).count() >= every_s_) {
+      last_summary_ = now;
+      std::fputs((status() + "\n").c_str(), stdout);
+      std::fflush(stdout);
+    }
+  }
+
+ private:
+  std::string status() const {
+    const FileResult& r = *r_;
+    const double res = shown_time_resolution(r);
+    const std::string verdict = violations_ ? "FAIL" : r.doubts.empty() ? "PASS" : "UNCERTAIN";
+    if (!pulses_) return fmt::format("watch: {}: no pulse yet", r.file);
+    return fmt::format("watch: {} at {}: {} pulses, last {} every {}, {} violation{}, so far {}", r.file,
+                       format_instant(last_.fall, r.timescale, res), pulses_,
+                       format_duration(r.timescale.seconds(last_.width()), res),
+                       last_period_ >= 0 ? format_duration(r.timescale.seconds(last_period_), res) : std::string("-"),
+                       violations_, violations_ == 1 ? "" : "s", verdict);
+  }
+  void erase() {
+    if (!shown_) return;
+    std::fputs("\r\033[K", stderr);
+    std::fflush(stderr);
+    shown_ = false;
+  }
+  double every_s_;
+  bool quiet_, tty_, shown_ = false;
+  const FileResult* r_ = nullptr;
+  PulseListener* next_ = nullptr;
+  Pulse last_;
+  Tick last_period_ = -1;
+  std::uint64_t pulses_ = 0, violations_ = 0;
+  std::chrono::steady_clock::time_point last_summary_ = std::chrono::steady_clock::now();
+};
 
 struct CheckOptions {
   std::vector<std::string> files;
@@ -54,6 +171,7 @@ struct CheckOptions {
   std::string plot, plot_kind = "timeline", html;
   std::string annotations = "auto", summary;
   std::string rx;  // a [dynamixel] spec: the servo's line
+  WatchOptions watch;
   CLI::App* app = nullptr;
 };
 
@@ -108,12 +226,33 @@ std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions&
         if (j < signals.size()) out[i * per_file + j].spec = signals[j].second;
       }
       try {
+        // a watch: the stream read as it arrives, each violation said at once
+        std::unique_ptr<ByteSource> live;
+        std::optional<WatchMonitor> monitor;
+        AnalysisOptions af = a_file;
+        if (o.watch.on) {
+          monitor.emplace(seconds_option(o.watch.every, "--every"), o.quiet || o.json == "-");
+          LiveOptions lo;
+          lo.follow = o.watch.follow;
+          lo.duration_s = o.watch.duration.empty() ? 0 : hours_option(o.watch.duration, "--duration");
+          lo.on_tick = [&monitor] { monitor->tick(); };
+          live = open_live_source(o.files[i], std::move(lo));
+          af.source = live.get();
+          af.live = true;
+          af.hooks = &*monitor;
+          if (!recorders.empty()) monitor->chain(recorders[i].get());
+          for (auto& q : req) {
+            if (q.listener) monitor->chain(q.listener);
+            q.listener = &*monitor;
+          }
+        }
         if (req.empty()) {
-          AnalysisOptions ai = a_file;
+          AnalysisOptions ai = af;
           if (!recorders.empty()) ai.listener = recorders[i].get();
+          if (monitor) ai.listener = &*monitor;
           out[i].result = analyse(o.files[i], ai);
         } else {
-          std::vector<FileResult> results = analyse_signals(o.files[i], a_file, req);
+          std::vector<FileResult> results = analyse_signals(o.files[i], af, req);
           for (std::size_t j = 0; j < results.size(); ++j) out[i * per_file + j].result = std::move(results[j]);
         }
       } catch (const InputError& e) {
@@ -157,6 +296,7 @@ AnnotationOptions annotation_options() {
 int run_checks(const CheckOptions& o, bool annotate);
 
 int run(const CheckOptions& o) {
+  install_stop_handlers();
   const bool annotate = github_annotations(o);
   try {
     return run_checks(o, annotate);
@@ -277,11 +417,18 @@ int run_checks(const CheckOptions& o, bool annotate) {
       const Spec* own_spec = signals.empty() ? nullptr : signals[i % per_file].second;
       recorders.push_back(std::make_unique<PlotRecorder>(own_spec ? own_spec : &spec));
     }
-  auto progress = TerminalProgress::make(o.files, o.quiet);
+  auto progress = o.watch.on ? nullptr : TerminalProgress::make(o.files, o.quiet);
   a.progress = progress.get();
   std::vector<FileOutcome> outcomes = check_all(o, a, signals, recorders);
+  // a signal that came as the input ended (the writer closed by the same
+  // Ctrl-C): the input may have ended early, so a check cannot pass on it
+  if (const int sig = g_stop_signal.load(); sig && !o.watch.on)
+    for (auto& oc : outcomes)
+      if (oc.result && !oc.result->cut)
+        oc.result->doubts.push_back({"interrupted", fmt::format("{} came as the input ended: it may have ended early, and "
+                                                                "the rest was not judged", stop_reason(sig)), 0});
   progress.reset();  // the line erased before the report
-  bool errors = false, failed = false;
+  bool errors = false, failed = false, broken = false;
   for (auto& oc : outcomes) {
     if (!oc.result) {
       print_error(oc.error);
@@ -289,6 +436,9 @@ int run_checks(const CheckOptions& o, bool annotate) {
     } else if (!oc.result->passed()) {
       failed = true;
     }
+    // a stream that broke off: its error, and the report of what came before it
+    if (oc.result && oc.result->cut && oc.result->cut->error)
+      broken = true, print_error(fmt::format("{}: error: {}", format_location(oc.result->cut->at), oc.result->cut->why));
   }
   if (!json.is_stdout() && !o.quiet) {
     write_spec_text(std::cout, spec);
@@ -348,15 +498,16 @@ int run_checks(const CheckOptions& o, bool annotate) {
     print_error("servoscope: error: " + plot_error);
     return 2;
   }
-  return errors ? 2 : failed ? 1 : 0;
+  return errors || broken ? 2 : failed ? 1 : 0;
 }
+
+// The options check and watch share.
+void add_check_options(CLI::App& app, const std::shared_ptr<CheckOptions>& o);
 
 }  // namespace
 
-Run setup_check(CLI::App& app) {
-  auto o = std::make_shared<CheckOptions>();
-  o->app = &app;
-  app.add_option("FILE", o->files, "Captures to check (several are checked in parallel; - reads standard input).")->required();
+namespace {
+void add_check_options(CLI::App& app, const std::shared_ptr<CheckOptions>& o) {
   app.add_option("--spec", o->spec, "Spec file (TOML): the servo's timing, see specs/README.md.");
   add_capture_options(app, o->capture);
   // check takes several signals, each with its own spec if need be
@@ -417,6 +568,14 @@ Run setup_check(CLI::App& app) {
                 "Which compare output the checked signal is (OC1A, OC1B, OC0A, OC0B, OC2A, OC2B, OC2), when neither\n"
                 "its name nor --elf says: a pin that is none of them, or one its COM bits disconnect, is reported\n"
                 "not judged.");
+}
+}  // namespace
+
+Run setup_check(CLI::App& app) {
+  auto o = std::make_shared<CheckOptions>();
+  o->app = &app;
+  app.add_option("FILE", o->files, "Captures to check (several are checked in parallel; - reads standard input).")->required();
+  add_check_options(app, o);
   app.footer(
       "Rules: signal (no pulses never passes), pulse-width, period, frame-gap, end-dwell; with states also\n"
       "state-width, state-latency, para-state; with timer registers traced, register-mismatch\n"
@@ -427,7 +586,43 @@ Run setup_check(CLI::App& app) {
       "A verdict on unsound figures (no two clear levels, slow edges, a coarse time column, a state signal\n"
       "above 12) is UNCERTAIN, never PASS.\n"
       "Exit status: 0 every file passes on sound evidence, 1 a violation was found or a verdict is uncertain,\n"
-      "2 a file or the spec could not be read (the reports are still written, with the error).");
+      "2 a file or the spec could not be read (the reports are still written, with the error).\n"
+      "Ctrl-C (SIGINT) or SIGTERM stops the read: the reports are written for what was read, the verdict\n"
+      "UNCERTAIN (interrupted) or FAIL, never PASS; a second Ctrl-C quits at once.");
+  return [o] { return run(*o); };
+}
+
+Run setup_watch(CLI::App& app) {
+  auto o = std::make_shared<CheckOptions>();
+  o->app = &app;
+  o->watch.on = true;
+  o->files.resize(1);
+  app.add_option("SOURCE", o->files[0],
+                 "The stream: - (standard input: a pipe from sigrok-cli or simavr), a FIFO, or a file that another\n"
+                 "program is still writing (with --follow).")
+      ->required();
+  add_check_options(app, o);
+  auto* w = app.add_option_group("watch", "The stream:");
+  w->add_flag("--follow,-f", o->watch.follow,
+              "At the end of a regular file, wait for more (as tail -f) until Ctrl-C, SIGTERM or --duration.");
+  w->add_option("--duration", o->watch.duration, "Stop after this much wall-clock time (90s, 30m, 8h, 2d); then the report.");
+  w->add_option("--every", o->watch.every,
+                "Not on a terminal: a plain summary line this often (default 10s); on one, a status line redrawn\n"
+                "at most 4 times a second.")
+      ->capture_default_str();
+  app.footer(
+      "Each violation is printed the moment the pulse that breaks the rule has been measured, as check prints\n"
+      "it. The stream ends at its end of input, on Ctrl-C (SIGINT) or SIGTERM, or after --duration: then the\n"
+      "final report, exactly as check gives it for what was read, and --json, --junit, --summary, --html.\n"
+      "A second Ctrl-C quits at once. Memory stays flat however long it runs.\n"
+      "Streams: VCD, the sigrok, Saleae, DSView and generic logic CSVs, every scope CSV whose header comes\n"
+      "first, timer traces. A zipped sigrok session (.sr) or a Saleae binary export is read whole: check it.\n"
+      "Examples:\n"
+      "  sigrok-cli -d fx2lafw --config samplerate=1m --samples 86400000000 -O vcd -C D0 \\\n"
+      "    | servoscope watch - --spec specs/hobby-servo-180.toml --junit soak.xml\n"
+      "  servoscope watch capture.csv --follow --spec specs/hobby-servo-180.toml --duration 8h\n"
+      "Exit status as check: 0 everything read passed, 1 a violation or an uncertain verdict, 2 unreadable\n"
+      "input (a stream that broke off: the report of what came before it is still written, and marked).");
   return [o] { return run(*o); };
 }
 

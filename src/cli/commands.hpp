@@ -10,6 +10,7 @@ using Run = std::function<int()>;
 
 Run setup_measure(CLI::App& app);
 Run setup_check(CLI::App& app);
+Run setup_watch(CLI::App& app);
 Run setup_signals(CLI::App& app);
 Run setup_scan(CLI::App& app);
 Run setup_formats(CLI::App& app);

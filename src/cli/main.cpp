@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
   };
   add("measure", "Measure every pulse of one signal: width, period, duty, frequency.", setup_measure);
   add("check", "Check captures against a spec file; text, JSON and JUnit reports.", setup_check);
+  add("watch", "Check a live stream as it arrives (a logic analyser's pipe, a growing file); the report when it ends.",
+      setup_watch);
   add("para", "The Para-analyzer: evidence μ, λ to one of 12 states, over a grid, or over a sensor log.", setup_para);
   add("generate", "Write servo waveforms from a spec and a schedule: VCD, scope and logic CSV, Timer1 traces.", setup_generate);
   add("plot", "Plot a capture: width timeline, histogram, period and jitter, Para-analyzer lattice, pulse zoom.", setup_plot);

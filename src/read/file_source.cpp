@@ -1,5 +1,8 @@
 // Reading a capture: one pass, fixed-size chunks, never the whole file.
 #include <fcntl.h>
+#include <poll.h>
+#include <csignal>
+#include <chrono>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -8,6 +11,7 @@
 #include <cstring>
 #include <fmt/format.h>
 #include <memory>
+#include <optional>
 
 #include "servoscope/read/formats.hpp"
 #include "servoscope/read/pieces.hpp"
@@ -17,6 +21,14 @@ namespace servoscope {
 namespace {
 
 constexpr std::size_t kChunk = 1u << 20;
+
+std::atomic<const std::atomic<int>*> g_stop{nullptr};
+
+// Throws Interrupted when the stop flag is set.
+void check_stop(std::uint64_t bytes) {
+  const std::atomic<int>* f = g_stop.load(std::memory_order_relaxed);
+  if (f && f->load(std::memory_order_relaxed)) throw Interrupted(stop_reason(f->load()), bytes);
+}
 // What format detection looks at: the header of every format fits in it
 // (a VCD's first `$` or a CSV's header rows), and pipes may deliver less.
 constexpr std::size_t kDetectHead = 64u << 10;
@@ -53,17 +65,77 @@ class FileSource : public ByteSource {
 
   std::string_view next() override {
     while (true) {
+      check_stop(given_);
       ssize_t r = ::read(fd_, buf_.get(), kChunk);
-      if (r >= 0) return {buf_.get(), static_cast<std::size_t>(r)};
+      // Ctrl-C reaches the whole pipeline: the writer's end closes as the
+      // signal comes, and an end of input then is no end of the capture
+      if (r == 0) check_stop(given_);
+      if (r >= 0) {
+        given_ += static_cast<std::uint64_t>(r);
+        return {buf_.get(), static_cast<std::size_t>(r)};
+      }
       if (errno != EINTR) os_error(file_, "cannot read");
     }
   }
+  std::uint64_t given() const override { return given_; }
+
+ protected:
+  std::uint64_t given_ = 0;
+  int fd() const { return fd_; }
+  char* buffer() { return buf_.get(); }
+  const std::string& name() const { return file_; }
 
  private:
   std::string file_;
   std::unique_ptr<char[]> buf_;
   int fd_ = -1;
   bool owned_ = true;
+};
+
+// A stream with no end: waits in poll() a tick at a time, so that the stop
+// flag, the duration and the status line are seen however quiet the stream.
+class LiveSource final : public FileSource {
+ public:
+  LiveSource(const std::string& file, LiveOptions o)
+      : FileSource(file), o_(std::move(o)), start_(std::chrono::steady_clock::now()), last_tick_(start_) {
+    struct stat st {};
+    regular_ = ::fstat(fd(), &st) == 0 && S_ISREG(st.st_mode);
+  }
+
+  std::string_view next() override {
+    while (true) {
+      check_stop(given_);
+      const auto now = std::chrono::steady_clock::now();
+      if (o_.duration_s > 0 && std::chrono::duration<double>(now - start_).count() >= o_.duration_s)
+        throw Interrupted("--duration", given_);
+      if (o_.on_tick && std::chrono::duration<double>(now - last_tick_).count() >= o_.tick_s) {
+        last_tick_ = now;
+        o_.on_tick();
+      }
+      pollfd p{fd(), POLLIN, 0};
+      const int ready = ::poll(&p, 1, static_cast<int>(o_.tick_s * 1000));
+      if (ready < 0 && errno != EINTR) os_error(name(), "cannot wait for input");
+      if (ready <= 0) continue;
+      const ssize_t r = ::read(fd(), buffer(), kChunk);
+      if (r < 0) {
+        if (errno == EINTR || errno == EAGAIN) continue;
+        os_error(name(), "cannot read");
+      }
+      if (r == 0) {
+        check_stop(given_);  // (closed by the same Ctrl-C: a stop, not the end)
+        if (!(o_.follow && regular_)) return {};  // a pipe's writer has closed it: the end
+        ::poll(nullptr, 0, static_cast<int>(o_.tick_s * 1000));  // tail -f: wait for more
+        continue;
+      }
+      given_ += static_cast<std::uint64_t>(r);
+      return {buffer(), static_cast<std::size_t>(r)};
+    }
+  }
+
+ private:
+  LiveOptions o_;
+  std::chrono::steady_clock::time_point start_, last_tick_;
+  bool regular_ = false;
 };
 
 // A chunk already taken from a source, handed out again before the rest.
@@ -129,6 +201,18 @@ std::unique_ptr<FileAccess> open_for_pieces(const std::string& file, std::uint64
 
 std::unique_ptr<ByteSource> open_file_source(const std::string& file) { return std::make_unique<FileSource>(file); }
 
+std::unique_ptr<ByteSource> open_live_source(const std::string& file, LiveOptions options) {
+  return std::make_unique<LiveSource>(file, std::move(options));
+}
+
+void set_stop_flag(const std::atomic<int>* flag) { g_stop.store(flag); }
+
+std::string stop_reason(int value) {
+  return value == SIGTERM ? "SIGTERM" : value == SIGINT ? "SIGINT" : fmt::format("signal {}", value);
+}
+
+void check_read_stop(std::uint64_t bytes) { check_stop(bytes); }
+
 std::string_view MemorySource::next() {
   std::size_t n = bytes_.size();
   if (chunk_size_) n = std::min(n, std::max<std::size_t>(1, chunk_size_()));
@@ -137,20 +221,51 @@ std::string_view MemorySource::next() {
   return chunk;
 }
 
+namespace {
+// Enough of a live stream's head to know its format by.
+bool head_complete(std::string_view head) {
+  if (head.find("$enddefinitions") != std::string_view::npos) return true;
+  return static_cast<std::size_t>(std::count(head.begin(), head.end(), '\n')) >= 64;
+}
+
+// A format a stream cannot be: one that needs the whole file.
+void refuse_unstreamable(const std::string& file, std::string_view head, std::string_view format) {
+  if (is_zip(head) || format == "sigrok-session")
+    throw InputError({file, 0, 0}, "a sigrok session (.sr) is a zip, read whole once it is written: `servoscope check` "
+                                   "it when the capture ends, or stream sigrok-cli as VCD (-O vcd) into watch");
+  if (format == "saleae-binary")
+    throw InputError({file, 0, 0}, "a Saleae binary export is read whole once it is written: `servoscope check` it "
+                                   "when the capture ends, or stream a CSV or VCD export into watch");
+}
+}  // namespace
+
 std::string read_capture(ByteSource& source, const std::string& file, std::string_view format, CaptureSink& sink,
-                         Warnings& warnings, const AnalogOptions& analog) {
+                         Warnings& warnings, const AnalogOptions& analog, bool live) {
   std::string_view chunk = source.next();
   std::string head;  // only when the first chunk is too short to detect from
-  if (format.empty() && !chunk.empty() && chunk.size() < kDetectHead) {
+  if (format.empty() && !chunk.empty() && chunk.size() < kDetectHead && !(live && head_complete(chunk))) {
     head.assign(chunk);
-    while (head.size() < kDetectHead) {
-      chunk = source.next();
+    std::optional<Interrupted> stopped;  // a stop while the head came in: what came is still read
+    while (head.size() < kDetectHead && !(live && head_complete(head))) {
+      try {
+        chunk = source.next();
+      } catch (const Interrupted& e) {
+        stopped = e;
+        break;
+      }
       if (chunk.empty()) break;
       head.append(chunk);
     }
+    if (stopped) {
+      auto reader = make_reader(format.empty() ? detect_format(file, head) : std::string(format), file, sink, warnings, analog);
+      reader->feed(head);
+      throw *stopped;
+    }
   }
   const std::string_view first = head.empty() ? chunk : std::string_view(head);
+  if (live) refuse_unstreamable(file, first, format);
   std::string fmt_id = format.empty() ? detect_format(file, first) : std::string(format);
+  if (live) refuse_unstreamable(file, first, fmt_id);
   auto reader = make_reader(fmt_id, file, sink, warnings, analog);
   if (!head.empty()) {
     reader->feed(head);

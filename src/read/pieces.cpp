@@ -130,6 +130,7 @@ class Pool {
   // the file must be read in one pass (the file's size when nothing is left).
   std::uint64_t replay_all(ReadProgress* progress) {
     for (std::uint64_t k = 0; k < count_; ++k) {
+      check_read_stop(from_ + k * step_);  // Ctrl-C: the pieces so far are what was read
       Slot& slot = ring_[k % ring_.size()];
       {
         std::unique_lock lock(m_);
@@ -265,6 +266,7 @@ void read_in_pieces(const RandomAccess& input, std::uint64_t from, Reader& reade
   if (may_split) block.reserve(block_bytes + 2 * kBlock);
   std::uint64_t pos = from;
   while (pos < size) {
+    check_read_stop(pos);
     if (may_split && s->can_split()) {
       Window w(input, block);
       w.start(pos > 0 ? pos - 1 : 0, want);

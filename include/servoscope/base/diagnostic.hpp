@@ -30,6 +30,20 @@ class InputError : public std::runtime_error {
   std::string message_;
 };
 
+// The read was stopped before the input ended (SIGINT or SIGTERM, or a
+// watch's --duration): what was read so far can still be judged, and said
+// to be only that (analysis.hpp: FileResult::cut).
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted(std::string why, std::uint64_t bytes) : std::runtime_error(why), why_(std::move(why)), bytes_(bytes) {}
+  const std::string& why() const { return why_; }
+  std::uint64_t bytes() const { return bytes_; }
+
+ private:
+  std::string why_;
+  std::uint64_t bytes_;
+};
+
 struct Warning {
   Location at;
   std::string message;

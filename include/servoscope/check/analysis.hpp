@@ -33,6 +33,18 @@ class PulseListener : public PulseSink {
   virtual void on_state(int /*state*/) {}
 };
 
+struct FileResult;
+
+// What a live watch is told while the stream is read, on the reading
+// thread: the result as it is built (valid until analyse() returns), and
+// every violation the moment the pulse that breaks the rule is measured.
+class LiveHooks {
+ public:
+  virtual ~LiveHooks() = default;
+  virtual void on_start(const FileResult& /*r*/) {}
+  virtual void on_violation(const FileResult& /*r*/, const Violation& /*v*/) {}
+};
+
 struct AnalysisOptions {
   std::string signal;                  // query; "" = the only 1-bit signal
   std::string format;                  // "" = detect from the content
@@ -43,6 +55,11 @@ struct AnalysisOptions {
   TapWindow tap;                       // sees an analog signal's samples (a zoom plot's second pass)
   Femtos until = -1;                   // the recording ran this long (from time 0): its true end, ≥ the file's
   ByteSource* source = nullptr;        // read from here, not from the file (which then only names it)
+  // A stream with no end (servoscope watch, from `source`): its format is
+  // known from its header alone, and a stream that breaks off with an input
+  // error is judged as far as it was read (FileResult::cut), not thrown.
+  bool live = false;
+  LiveHooks* hooks = nullptr;
   ReadProgress* progress = nullptr;    // told of each chunk as the file is read (a progress line)
   PieceOptions pieces;                 // a big file read on several threads (read/pieces.hpp); one by default
 
@@ -117,6 +134,18 @@ struct FileResult {
   std::optional<SimulatorPin> simulator;
   std::string register_cause;  // RegisterCheck::diagnosis(), when the rule found mismatches
   double clock_ratio = 0;      // every judged pulse this multiple of the registers' width: a wrong clock
+
+  // The input did not reach its end: the read was stopped (SIGINT, SIGTERM,
+  // a watch's --duration) or, on a live stream, broke off with an input
+  // error. What was read is judged. A check stopped so is never a pass (a
+  // doubt says it was interrupted); a watch ends so, and says how.
+  struct Cut {
+    std::string why;          // "SIGINT", "SIGTERM", "--duration", or the error's message
+    std::uint64_t bytes = 0;  // of input read (0: not counted)
+    bool error = false;       // broke off: an input error at `at`
+    Location at;
+  };
+  std::optional<Cut> cut;
 
   std::uint64_t pulses() const { return width.count(); }
   bool trusted() const { return doubts.empty(); }

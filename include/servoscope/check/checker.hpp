@@ -17,6 +17,7 @@
 #include "servoscope/base/stage.hpp"
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string_view>
 #include <vector>
 
@@ -68,8 +69,12 @@ class ViolationLog {
   }
   bool complete() const { return kept_.size() == total(); }
   std::size_t cap() const { return cap_; }
+  // Told of every violation as it is found, kept or not (a live watch prints
+  // each at once); none by default.
+  void set_observer(std::function<void(const Violation&)> f) { observer_ = std::move(f); }
 
  private:
+  std::function<void(const Violation&)> observer_;
   std::size_t cap_;
   std::vector<Violation> kept_;
   std::array<std::uint64_t, kRuleCount> counts_{};

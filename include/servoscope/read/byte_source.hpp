@@ -5,7 +5,9 @@
 #pragma once
 #define SERVOSCOPE_HEADER_STAGE SERVOSCOPE_STAGE_READ
 #include "servoscope/base/stage.hpp"
+#include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -19,6 +21,8 @@ class ByteSource {
   virtual ~ByteSource() = default;
   // The next bytes, valid until the next call; empty at the end of input.
   virtual std::string_view next() = 0;
+  // How many bytes it has given so far (0 when it does not count).
+  virtual std::uint64_t given() const { return 0; }
 };
 
 // Told of every chunk as a file is read (the command line's progress line on
@@ -32,6 +36,30 @@ class ReadProgress {
 // Opens `file` for reading in 1 MiB chunks ("-": standard input, read as it
 // arrives); throws InputError when it cannot.
 std::unique_ptr<ByteSource> open_file_source(const std::string& file);
+
+// The flag every file read checks between chunks and when a blocking read is
+// interrupted: once set (by the command line's SIGINT handler), the read
+// throws Interrupted with the bytes read so far. The library never sets it.
+void set_stop_flag(const std::atomic<int>* flag);
+// Why a set flag stopped a read: "SIGINT", "SIGTERM" (the flag's value is the signal number).
+std::string stop_reason(int value);
+// Throws Interrupted (with `bytes` read) when the stop flag is set: for the
+// readers that do not read through a ByteSource (the pieces driver).
+void check_read_stop(std::uint64_t bytes);
+
+// A stream with no end (servoscope watch): standard input, a FIFO, or a
+// file that another program is still appending to (`follow`, as tail -f).
+// next() waits for data at most `tick` at a time and calls `on_tick` at
+// least that often (a status line), ends at the end of input (not, with
+// `follow`, at a regular file's end), and throws Interrupted when the stop
+// flag is set or `duration` of wall-clock time has passed.
+struct LiveOptions {
+  bool follow = false;
+  double duration_s = 0;       // 0: no limit
+  double tick_s = 0.25;
+  std::function<void()> on_tick;
+};
+std::unique_ptr<ByteSource> open_live_source(const std::string& file, LiveOptions options);
 
 // Hands out `bytes` (not copied: it must outlive the source) in chunks whose
 // sizes `chunk_size` chooses (called once per chunk, a result of 0 taken as 1);

@@ -47,7 +47,11 @@ std::string read_capture(const std::string& file, std::string_view format, Captu
 // The same from `source`; `file` names the input in messages. Detection sees
 // at least the first 64 KiB (or all of a shorter input), however small the
 // source's chunks.
+// `live` (a stream with no end): the format is taken as soon as its header
+// is in (a VCD's $enddefinitions, or 64 lines), not after 64 KiB, which a
+// quiet logic analyser takes a minute to send; a format that needs the whole
+// file (a zipped session, Saleae's binary) is refused with what to do instead.
 std::string read_capture(ByteSource& source, const std::string& file, std::string_view format, CaptureSink& sink,
-                         Warnings& warnings, const AnalogOptions& analog = {});
+                         Warnings& warnings, const AnalogOptions& analog = {}, bool live = false);
 
 }  // namespace servoscope
