@@ -168,6 +168,7 @@ include(CPack)
 # Benchmark input generator (scripts/bench); never part of the tool.
 add_executable(servoscope-bench-gen bench/make_vcd.cpp)
 add_executable(servoscope-bench-csv bench/make_csv.cpp)
+add_executable(servoscope-bench-stream bench/make_servo_stream.cpp)
 
 if(SERVOSCOPE_TESTS)
   enable_testing()

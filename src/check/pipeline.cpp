@@ -471,7 +471,8 @@ std::string read_judged(const std::string& name, const AnalysisOptions& options,
     return read();
   } catch (const Interrupted& e) {
     if (!cut_short(FileResult::Cut{e.why(), e.bytes(), false, {}}))
-      throw InputError({name, 0, 0}, fmt::format("interrupted by {} before the capture's header was read: nothing to judge", e.why()));
+      throw InputError({name, 0, 0}, fmt::format("{} before the capture's header was read: nothing to judge",
+                                                 e.why() == "--duration" ? "--duration ran out" : "interrupted by " + e.why()));
   } catch (const InputError& e) {
     if (!options.live || !cut_short(FileResult::Cut{e.message(), options.source ? options.source->given() : 0, true, e.where()})) throw;
   }
@@ -613,7 +614,8 @@ FileResult analyse(const std::string& file, const AnalysisOptions& options) {
   // memory or on standard input cannot be read twice: it keeps the
   // simulator's verdict.)
   // (A clock off by a constant factor is the user's to correct: the warning names it.)
-  if (options.chip_pin || mismatches == 0 || options.source || file == "-" || sim.clock_ratio > 0 || sim.cut) return sim;
+  if (options.chip_pin || mismatches == 0 || options.source || options.live || file == "-" || sim.clock_ratio > 0 || sim.cut)
+    return sim;  // (a watch says each violation once, as it comes)
   AnalysisOptions o = options;
   o.chip_pin = true;
   o.signal = sim.signal;  // as chosen, however

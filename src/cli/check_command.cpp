@@ -31,6 +31,7 @@
 #include "serial_command.hpp"
 
 #include <csignal>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace servoscope::cli {
@@ -80,21 +81,44 @@ double hours_option(const std::string& text, const char* option) {
   return seconds_option(text, option);
 }
 
+class WatchMonitor;
+// A watched file that is already whole (no --follow): read in pieces as
+// check reads it; its progress gives the status line its ticks and ends the
+// read at --duration.
+class WatchedFile final : public ReadProgress {
+ public:
+  WatchedFile(WatchMonitor& m, double duration_s) : m_(m), duration_s_(duration_s) {}
+  void on_read(std::size_t bytes) override;
+
+ private:
+  WatchMonitor& m_;
+  double duration_s_;
+  std::uint64_t bytes_ = 0;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_ = start_;
+};
+
 // Says what a watch sees: each violation at once on standard output; a
 // status line on a terminal (standard error, redrawn at most 4 times a
 // second), else a plain summary line every --every.
 class WatchMonitor final : public LiveHooks, public PulseListener {
  public:
-  WatchMonitor(double every_s, bool quiet) : every_s_(every_s), quiet_(quiet), tty_(::isatty(STDERR_FILENO) != 0) {
+  // `max_lines`: violation lines printed per rule, as check's --max-lines (0 = all)
+  WatchMonitor(double every_s, bool quiet, std::size_t max_lines)
+      : every_s_(every_s), quiet_(quiet), tty_(::isatty(STDERR_FILENO) != 0), max_lines_(max_lines) {
     if (std::getenv("CI")) tty_ = false;
   }
   ~WatchMonitor() override { erase(); }
   void on_start(const FileResult& r) override { r_ = &r; }
   void on_violation(const FileResult& r, const Violation& v) override {
     ++violations_;
-    if (quiet_) return;
+    const std::uint64_t n = ++printed_[static_cast<std::size_t>(v.rule)];
+    if (quiet_ || (max_lines_ && n > max_lines_ + 1)) return;
     erase();
-    std::fputs((violation_line(r, v) + "\n").c_str(), stdout);
+    if (max_lines_ && n == max_lines_ + 1)
+      std::fputs(fmt::format("{}: further {} violations are counted, not printed (--max-lines 0 prints them all)\n",
+                             r.file, rule_name(v.rule)).c_str(), stdout);
+    else
+      std::fputs((violation_line(r, v) + "\n").c_str(), stdout);
     std::fflush(stdout);
   }
   void on_start(const std::string&, Timescale) override {}
@@ -142,6 +166,8 @@ class WatchMonitor final : public LiveHooks, public PulseListener {
   }
   double every_s_;
   bool quiet_, tty_, shown_ = false;
+  std::size_t max_lines_;
+  std::array<std::uint64_t, kRuleCount> printed_{};
   const FileResult* r_ = nullptr;
   PulseListener* next_ = nullptr;
   Pulse last_;
@@ -230,14 +256,25 @@ std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions&
         std::unique_ptr<ByteSource> live;
         std::optional<WatchMonitor> monitor;
         AnalysisOptions af = a_file;
+        std::optional<WatchedFile> whole;
         if (o.watch.on) {
-          monitor.emplace(seconds_option(o.watch.every, "--every"), o.quiet || o.json == "-");
-          LiveOptions lo;
-          lo.follow = o.watch.follow;
-          lo.duration_s = o.watch.duration.empty() ? 0 : hours_option(o.watch.duration, "--duration");
-          lo.on_tick = [&monitor] { monitor->tick(); };
-          live = open_live_source(o.files[i], std::move(lo));
-          af.source = live.get();
+          monitor.emplace(seconds_option(o.watch.every, "--every"), o.quiet || o.json == "-", o.max_lines);
+          const double duration = o.watch.duration.empty() ? 0 : hours_option(o.watch.duration, "--duration");
+          struct stat st {};
+          if (!o.watch.follow && o.files[i] != "-" && ::stat(o.files[i].c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
+            // a file that is already whole: read as check reads it (on every
+            // core), the status and --duration told by its progress
+            refuse_unstreamable(o.files[i], o.capture.format);
+            whole.emplace(*monitor, duration);
+            af.progress = &*whole;
+          } else {
+            LiveOptions lo;
+            lo.follow = o.watch.follow;
+            lo.duration_s = duration;
+            lo.on_tick = [&monitor] { monitor->tick(); };
+            live = open_live_source(o.files[i], std::move(lo));
+            af.source = live.get();
+          }
           af.live = true;
           af.hooks = &*monitor;
           if (!recorders.empty()) monitor->chain(recorders[i].get());
@@ -499,6 +536,17 @@ int run_checks(const CheckOptions& o, bool annotate) {
     return 2;
   }
   return errors || broken ? 2 : failed ? 1 : 0;
+}
+
+void WatchedFile::on_read(std::size_t bytes) {
+  bytes_ += bytes;
+  const auto now = std::chrono::steady_clock::now();
+  if (duration_s_ > 0 && std::chrono::duration<double>(now - start_).count() >= duration_s_)
+    throw Interrupted("--duration", bytes_);
+  if (std::chrono::duration<double>(now - last_).count() >= 0.25) {
+    last_ = now;
+    m_.tick();
+  }
 }
 
 // The options check and watch share.

@@ -229,7 +229,7 @@ bool head_complete(std::string_view head) {
 }
 
 // A format a stream cannot be: one that needs the whole file.
-void refuse_unstreamable(const std::string& file, std::string_view head, std::string_view format) {
+void refuse_unstreamable_head(const std::string& file, std::string_view head, std::string_view format) {
   if (is_zip(head) || format == "sigrok-session")
     throw InputError({file, 0, 0}, "a sigrok session (.sr) is a zip, read whole once it is written: `servoscope check` "
                                    "it when the capture ends, or stream sigrok-cli as VCD (-O vcd) into watch");
@@ -263,9 +263,9 @@ std::string read_capture(ByteSource& source, const std::string& file, std::strin
     }
   }
   const std::string_view first = head.empty() ? chunk : std::string_view(head);
-  if (live) refuse_unstreamable(file, first, format);
+  if (live) refuse_unstreamable_head(file, first, format);
   std::string fmt_id = format.empty() ? detect_format(file, first) : std::string(format);
-  if (live) refuse_unstreamable(file, first, fmt_id);
+  if (live) refuse_unstreamable_head(file, first, fmt_id);
   auto reader = make_reader(fmt_id, file, sink, warnings, analog);
   if (!head.empty()) {
     reader->feed(head);
@@ -331,6 +331,15 @@ std::string read_capture(const std::string& file, std::string_view format, Captu
     return read_capture(rest, file, format, sink, warnings, analog);
   }
   return read_capture(*source, capture_name(file), format, sink, warnings, analog);
+}
+
+void refuse_unstreamable(const std::string& file, std::string_view format) {
+  auto in = open_for_pieces(file, 0);
+  if (!in) return;  // not a regular file: the stream's own read says what it is
+  std::string head(kDetectHead, '\0');
+  head.resize(in->read_at(head.data(), head.size(), 0));
+  refuse_unstreamable_head(file, head, format);
+  if (format.empty() && !is_zip(head)) refuse_unstreamable_head(file, head, detect_format(file, head));
 }
 
 }  // namespace servoscope

@@ -36,9 +36,14 @@ json result_json(const FileResult& r, const Spec* spec) {
          {"format", r.format},
          {"signal", r.signal},
          {"timescale_s", tick},
+         // every instant exact, however long the capture: ticks × timescale_fs
+         // femtoseconds (a double's seconds hold 1 ns only within 104 days)
+         {"timescale_fs", r.timescale.fs_per_tick},
          {"resolution_s", seconds_from_femtos(r.resolution)},
          {"start_s", r.timescale.seconds(r.start)},
          {"end_s", r.timescale.seconds(r.end)},
+         {"start_tick", r.start},
+         {"end_tick", r.end},
          {"count", r.pulses()},
          {"width_s", stats_json(r, r.width)},
          {"period_s", stats_json(r, r.period)}};
@@ -84,6 +89,7 @@ json result_json(const FileResult& r, const Spec* spec) {
   for (auto& v : r.violations.kept())
     list.push_back({{"rule", rule_name(v.rule)},
                     {"at_s", r.timescale.seconds(v.at)},
+                    {"at_tick", v.at},
                     {"measured", r.timescale.seconds(v.measured)},
                     {"limit", seconds_from_femtos(v.limit)},
                     {"relation", std::string(1, v.relation)},

@@ -178,3 +178,34 @@ TEST(Watch, FollowsAGrowingFileAndRefusesWholeFileFormats) {
             std::string::npos)
       << z.err;
 }
+
+// Debian's sigrok-cli streaming its demo device as VCD into watch, stopped
+// by SIGINT to the whole pipeline, as a terminal's Ctrl-C sends it: a
+// report of what was read, no crash, memory well under the 32 MB a day's
+// watch may take. (--samples, not --continuous: sigrok-cli 0.7.2's VCD
+// output writes only "#-nan" when continuous.) The demo's D0 is a fast
+// pattern, not a servo: every pulse fails.
+TEST(Watch, SigrokCliDemoStreamedUntilCtrlC) {
+  if (std::system("command -v sigrok-cli >/dev/null 2>&1 && test -x /usr/bin/time") != 0)
+    GTEST_SKIP() << "sigrok-cli or GNU time (/usr/bin/time) is not installed";
+  const std::string json = (temp_dir() / "sigrok.json").string(), rss = (temp_dir() / "sigrok.rss").string();
+  // timeout signals its whole process group, as a terminal's Ctrl-C does
+  const std::string script = write_file(
+      "sigrok-watch.sh",
+      "timeout -s INT 3 sh -c \"sigrok-cli -d demo --config samplerate=100k --samples 100000000 -O vcd -C D0 | "
+      "/usr/bin/time -f %M -o '" + rss + "' '" SERVOSCOPE_BINARY "' watch - --spec specs/hobby-servo-180.toml --json '" +
+          json + "' --max-lines 1\"\n");
+  const auto r = run_servoscope("--version >/dev/null; sh '" + script + "'", SERVOSCOPE_SOURCE_DIR, "/dev/null");
+  EXPECT_NE(r.out.find("<stdin>: FAIL  signal libsigrok.D0, vcd, timescale 10 us"), std::string::npos) << r.out << r.err;
+  EXPECT_NE(r.out.find("watched until SIGINT"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("further pulse-width violations are counted, not printed"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("rror"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(read_file(json));
+  EXPECT_EQ(j["verdict"], "fail");
+  EXPECT_GT(j["count"].get<int>(), 1000);  // 100 kS/s for about 3 s
+  // GNU time writes "Command exited with non-zero status 1" first: the figure is the last line
+  std::string t = read_file(rss);
+  while (!t.empty() && t.back() == '\n') t.pop_back();
+  const long kb = std::stol(t.substr(t.rfind('\n') + 1));
+  EXPECT_LT(kb, 32 * 1024);
+}

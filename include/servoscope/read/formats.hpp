@@ -54,4 +54,9 @@ std::string read_capture(const std::string& file, std::string_view format, Captu
 std::string read_capture(ByteSource& source, const std::string& file, std::string_view format, CaptureSink& sink,
                          Warnings& warnings, const AnalogOptions& analog = {}, bool live = false);
 
+// Throws InputError, saying what to do instead, when `file` (read whole by
+// a watch) is in a format that a stream cannot be: a zipped sigrok session
+// or a Saleae binary export. `format` "" = detected from its head.
+void refuse_unstreamable(const std::string& file, std::string_view format);
+
 }  // namespace servoscope
