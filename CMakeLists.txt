@@ -60,7 +60,7 @@ endif()
 
 include(GNUInstallDirs)
 
-# The library, one target per pipeline stage (README: Layout). A stage links
+# The library, one target per pipeline stage (docs/guide.md: Layout). A stage links
 # only the stages below it, and its headers refuse to be included from a
 # stage below theirs (include/servoscope/base/stage.hpp), so a wrong include
 # fails the build. None of them prints.

@@ -1,4 +1,4 @@
-# One libFuzzer harness per input path (README: Fuzzing). With
+# One libFuzzer harness per input path (fuzz/README.md). With
 # SERVOSCOPE_FUZZ (clang) they are fuzzers, run by scripts/fuzz; in every
 # other build they get a plain main() that replays their seeds, their
 # committed corpus and the regression inputs once, as ctest cases (so the

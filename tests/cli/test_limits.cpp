@@ -1,4 +1,4 @@
-// The limits a capture, a log, a spec or a schedule may reach (README: Input
+// The limits a capture, a log, a spec or a schedule may reach (docs/guide.md: Input
 // it reads, and what it rejects), one test each: past the limit, a located
 // error and exit 2 — never memory exhausted, a wrap, or a minute of work.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The pipeline's stages, lowest first (README: Layout). Each public header
+// The pipeline's stages, lowest first (docs/guide.md: Layout). Each public header
 // names its stage and includes this file; each stage's library is compiled
 // with SERVOSCOPE_STAGE set to its own (CMakeLists.txt). A header of a stage
 // above the one that includes it stops the build here, so a reader cannot
@@ -21,7 +21,7 @@
 
 #if defined(SERVOSCOPE_STAGE) && defined(SERVOSCOPE_HEADER_STAGE)
 #if SERVOSCOPE_HEADER_STAGE > SERVOSCOPE_STAGE
-#error "servoscope: a stage includes a header of a stage above it (the include chain above names both); a stage may use only the stages below it, see README: Layout"
+#error "servoscope: a stage includes a header of a stage above it (the include chain above names both); a stage may use only the stages below it, see docs/guide.md: Layout"
 #endif
 #endif
 #undef SERVOSCOPE_HEADER_STAGE
