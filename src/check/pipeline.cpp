@@ -13,22 +13,11 @@
 #include "servoscope/check/register_check.hpp"
 #include "servoscope/check/scan.hpp"
 #include "servoscope/read/signal_select.hpp"
-#include "register_signals.hpp"
-#include "state_bits.hpp"
-#include "state_feeds.hpp"
+#include "state_sources.hpp"
+#include "timer_stage.hpp"
 
 namespace servoscope {
 namespace {
-
-// The AVR timers' compare outputs: OC0A, OC1B, OC2, OC3C…
-bool is_compare_output(std::string_view pin) {
-  return pin.size() >= 3 && pin.size() <= 4 && (pin[0] == 'O' || pin[0] == 'o') && (pin[1] == 'C' || pin[1] == 'c') &&
-         std::isdigit(static_cast<unsigned char>(pin[2])) &&
-         (pin.size() == 3 || std::string_view("ABCabc").find(pin[3]) != std::string_view::npos);
-}
-
-// The usual AVR clocks: crystals and the internal RC oscillator.
-constexpr double kClocks[] = {1e6, 2e6, 4e6, 8e6, 10e6, 12e6, 16e6, 20e6, 1.8432e6, 3.6864e6, 7.3728e6, 11.0592e6, 14.7456e6, 18.432e6};
 
 std::string signal_name(const CaptureHeader& h, std::uint32_t signal) {
   for (const auto& v : h.vars)
@@ -36,25 +25,15 @@ std::string signal_name(const CaptureHeader& h, std::uint32_t signal) {
   return {};
 }
 
+// One capture through the stages: the reader's values to the chosen signal's
+// pulses (PulseDetector), each pulse to the statistics and the rules
+// (Checker, StateChecker, the timer stage's register rule), with the state
+// in force from the state sources; the capture's end to each stage's own
+// end. The stages keep what they know; this class only connects them.
 class Pipeline final : public CaptureSink, public PulseSink {
  public:
   Pipeline(const std::string& file, const AnalysisOptions& o, FileResult& r)
-      : file_(file), opt_(o), r_(r), detector_(o.polarity, *this) {
-    const int sources = !o.state_signal.empty() + !o.states_log.empty() + o.infer_states;
-    if (sources > 1) throw InputError({file, 0, 0}, "give one state source: --state-signal, --states or --infer-states");
-    if ((sources || !o.sensors_log.empty()) && (!o.spec || o.spec->states.empty()))
-      throw InputError({o.spec ? o.spec->path : file, 0, 0}, "checking states needs a spec with [[state]] entries");
-    if (!o.states_log.empty()) logged_feed_ = std::make_unique<StateLogFeed>(o.states_log);
-    if (!o.sensors_log.empty()) {
-      // with another source the sensors give the expected state; alone, the state
-      auto feed = std::make_unique<SensorFeed>(o.sensors_log, *o.spec);
-      if (sources) expected_feed_ = std::move(feed);
-      else logged_feed_ = std::move(feed);
-    }
-    if (!o.state_signal.empty()) r_.state_source = "signal " + o.state_signal;
-    else if (!o.states_log.empty()) r_.state_source = "log " + o.states_log;
-    else if (o.infer_states) r_.state_source = "inferred from widths";
-    else if (!o.sensors_log.empty()) r_.state_source = "Para-analyzer on " + o.sensors_log;
+      : file_(file), opt_(o), r_(r), detector_(o.polarity, *this), states_(file, o, r), timers_(file, o, r) {
     if (o.hooks) r_.violations.set_observer([this](const Violation& v) { opt_.hooks->on_violation(r_, v); });
   }
   ~Pipeline() override { r_.violations.set_observer({}); }
@@ -81,7 +60,7 @@ class Pipeline final : public CaptureSink, public PulseSink {
     try {
       c = select_signal(h, file_, opt_.signal);
     } catch (const InputError&) {
-      if (std::optional<SignalChoice> d = default_output(h)) {
+      if (std::optional<SignalChoice> d = timers_.default_output(h)) {
         c = *d;
       } else if (opt_.chip_pin) {
         // the chip's pin needs no signal of the capture, only its registers
@@ -92,51 +71,24 @@ class Pipeline final : public CaptureSink, public PulseSink {
       }
     }
     std::vector<Probe> probes{c.probe};
-    if (!opt_.state_signal.empty()) {
-      const auto parts = StateBits::parts(opt_.state_signal);
-      for (auto part : parts)
-        probes.push_back(parts.size() == 1 ? select_value(h, file_, part).probe : select_signal(h, file_, part).probe);
-      state_bits_ = StateBits(parts.size());
-    }
-    reg_first_ = probes.size();
-    if ((opt_.registers && opt_.spec) || opt_.chip_pin) {
-      const std::string name = from_capture ? signal_name(h, c.probe.signal) : std::string();
-      const std::string why = judged_pin(h, name);
-      if (opt_.chip_pin && !pin_)
-        throw InputError({file_, 0, 0}, "the chip's pin cannot be rebuilt: " + why);
-      if (!pin_ && !why.empty() && traces_timer_registers(h))
-        r_.not_judged[static_cast<std::size_t>(Rule::register_mismatch)] = why;
-    }
-    r_.signal = from_capture ? c.display : pin_->name();
-    if (pin_) r_.register_pin = pin_->name();
-    if (opt_.chip_pin) {
-      chip_.emplace(h.timescale, opt_.clock_hz, *pin_, [this](Tick t, int level) {
-        advance(t);
-        detector_.level(t, Value{static_cast<std::uint64_t>(level), true}, chip_line_);
-      });
-      r_.not_judged[static_cast<std::size_t>(Rule::register_mismatch)] =
-          "the pulses judged are the registers' own (the chip's pin, rebuilt from them)";
-    }
-    for (auto& [signal, reg] : reg_of_) probes.push_back({signal, -1});
+    states_.add_probes(h, file_, probes);
+    timers_.choose(h, from_capture ? signal_name(h, c.probe.signal) : std::string(), probes,
+                   [this](Tick t, int level, std::uint32_t line) {
+                     states_.advance(t, ts_);
+                     detector_.level(t, Value{static_cast<std::uint64_t>(level), true}, line);
+                   });
+    r_.signal = from_capture ? c.display : timers_.pin_name();
+    if (timers_.modelled()) r_.register_pin = timers_.pin_name();
     if (opt_.spec) {
       checker_.emplace(*opt_.spec, h.timescale, r_.violations);
       for (std::size_t i = 0; i < kBaseRules; ++i) r_.checked[i] = checker_->enabled(static_cast<Rule>(i));
-      if (!r_.state_source.empty()) {
-        states_.emplace(*opt_.spec, h.timescale, r_.violations);
+      if (states_.known()) {
+        state_rules_.emplace(*opt_.spec, h.timescale, r_.violations);
         r_.checked[static_cast<std::size_t>(Rule::state_width)] = true;
         r_.checked[static_cast<std::size_t>(Rule::state_latency)] = !opt_.infer_states;
-        r_.checked[static_cast<std::size_t>(Rule::para_state)] = expected_feed_ != nullptr;
+        r_.checked[static_cast<std::size_t>(Rule::para_state)] = states_.expected_known();
       }
-      r_.checked[static_cast<std::size_t>(Rule::register_mismatch)] = !reg_of_.empty() && !chip_;
-      if (!reg_of_.empty() && !chip_) {
-        auto traced = [&](TimerReg r) {
-          return std::any_of(reg_of_.begin(), reg_of_.end(), [&](auto& x) { return x.second == r; });
-        };
-        registers_.emplace(h.timescale, opt_.clock_hz, *pin_, r_.violations, traced(TimerReg::icr_l) && traced(TimerReg::icr_h),
-                           traced(TimerReg::ocr_a_l));
-        r_.clock_hz = opt_.clock_hz;
-        r_.clock_source = opt_.clock_source.empty() ? "the default" : opt_.clock_source;
-      }
+      timers_.begin(r_.violations);
     }
     if (opt_.listener) opt_.listener->on_start(r_.signal, h.timescale);
     if (opt_.hooks) opt_.hooks->on_start(r_);
@@ -145,21 +97,13 @@ class Pipeline final : public CaptureSink, public PulseSink {
 
   void on_value(std::size_t probe, Tick t, Value v, std::uint32_t line) override {
     last_t_ = t;
-    if (probe >= reg_first_) {
-      const TimerReg reg = reg_of_[probe - reg_first_].second;
-      if (v.known && registers_) registers_->write(t, reg, static_cast<std::uint8_t>(v.bits));
-      if (v.known && chip_) {
-        chip_line_ = line;
-        chip_->write(t, reg, static_cast<std::uint8_t>(v.bits));
-      }
-      return;
-    }
-    if (chip_) {
-      chip_->run_until(t);  // the chip's edges before this change come first
+    if (timers_.owns(probe)) return timers_.write(probe, t, v, line);
+    if (timers_.chip()) {
+      timers_.run_until(t);  // the chip's edges before this change come first
       if (probe == 0) return;  // the simulator's pin: not what is judged
     }
-    if (probe > 0) return state_value(probe - 1, t, v, line);
-    advance(t);
+    if (probe > 0) return states_.value(probe - 1, t, v, line, ts_);
+    states_.advance(t, ts_);
     detector_.level(t, v, line);
   }
 
@@ -201,64 +145,15 @@ class Pipeline final : public CaptureSink, public PulseSink {
     }
     r_.start = start;
     r_.end = end;
-    if (chip_) {
-      chip_->run_until(end);
-      if (chip_->exhausted())
-        r_.doubts.push_back({"chip", fmt::format("the chip's pin is rebuilt only part of the way: the Timer{} registers "
-                                                 "toggle it more than {} times, no servo signal",
-                                                 pin_->timer, TimerPin::kMaxChanges),
-                             0});
-    }
-    advance(end);
+    timers_.draw_to(end);
+    states_.advance(end, ts_);
     detector_.finish();
     if (checker_) checker_->end(end);
-    if (states_) states_->end(end);
-    if (registers_) {
-      registers_->finish(end);
-      r_.register_artefacts = registers_->artefacts();
-      if (r_.violations.count(Rule::register_mismatch)) r_.register_cause = registers_->diagnosis();
-      const std::string pin = pin_->name(), timer = fmt::format("Timer{}", pin_->timer), com = registers_->com_bits();
-      const std::string control = register_name(pin_->timer, pin_->layout, TimerReg::ctrl_a);
-      if (registers_->judged() == 0 && registers_->disconnected() > 0) {
-        r_.checked[static_cast<std::size_t>(Rule::register_mismatch)] = false;
-        r_.not_judged[static_cast<std::size_t>(Rule::register_mismatch)] = fmt::format(
-            "{} is 00 or gives normal port operation ({}): {} is disconnected, so the pin is a port bit that software "
-            "drives and the {} registers say nothing of it",
-            com, registers_->control_written() ? fmt::format("as {} was written", control)
-                                               : fmt::format("{} never written, its reset value", control),
-            pin, timer);
-      } else if (registers_->judged() == 0 && registers_->untraced_top() > 0) {
-        r_.checked[static_cast<std::size_t>(Rule::register_mismatch)] = false;
-        r_.not_judged[static_cast<std::size_t>(Rule::register_mismatch)] = fmt::format(
-            "{} runs in a mode whose TOP is {}, and the capture does not trace it: {} cannot be rebuilt", timer,
-            registers_->top_register(), pin);
-      } else if (registers_->exhausted()) {
-        const std::string why = fmt::format(
-            "past {} the {} registers toggle {} more than {} times: no servo signal, and more than servoscope "
-            "models", format_instant(registers_->exhausted_at(), ts_, ts_.tick_seconds()), timer, pin,
-            TimerPin::kMaxChanges);
-        if (registers_->judged() == 0) {
-          r_.checked[static_cast<std::size_t>(Rule::register_mismatch)] = false;
-          r_.not_judged[static_cast<std::size_t>(Rule::register_mismatch)] = why;
-        } else {
-          r_.warnings.add({file_, 0, 0}, "register-mismatch judged only in part: " + why);
-        }
-      } else if (const double k = registers_->width_ratio(); k > 0) {
-        // every judged pulse off by one factor: the clock, not the firmware
-        r_.clock_ratio = k;
-        r_.warnings.add({file_, 0, 0}, clock_hint(k));
-      } else if (registers_->disconnected() > 0) {
-        r_.warnings.add({file_, 0, 0}, fmt::format("{} pulses while {} disconnected {} were not compared with the {} "
-                                                   "registers", registers_->disconnected(), com, pin, timer));
-      }
-      if (registers_->judged() > 0 && registers_->untraced_top() > 0)
-        r_.warnings.add({file_, 0, 0}, fmt::format("{} pulses in a mode whose TOP is {}, which the capture does not "
-                                                   "trace, were not compared with the {} registers",
-                                                   registers_->untraced_top(), registers_->top_register(), timer));
-    }
-    if (states_) {
-      r_.state_widths = states_->widths();
-      r_.state_settling = states_->settling();
+    if (state_rules_) state_rules_->end(end);
+    timers_.end(end);
+    if (state_rules_) {
+      r_.state_widths = state_rules_->widths();
+      r_.state_settling = state_rules_->settling();
     }
     judge_evidence();
   }
@@ -268,16 +163,15 @@ class Pipeline final : public CaptureSink, public PulseSink {
     r_.width.add(p.width());
     if (p.period >= 0) r_.period.add(p.period);
     if (checker_) {
-      const StateTracker* logged = has_logged() ? &logged_ : nullptr;
+      const StateTracker* logged = states_.logged();
       if (logged) checker_->set_state(logged->at(p.rise));
       checker_->on_pulse(p);
-      if (states_) {
-        const int counted = states_->on_pulse(p, logged, expected_feed_ ? &expected_ : nullptr);
+      if (state_rules_) {
+        const int counted = state_rules_->on_pulse(p, logged, states_.expected());
         if (opt_.listener) opt_.listener->on_state(counted);
       }
-      if (registers_) registers_->on_pulse(p, logged ? logged->at(p.rise) : -1);
-      logged_.forget_before(p.rise);
-      expected_.forget_before(p.rise);
+      timers_.on_pulse(p, logged ? logged->at(p.rise) : -1);
+      states_.forget_before(p.rise);
     }
     if (opt_.listener) opt_.listener->on_pulse(p);
   }
@@ -290,16 +184,7 @@ class Pipeline final : public CaptureSink, public PulseSink {
                       fmt::format("{} pulse{} of 0 s, the first here: rise and fall at the same instant (a glitch of the "
                                   "capture, or an edge finer than its timescale)",
                                   zero_widths_, zero_widths_ == 1 ? "" : "s"));
-    if (bad_states_) {
-      const std::string why = fmt::format(
-          "the state signal {} holds {} here ({} change{} to values above 12 in all): not a Para-analyzer state; those "
-          "pulses are counted in state 0, no decision, and not judged against a state's window. Other pins of the "
-          "port in use? Give the state's bits, LSB first: --state-signal '{}[0],{}[1],{}[2],{}[3]'",
-          opt_.state_signal, bad_state_.first, bad_states_, bad_states_ == 1 ? "" : "s", opt_.state_signal,
-          opt_.state_signal, opt_.state_signal, opt_.state_signal);
-      r_.warnings.add({file_, bad_state_.second, 0}, why);
-      r_.doubts.push_back({"states", why, bad_state_.second});
-    }
+    states_.judge(file_);
     if (r_.levels && !r_.levels->bimodal) {
       const std::string why = fmt::format(
           "the amplitude histogram has no two clear modes (separability {:.2f}, a clean pulse train gives above {:.2f}): "
@@ -323,123 +208,17 @@ class Pipeline final : public CaptureSink, public PulseSink {
   }
   static constexpr double kSlowEdge = 0.2;  // a transition beyond 20 % of the width
 
-  // No --signal and several 1-bit signals: when exactly one of them is named
-  // for a compare output whose timer registers the capture traces (OC1A
-  // beside OCR1AL/H and TCCR1A/B), that is the servo pin — chosen, and said so.
-  std::optional<SignalChoice> default_output(const CaptureHeader& h) {
-    if (!opt_.signal.empty()) return std::nullopt;
-    std::optional<std::string> path;
-    std::optional<CompareOutput> pin;
-    std::size_t one_bit = 0;
-    for (const auto& v : h.vars) {
-      if (v.width != 1 || v.is_real) continue;
-      ++one_bit;
-      const std::optional<CompareOutput> out = compare_output(v.name);
-      if (!out || !timer_signals(h, *out).missing.empty()) continue;
-      if (path && *path != v.path) return std::nullopt;  // two of them: not for servoscope to pick
-      path = v.path;
-      pin = out;
-    }
-    if (!path) return std::nullopt;
-    SignalChoice c = select_signal(h, file_, *path);
-    r_.warnings.add({file_, 0, 0}, fmt::format("{} of the {} 1-bit signals chosen: the compare output the traced "
-                                               "Timer{} registers drive (--signal chooses another)",
-                                               c.display, one_bit, pin->timer));
-    return c;
-  }
-
-  // Which compare output the registers are modelled for: --register-pin,
-  // else the signal's name, else the port pin the ELF says the signal is
-  // (none of them: OC1A, for the chip's pin without a signal). Sets pin_ and
-  // reg_of_ when the capture traces that pin's registers; else returns why not.
-  std::string judged_pin(const CaptureHeader& h, const std::string& signal) {
-    std::string name = !opt_.register_pin.empty() ? opt_.register_pin : signal.empty() ? "OC1A" : signal;
-    const FirmwareInfo* fw = opt_.firmware;
-    if (opt_.register_pin.empty() && fw && !compare_output(name))
-      if (std::string out = fw->compare_output(name); !out.empty()) name = out;
-    const std::optional<CompareOutput> out = compare_output(name);
-    if (!out) {
-      const auto traced = fw ? std::find_if(fw->pins.begin(), fw->pins.end(), [&](auto& p) { return p.name == name; })
-                             : std::vector<FirmwareInfo::PortPin>::const_iterator{};
-      if (fw && traced != fw->pins.end())
-        return fmt::format("the signal '{}' is port {} pin {} of the {} ({}), not a compare output: no timer's "
-                           "registers drive it",
-                           name, traced->port, traced->pin, fw->mcu, fw->file);
-      if (is_compare_output(name))
-        return fmt::format("{} is not a compare output servoscope models (OC0A, OC0B, OC1A, OC1B, OC2A, OC2B, the "
-                           "ATmega8's OC2)",
-                           name);
-      return fmt::format("the signal '{}' is not named for a compare output (OC1A, OC1B, OC0A, OC2A…), the pins the "
-                         "traced timer registers drive; if it is one, give --register-pin OC1A (or the one it is)",
-                         name);
-    }
-    TimerSignals regs = timer_signals(h, *out);
-    if (!regs.missing.empty()) {
-      std::string list;
-      for (const auto& m : regs.missing) list += (list.empty() ? "" : ", ") + m;
-      return fmt::format("{} is driven by Timer{}, and the capture does not trace {}: the pin cannot be rebuilt",
-                         out->name(), out->timer, list);
-    }
-    pin_ = out;
-    reg_of_ = std::move(regs.regs);
-    return {};
-  }
-
-  // Every judged pulse is k times what the registers give at the clock used:
-  // name the clock that would make them agree, and where to give it.
-  std::string clock_hint(double k) const {
-    const double f = opt_.clock_hz / k;
-    double best = 0;
-    for (double c : kClocks)
-      if (std::fabs(c / f - 1) < 0.005) best = c;
-    const std::string given = fmt::format("{:g} MHz", opt_.clock_hz / 1e6);
-    return fmt::format("every pulse is {:.4g}× the width the Timer{} registers give at {} ({}): {} — give --clock {:g}MHz, "
-                       "or --elf FIRMWARE.elf, which records F_CPU",
-                       k, pin_->timer, given, r_.clock_source,
-                       best > 0 ? fmt::format("the MCU clock is probably {:g} MHz", best / 1e6)
-                                : fmt::format("a clock of {:.6g} MHz would make them agree", f / 1e6),
-                       (best > 0 ? best : f) / 1e6);
-  }
-
-  bool has_logged() const { return !opt_.state_signal.empty() || logged_feed_ != nullptr; }
-
-  void advance(Tick t) {
-    if (logged_feed_) logged_feed_->advance(t, ts_, logged_);
-    if (expected_feed_) expected_feed_->advance(t, ts_, expected_);
-  }
-
-  // A change of the state signal (or of one bit of a group of signals).
-  void state_value(std::size_t part, Tick t, Value v, std::uint32_t line) {
-    std::uint64_t state = state_bits_.set(part, v);
-    if (state > 12) {
-      // not a Para-analyzer state (other pins of the port in use?): the
-      // pulses under it are counted in state 0, no decision, and said so
-      if (bad_states_++ == 0) bad_state_ = {state, line};
-      state = 0;
-    }
-    advance(t);
-    logged_.change(t, static_cast<int>(state));
-  }
-
   const std::string& file_;
   const AnalysisOptions& opt_;
   FileResult& r_;
   Timescale ts_;
   PulseDetector detector_;
+  StateSources states_;
+  TimerStage timers_;
   std::optional<Checker> checker_;
-  std::optional<StateChecker> states_;
-  std::unique_ptr<StateFeed> logged_feed_, expected_feed_;
-  StateTracker logged_, expected_;
-  StateBits state_bits_;
-  std::uint64_t bad_states_ = 0, zero_widths_ = 0;   // state values above 12; pulses of 0 s
-  std::pair<std::uint64_t, std::uint32_t> bad_state_;  // the first: value, line
+  std::optional<StateChecker> state_rules_;
+  std::uint64_t zero_widths_ = 0;  // pulses of 0 s
   std::uint32_t zero_line_ = 0;
-  std::size_t reg_first_ = SIZE_MAX;                    // first register probe
-  std::optional<CompareOutput> pin_;                       // the compare output the registers are modelled for
-  std::vector<std::pair<std::uint32_t, TimerReg>> reg_of_;  // register probes: signal, register
-  std::optional<RegisterCheck> registers_;
-  std::optional<ChipPin> chip_;  // --chip-pin: the registers' pin is the one judged
-  std::uint32_t chip_line_ = 0;   // the register write the chip's edges follow from
   bool header_seen_ = false, started_ = false;
   Tick start_ = 0, last_t_ = 0;   // the capture's first instant; the latest value's (cut_short)
 };

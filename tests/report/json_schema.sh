@@ -7,8 +7,8 @@
 #   json_schema.sh SRC BINARY          the runs above
 #   json_schema.sh SRC BINARY DIR      every JSON in DIR: what the whole suite
 #                                      printed (scripts/test collects it there)
-# A file's schema is its name's: scan*, diff*, para* (no schema yet), else
-# the results of check and measure.
+# A file's schema is its name's: scan*, diff*, para*, else the results of
+# check and measure.
 set -euo pipefail
 src=$1 bin=$2 sink=${3:-}
 /usr/bin/python3 -c 'import jsonschema' 2>/dev/null || { echo "python3-jsonschema is not installed"; exit 77; }
@@ -46,6 +46,10 @@ run check-dynamixel check "$tmp/dxl.vcd" --spec $dxl --signal DXL --state-signal
 "$bin" generate --spec $dxl --schedule '0.2s state=1; 0.2s state=7' --state-signal PORTD -o "$tmp/dxl-clean.vcd" >/dev/null 2>&1
 "$bin" diff "$tmp/dxl-clean.vcd" "$tmp/dxl.vcd" --spec $dxl --signal DXL --state-signal PORTD --json "$tmp/diff-bus.json" >/dev/null || true
 "$bin" scan captures/simavr/corridor.vcd --json "$tmp/scan.json" >/dev/null
+# para's three shapes: a point (with a spec's action), a grid (the seed chain's undecided points), a sensor log
+"$bin" para 0.7 0.4 --spec specs/corridor-robot.toml --json "$tmp/para-point.json" >/dev/null
+"$bin" para --grid 0.01 --chain seed --json "$tmp/para-grid.json" >/dev/null
+"$bin" para --sensors captures/simavr/corridor-sensors.csv --spec specs/corridor-robot.toml --json "$tmp/para-sensors.json" >/dev/null
 "$bin" diff captures/simavr/sweep.vcd "$tmp/check-pass.json" --json "$tmp/diff.json" >/dev/null
 "$bin" diff captures/simavr/corridor.vcd "$tmp/check-states.json" --spec specs/corridor-robot.toml --state-signal PORTD \
     --json "$tmp/diff-states.json" >/dev/null
@@ -58,18 +62,16 @@ from jsonschema import Draft202012Validator
 schemas, tmp, sink = sys.argv[1], sys.argv[2], sys.argv[3]
 load = lambda name: Draft202012Validator(json.load(open(os.path.join(schemas, name))))
 results, scan, diff = load("results.schema.json"), load("scan.schema.json"), load("diff.schema.json")
-dxl = load("dynamixel.schema.json")
-for v in (results, scan, diff, dxl):
+dxl, para = load("dynamixel.schema.json"), load("para.schema.json")
+for v in (results, scan, diff, dxl, para):
     Draft202012Validator.check_schema(v.schema)
-bad, n, unschema = 0, 0, 0
+bad, n, paras = 0, 0, 0
 seen = {"uncertain": False, "states": False, "error": False, "pulses": False, "array": False}
 for path in sorted(glob.glob(os.path.join(tmp, "*.json"))):
     name = os.path.basename(path)
     doc = json.load(open(path))
-    if name.startswith("para"):
-        unschema += 1
-        continue
-    v = scan if name.startswith("scan") else diff if name.startswith("diff") else results
+    v = scan if name.startswith("scan") else diff if name.startswith("diff") else para if name.startswith("para") else results
+    paras += v is para
     if isinstance(doc, dict) and doc.get("protocol") == "dynamixel":
         v = dxl
     errors = sorted(v.iter_errors(doc), key=lambda e: list(e.path))
@@ -90,7 +92,7 @@ for path in sorted(glob.glob(os.path.join(tmp, "*.json"))):
         seen["error"] |= d.get("verdict") == "error"
         seen["pulses"] |= "pulses" in d
 if sink:
-    print(f"{n} JSON reports the suite printed checked against docs/schema/ ({unschema} of para, which has no schema): "
+    print(f"{n} JSON reports the suite printed checked against docs/schema/ ({paras} of para): "
           f"{'all valid' if not bad else f'{bad} problems'}")
     sys.exit(1 if bad else 0)
 # the runs cover what they are meant to, and the schema can say no
@@ -101,6 +103,11 @@ probe = json.load(open(os.path.join(tmp, "check-pass.json")))
 probe["unknown_key"] = 1
 if results.is_valid(probe):
     print("FAIL: the schema accepts an unknown key", file=sys.stderr); bad += 1
+for f in ("para-point", "para-grid", "para-sensors"):
+    probe = json.load(open(os.path.join(tmp, f + ".json")))
+    (probe[0] if isinstance(probe, list) else probe)["unknown_key"] = 1
+    if para.is_valid(probe):
+        print(f"FAIL: the para schema accepts an unknown key in {f}", file=sys.stderr); bad += 1
 probe = json.load(open(os.path.join(tmp, "check-pass.json")))
 probe["verdict"] = "maybe"
 if results.is_valid(probe):
