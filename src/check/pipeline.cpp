@@ -123,7 +123,12 @@ class Pipeline final : public CaptureSink, public PulseSink {
 
   void on_edge_metrics(std::size_t probe, const EdgeMetrics& m) override {
     if (probe != 0) return;
-    if (m.transition >= 0) (m.rising ? r_.rise_time : r_.fall_time).add(m.transition);
+    if (m.transition >= 0 && m.resolved) (m.rising ? r_.rise_time : r_.fall_time).add(m.transition);
+    if (m.transition >= 0 && !m.resolved) {
+      FileResult::Unresolved& u = m.rising ? r_.rise_unresolved : r_.fall_unresolved;
+      ++u.edges;
+      u.bound = std::max(u.bound, m.transition);
+    }
     r_.overshoot_max = std::max(r_.overshoot_max, m.overshoot);
     r_.overshoot_sum += m.overshoot;
     ++r_.overshoot_n;

@@ -297,6 +297,20 @@ void AnalogEdges::invalid(Tick t, std::uint32_t line) {
   quiet_ok_ = false;
 }
 
+// The edge's 10–90 % (90–10 %) time: from the first crossing, taken from
+// the sample `from`, to the second between the previous sample and (t, v).
+// Both between the same two samples: not resolved, the interval its bound.
+void AnalogEdges::transition(bool have_first, Tick first, Tick from, Tick t, double v, double level) {
+  if (!have_first) {
+    pending_metrics_.transition = -1;
+  } else if (from == prev_t_) {
+    pending_metrics_.transition = t - prev_t_;
+    pending_metrics_.resolved = false;
+  } else {
+    pending_metrics_.transition = cross(prev_t_, prev_v_, t, v, level) - first;
+  }
+}
+
 void AnalogEdges::process(Tick t, double v, std::uint32_t line) {
   if (!std::isfinite(v)) return invalid(t, line);
   if (tap_.tap && t >= tap_.from && t <= tap_.to) tap_.tap->sample(t, v);
@@ -304,14 +318,15 @@ void AnalogEdges::process(Tick t, double v, std::uint32_t line) {
     // reference crossings between the previous sample and this one
     if (prev_v_ < mid_ && v >= mid_) up_mid_ = cross(prev_t_, prev_v_, t, v, mid_), have_up_mid_ = true;
     if (prev_v_ > mid_ && v <= mid_) down_mid_ = cross(prev_t_, prev_v_, t, v, mid_), have_down_mid_ = true;
-    if (prev_v_ < r10_ && v >= r10_) up10_ = cross(prev_t_, prev_v_, t, v, r10_), have_up10_ = true;
-    if (prev_v_ > r90_ && v <= r90_) down90_ = cross(prev_t_, prev_v_, t, v, r90_), have_down90_ = true;
+    if (prev_v_ < r10_ && v >= r10_) up10_ = cross(prev_t_, prev_v_, t, v, r10_), up10_from_ = prev_t_, have_up10_ = true;
+    if (prev_v_ > r90_ && v <= r90_)
+      down90_ = cross(prev_t_, prev_v_, t, v, r90_), down90_from_ = prev_t_, have_down90_ = true;
     if (want90_ && prev_v_ < r90_ && v >= r90_) {
-      pending_metrics_.transition = have_up10_ ? cross(prev_t_, prev_v_, t, v, r90_) - up10_ : -1;
+      transition(have_up10_, up10_, up10_from_, t, v, r90_);
       want90_ = false;
     }
     if (want10_ && prev_v_ > r10_ && v <= r10_) {
-      pending_metrics_.transition = have_down90_ ? cross(prev_t_, prev_v_, t, v, r10_) - down90_ : -1;
+      transition(have_down90_, down90_, down90_from_, t, v, r10_);
       want10_ = false;
     }
   }
@@ -342,8 +357,8 @@ void AnalogEdges::process(Tick t, double v, std::uint32_t line) {
       have_metrics_ = true;
       want90_ = next == 1 && v < r90_;
       want10_ = next == 0 && v > r10_;
-      if (next == 1 && v >= r90_) pending_metrics_.transition = have_up10_ ? cross(prev_t_, prev_v_, t, v, r90_) - up10_ : -1;
-      if (next == 0 && v <= r10_) pending_metrics_.transition = have_down90_ ? cross(prev_t_, prev_v_, t, v, r10_) - down90_ : -1;
+      if (next == 1 && v >= r90_) transition(have_up10_, up10_, up10_from_, t, v, r90_);
+      if (next == 0 && v <= r10_) transition(have_down90_, down90_, down90_from_, t, v, r10_);
     }
     peak_ = v;
   }

@@ -21,6 +21,12 @@ std::string format_file_duration(const FileResult& r, double seconds) {
   return format_duration(seconds, shown_time_resolution(r));
 }
 
+std::string unresolved_text(const FileResult& r, const FileResult::Unresolved& u) {
+  return fmt::format("≤ {}, one sample: not resolved ({} edge{})",
+                     format_duration(r.timescale.seconds(u.bound), r.timescale.tick_seconds(), 0), u.edges,
+                     u.edges == 1 ? "" : "s");
+}
+
 bool within_resolution(const FileResult& r, const Violation& v) {
   if (v.relation != '<' && v.relation != '>') return false;  // not a measured limit
   // in 128 bits: a measured duration of a long capture times its tick need not fit 64

@@ -116,6 +116,10 @@ void write_html_report(std::ostream& out, const std::vector<FileOutcome>& outcom
         << stats_row(r, "width", r.width) << stats_row(r, "period", r.period);
     if (r.rise_time.count()) out << stats_row(r, "rise 10–90 %", r.rise_time);
     if (r.fall_time.count()) out << stats_row(r, "fall 90–10 %", r.fall_time);
+    for (auto [label, u] : {std::pair{"rise 10–90 %", &r.rise_unresolved}, std::pair{"fall 90–10 %", &r.fall_unresolved}})
+      if (u->edges)
+        out << fmt::format("<tr><td class=\"l\">{}</td><td colspan=\"5\" class=\"l\">{}</td></tr>\n", label,
+                           esc(unresolved_text(r, *u)));
     out << "</table>\n";
     out << "<table><tr><th class=\"l\">rule</th><th class=\"l\">verdict</th><th>violations</th></tr>\n";
     for (std::size_t i = 0; i < kRuleCount; ++i) {

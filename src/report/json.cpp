@@ -73,6 +73,9 @@ json result_json(const FileResult& r, const Spec* spec) {
   }
   if (r.rise_time.count()) j["rise_time_s"] = stats_json(r, r.rise_time);
   if (r.fall_time.count()) j["fall_time_s"] = stats_json(r, r.fall_time);
+  // transitions within one sample: a bound, not a figure
+  for (auto [key, u] : {std::pair{"rise_time_unresolved", &r.rise_unresolved}, std::pair{"fall_time_unresolved", &r.fall_unresolved}})
+    if (u->edges) j[key] = {{"edges", u->edges}, {"bound_s", r.timescale.seconds(u->bound)}};
   if (r.overshoot_n) j["overshoot"] = {{"max", r.overshoot_max}, {"mean", r.overshoot_sum / static_cast<double>(r.overshoot_n)}};
   json warnings = json::array();
   for (auto& w : r.warnings.list()) warnings.push_back({{"line", w.at.line}, {"message", w.message}});

@@ -39,8 +39,11 @@ std::string transition_lines(const FileResult& r) {
     out += fmt::format("  levels   low {:.4g} V, high {:.4g} V ({}); reference {:.4g} V, hysteresis {:.4g} … {:.4g} V\n", l.low,
                        l.high, from, l.mid, l.lower, l.upper);
   }
-  for (auto [label, d] : {std::pair{"rise", &r.rise_time}, std::pair{"fall", &r.fall_time}})
+  for (auto [label, d, u] : {std::tuple{"rise", &r.rise_time, &r.rise_unresolved},
+                              std::tuple{"fall", &r.fall_time, &r.fall_unresolved}}) {
     if (d->count()) out += stats_row(r, label, *d);
+    if (u->edges) out += fmt::format("  {:<8} {}\n", label, unresolved_text(r, *u));
+  }
   if (r.overshoot_n)
     out += fmt::format("  overshoot max {:.1f} %, mean {:.1f} % of the amplitude; rise and fall are 10–90 %\n",
                        100 * r.overshoot_max, 100 * r.overshoot_sum / static_cast<double>(r.overshoot_n));

@@ -429,3 +429,35 @@ TEST(Trust, OC1AIsTheDefaultPinWhenTimer1IsTraced) {
                           "  logic.OC1A: 170 pulses of 1–2.01 ms every 20 ms — a servo signal"),
             std::string::npos) << both.err;
 }
+
+// A transition the samples cannot resolve is no measurement: ideal edges
+// sampled every 20 µs put the 10 % and 90 % crossings between the same two
+// samples, where interpolation would give 16 µs (80 % of the interval)
+// whatever the real edge. Every format says "≤ 20 µs, one sample: not
+// resolved" instead, and the edge-speed doubt does not take the bound for a
+// speed. A 100 µs edge (the generator's --rise-time) at 10 µs a sample is
+// resolved and measured.
+TEST(Trust, ATransitionWithinOneSampleIsNotResolved) {
+  const std::string spec = source_path("specs/hobby-servo-180.toml");
+  const std::string sharp = (temp_dir() / "trust-sharp.csv").string(), slow = (temp_dir() / "trust-slow.csv").string();
+  ASSERT_EQ(run_servoscope(fmt::format("generate --spec '{}' --schedule '0.2s angle=90' --to tek-tds --sample-interval 20us "
+                                       "--noise 0 -o '{}'", spec, sharp)).status, 0);
+  ASSERT_EQ(run_servoscope(fmt::format("generate --spec '{}' --schedule '0.2s angle=90' --to tek-tds --sample-interval 10us "
+                                       "--rise-time 100us --noise 0 -o '{}'", spec, slow)).status, 0);
+  const auto s = measure_json(sharp);
+  EXPECT_FALSE(s.contains("rise_time_s")) << s.dump();
+  ASSERT_TRUE(s.contains("rise_time_unresolved")) << s.dump();
+  EXPECT_EQ(s["rise_time_unresolved"]["edges"], s["count"]);
+  EXPECT_DOUBLE_EQ(s["rise_time_unresolved"]["bound_s"].get<double>(), 20e-6);
+  EXPECT_EQ(s["fall_time_unresolved"]["edges"], s["count"]);
+  const auto text = run_servoscope(fmt::format("measure '{}'", sharp));
+  EXPECT_NE(text.out.find("  rise     ≤ 20 µs, one sample: not resolved (10 edges)"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("  fall     ≤ 20 µs, one sample: not resolved (10 edges)"), std::string::npos) << text.out;
+  const std::string html = (temp_dir() / "trust-sharp.html").string();
+  run_servoscope(fmt::format("check '{}' --spec '{}' --html '{}'", sharp, spec, html));
+  EXPECT_NE(read_file(html).find("≤ 20 µs, one sample: not resolved"), std::string::npos);
+  const auto w = measure_json(slow);
+  EXPECT_FALSE(w.contains("rise_time_unresolved")) << w.dump();
+  EXPECT_NEAR(w["rise_time_s"]["mean"].get<double>(), 100e-6, 5e-6);
+  EXPECT_NEAR(w["fall_time_s"]["mean"].get<double>(), 100e-6, 5e-6);
+}

@@ -99,7 +99,14 @@ struct FileResult {
   Warnings warnings;
 
   Femtos resolution = 0;     // time resolution: the tick, or a scope's sample interval
-  DurationStats rise_time, fall_time;  // 10–90 % transitions of analog edges
+  DurationStats rise_time, fall_time;  // 10–90 % transitions of analog edges the samples resolve
+  // Edges whose whole 10–90 % lies between two samples: shorter than the
+  // samples resolve, `bound` (the longest such interval) their upper bound.
+  struct Unresolved {
+    std::uint64_t edges = 0;
+    Tick bound = 0;
+  };
+  Unresolved rise_unresolved, fall_unresolved;
   std::optional<AnalogLevels> levels;  // analog captures: where the edges were taken
   double overshoot_max = 0, overshoot_sum = 0;  // fractions of the amplitude
   std::uint64_t overshoot_n = 0;

@@ -47,6 +47,11 @@ struct EdgeMetrics {
   bool rising = true;
   Tick transition = -1;   // 10–90 % (rising) or 90–10 % (falling) time; -1 unknown
   double overshoot = 0;   // beyond the level the edge went to, fraction of the amplitude
+  // false: the 10 % and the 90 % crossing lie between the same two samples,
+  // so the transition is shorter than the samples resolve; `transition` is
+  // then that sample interval, a bound, not a measurement (interpolating a
+  // one-sample step gives 80 % of the interval whatever the edge)
+  bool resolved = true;
 };
 
 // The amplitude histogram of every sample while no two clear modes appeared
@@ -134,6 +139,7 @@ class AnalogEdges {
   void first_window_full();
   void set_references(std::uint64_t surveyed, bool late);
   void process(Tick t, double v, std::uint32_t line);
+  void transition(bool have_first, Tick first, Tick from, Tick t, double v, double level);
   void invalid(Tick t, std::uint32_t line);
   void deliver(Tick t, int level, std::uint32_t line);
   static Tick cross(Tick t0, double v0, Tick t1, double v1, double ref);
@@ -162,6 +168,7 @@ class AnalogEdges {
   Tick prev_t_ = 0;
   double prev_v_ = 0;
   Tick up_mid_ = 0, down_mid_ = 0, up10_ = 0, down90_ = 0;
+  Tick up10_from_ = 0, down90_from_ = 0;  // the sample before each of those crossings
   bool have_up_mid_ = false, have_down_mid_ = false, have_up10_ = false, have_down90_ = false;
   bool want90_ = false, want10_ = false;
   Tick edge_t_ = 0;

@@ -45,6 +45,9 @@ double shown_time_resolution(const FileResult& r);
 std::string state_label(int s);
 // A duration of this file as the reports print it: digits down to a tenth of
 // its resolution ("2.040 ms" on a 10 µs scope record, "1.50013 ms" at 10 ns).
+// Transitions shorter than the samples resolve: "≤ 20 µs, one sample: not
+// resolved (145 edges)", as every report says it.
+std::string unresolved_text(const FileResult& r, const FileResult::Unresolved& u);
 std::string format_file_duration(const FileResult& r, double seconds);
 
 void write_measure_text(std::ostream& out, const FileResult& r);
