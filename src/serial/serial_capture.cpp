@@ -90,6 +90,10 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
   }
   void on_edge_metrics(std::size_t probe, const EdgeMetrics& m) override {
     if (probe >= state_probe_ || m.transition < 0) return;
+    if (!m.resolved) {  // within one sample: its bound, not its time
+      coarse_[probe] = std::max(coarse_[probe], m.transition);
+      return;
+    }
     transitions_[probe] += static_cast<double>(m.transition);
     ++edges_[probe];
   }
@@ -168,6 +172,10 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
       if (bit > 0 && mean > kSlowEdge * bit)
         r_.doubts.push_back(fmt::format("edges: {}a 10–90 % transition takes {:.0f} % of a bit on average, so a bit's "
                                         "centre may fall on an edge", on_line(k), 100 * mean / bit));
+      else if (bit > 0 && static_cast<double>(coarse_[k]) > kSlowEdge * bit)
+        r_.doubts.push_back(fmt::format("edges: {}the samples lie {:.0f} % of a bit apart, and an edge within one of "
+                                        "them cannot be placed finer: a bit's centre may fall on an edge",
+                                        on_line(k), 100 * static_cast<double>(coarse_[k]) / bit));
     }
   }
   // "on RX, " where a line each side was read (the doubt names its line)
@@ -245,6 +253,7 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
   std::vector<dxl::GoalWrite> goals_;
   Tick wire_free_ = 0;
   std::array<double, 2> transitions_{};  // each line's 10–90 % times, added
+  std::array<Tick, 2> coarse_{};         // each line's longest interval holding a whole edge (unresolved)
   std::array<std::uint64_t, 2> edges_{};
   int state_ = -1;
   bool started_ = false;
