@@ -18,12 +18,13 @@ using report_json::json;
 
 std::optional<Femtos> position(int v, bool have) { return have ? std::optional<Femtos>(v) : std::nullopt; }
 
-// A goal position in check's JSON: an integer 0..1023, or null.
+// A goal position in check's JSON: an integer 0..65535 (a 16-bit register;
+// the spec's position_max bounds it, 1023 on the AX-12A), or null.
 std::optional<Femtos> position(const report_json::Reader& r, const json& o, const char* key, const std::string& where) {
   const auto it = o.find(key);
   if (it == o.end() || it->is_null()) return std::nullopt;
-  if (!it->is_number_integer() || it->get<std::int64_t>() < 0 || it->get<std::int64_t>() > 1023)
-    r.fail(fmt::format("{}.{} is not a goal position (0..1023)", where, key));
+  if (!it->is_number_integer() || it->get<std::int64_t>() < 0 || it->get<std::int64_t>() > 65535)
+    r.fail(fmt::format("{}.{} is not a goal position (0..65535)", where, key));
   return it->get<std::int64_t>();
 }
 
@@ -110,6 +111,7 @@ BusFigures load_bus_json(const std::string& path) { return parse_bus_json(report
 
 SignalDiff diff_buses(const BusFigures& base, const BusFigures& now, const Spec& limits) {
   SignalDiff d;
+  const dxl::PositionMap map = limits.dynamixel ? limits.dynamixel->positions : dxl::PositionMap{};
   d.signal = now.signal;
   d.base_file = base.file;
   d.new_file = now.file;
@@ -119,7 +121,7 @@ SignalDiff diff_buses(const BusFigures& base, const BusFigures& now, const Spec&
     else if (*b != *n) {
       c.regression = true;
       c.note = fmt::format("moved {:+d} units ({:+.1f}°): the firmware commands another position", *n - *b,
-                           dxl::degrees(static_cast<int>(*n - *b)));
+                           map.degrees(static_cast<int>(*n - *b)));
     }
     d.changes.push_back(c);
   };

@@ -104,8 +104,7 @@ void Checker::on_pulse(const Pulse& p) {
 
 void Checker::end(Tick end) {
   if (pulses_ < spec_.min_pulses)
-    log_.add({Rule::signal, start_, end - start_, static_cast<Femtos>(spec_.min_pulses), '#', 0, -1,
-              static_cast<int>(std::min<std::uint64_t>(pulses_, INT32_MAX))});
+    log_.add({Rule::signal, start_, end - start_, static_cast<Femtos>(spec_.min_pulses), '#', 0, -1, -1, pulses_});
   const Tick from = have_rise_ ? last_rise_ : start_;
   if (spec_.has_gap && end - from > gap_)
     log_.add({Rule::frame_gap, from, end - from, spec_.max_gap, '>', have_rise_ ? last_line_ : 0, last_state_});

@@ -54,7 +54,7 @@ class SerialChecker final : public SerialListener {
       on[idx(SerialRule::state_position)] = true;
     }
     if (spec_.has_end_dwell) {
-      zone_ = dxl::units_of(spec_.zone_deg);
+      zone_ = d_.positions.units_of(spec_.zone_deg);
       dwell_ = ts_.floor_ticks(spec_.max_dwell);
     }
     latency_ = ts_.ceil_ticks(d_.update_nominal * spec_.latency_periods);

@@ -90,7 +90,8 @@ class SpecReader {
 };
 
 DynamixelSpec parse_dynamixel(const SpecReader& r, const toml::table& t) {
-  r.only(t, "dynamixel", {"id", "baud", "baud_tolerance_pct", "cw_limit", "ccw_limit", "position_tolerance",
+  r.only(t, "dynamixel", {"id", "baud", "baud_tolerance_pct", "position_max", "position_max_deg", "cw_limit", "ccw_limit",
+                          "position_tolerance",
                           "update_ms", "update_min_ms", "update_max_ms", "max_gap_ms", "status", "return_delay_us",
                           "return_tolerance_us", "min_goals"});
   DynamixelSpec d;
@@ -110,11 +111,18 @@ DynamixelSpec parse_dynamixel(const SpecReader& r, const toml::table& t) {
     if (*v <= 0 || *v >= 50) r.fail(r.last(), "dynamixel.baud_tolerance_pct must be above 0 and below 50");
     d.baud_tolerance = *v / 100;
   }
-  whole("cw_limit", 0, 1023, d.cw_limit);
-  whole("ccw_limit", 0, 1023, d.ccw_limit);
+  whole("position_max", 1, 65535, d.positions.max);
+  if (auto v = r.number(t, "dynamixel", "position_max_deg", false)) {
+    if (!(*v > 0) || *v > 360) r.fail(r.last(), "dynamixel.position_max_deg must be above 0 and at most 360");
+    d.positions.max_deg = *v;
+  }
+  const int top = d.positions.max;
+  d.ccw_limit = top;
+  whole("cw_limit", 0, top, d.cw_limit);
+  whole("ccw_limit", 0, top, d.ccw_limit);
   if (d.ccw_limit <= d.cw_limit)
     r.fail(&t, "[dynamixel] needs cw_limit < ccw_limit (both 0 is the wheel mode, which has no goal position)");
-  whole("position_tolerance", 0, 1023, d.position_tolerance);
+  whole("position_tolerance", 0, top, d.position_tolerance);
   auto mn = r.duration(t, "dynamixel", "update_min_ms", 1e-3, false);
   auto mx = r.duration(t, "dynamixel", "update_max_ms", 1e-3, false);
   if (auto nom = r.duration(t, "dynamixel", "update_ms", 1e-3, false)) d.update_nominal = *nom;
@@ -169,7 +177,7 @@ Spec parse_spec(const std::string& text, const std::string& path) {
         r.fail(n, fmt::format("[{}] describes a PWM servo; a spec with [dynamixel] gives its timing there", k));
     s.dynamixel = parse_dynamixel(r, *dxl);
     s.angle_min = 0;
-    s.angle_max = 300;  // the AX-12A's 0..1023 units over 0..300°
+    s.angle_max = s.dynamixel->positions.max_deg;  // its units' range, 0..300° on the AX-12A
   } else {
     const toml::table& pulse = *r.section(root, "pulse", true);
     r.only(pulse, "pulse", {"min_ms", "max_ms", "tolerance_us", "min_count"});
@@ -308,21 +316,24 @@ Spec parse_spec(const std::string& text, const std::string& path) {
         auto angle = r.number(*t, "[state]", "angle_deg", false);
         auto pos = r.number(*t, "[state]", "position", false);
         if (angle.has_value() == pos.has_value()) r.fail(t, fmt::format("state {} needs angle_deg or position (one of them)", ss.id));
+        const dxl::PositionMap& map = s.dynamixel->positions;
         if (angle) {
-          if (*angle < 0 || *angle > 300) r.fail(t, fmt::format("state {}: angle_deg {} is outside the AX-12A's 0..300°", ss.id, *angle));
+          if (*angle < 0 || *angle > map.max_deg)
+            r.fail(t, fmt::format("state {}: angle_deg {} is outside the servo's 0..{}°", ss.id, *angle, map.max_deg));
           ss.angle_deg = *angle;
-          ss.position = dxl::units_of(*angle);
+          ss.position = map.units_of(*angle);
         } else {
-          if (*pos < 0 || *pos > 1023 || *pos != std::floor(*pos)) r.fail(t, fmt::format("state {}: position must be a whole 0..1023", ss.id));
+          if (*pos < 0 || *pos > map.max || *pos != std::floor(*pos))
+            r.fail(t, fmt::format("state {}: position must be a whole 0..{}", ss.id, map.max));
           ss.position = static_cast<int>(*pos);
-          ss.angle_deg = dxl::degrees(ss.position);
+          ss.angle_deg = map.degrees(ss.position);
         }
         if (ss.position < s.dynamixel->cw_limit || ss.position > s.dynamixel->ccw_limit)
           r.fail(t, fmt::format("state {} asks for position {}, outside the angle limits {}..{}", ss.id, ss.position,
                                 s.dynamixel->cw_limit, s.dynamixel->ccw_limit));
         ss.position_tolerance = s.dynamixel->position_tolerance;
         if (auto v = r.number(*t, "[state]", "position_tolerance", false)) {
-          if (*v < 0 || *v > 1023 || *v != std::floor(*v)) r.fail(r.last(), "position_tolerance must be a whole number of units");
+          if (*v < 0 || *v > map.max || *v != std::floor(*v)) r.fail(r.last(), "position_tolerance must be a whole number of units");
           ss.position_tolerance = static_cast<int>(*v);
         }
         s.states.push_back(ss);

@@ -68,12 +68,13 @@ int dynamixel_header(const Spec& s) {
   fmt::print("#define SPEC_DXL_BAUD {:.0f}UL\n", d.baud);
   fmt::print("#define SPEC_DXL_UPDATE_US {}UL /* update_ms */\n", d.update_nominal / 1'000'000'000);
   fmt::print("#define SPEC_DXL_CW_LIMIT {}\n#define SPEC_DXL_CCW_LIMIT {}\n\n", d.cw_limit, d.ccw_limit);
-  fmt::print("/* goal position (0..1023 over 0..300 degrees) per state; [0] (no decision) is the centre */\n");
+  fmt::print("/* goal position (0..{} over 0..{:g} degrees) per state; [0] (no decision) is the centre */\n", d.positions.max,
+             d.positions.max_deg);
   fmt::print("static const uint16_t spec_state_position[13] = {{\n");
   for (int id = 0; id <= 12; ++id) {
     const StateSpec* st = s.state(id);
-    const int pos = st ? st->position : 512;
-    fmt::print("    {}, /* {:>2} {}: {:.1f} deg */\n", pos, id, para::state_name(id), dxl::degrees(pos));
+    const int pos = st ? st->position : (d.positions.max + 1) / 2;
+    fmt::print("    {}, /* {:>2} {}: {:.1f} deg */\n", pos, id, para::state_name(id), d.positions.degrees(pos));
   }
   fmt::print("}};\n\n#endif\n");
   return 0;

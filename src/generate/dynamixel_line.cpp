@@ -23,9 +23,10 @@ int goal_of(const Segment& s, const Spec& spec) {
   int pos = 0;
   switch (s.kind) {
     case Segment::Kind::angle:
-      if (s.angle_deg < 0 || s.angle_deg > 300)
-        throw InputError(s.at, fmt::format("angle {}° is outside the AX-12A's 0..300°", s.angle_deg));
-      pos = dxl::units_of(s.angle_deg);
+      if (s.angle_deg < 0 || s.angle_deg > spec.dynamixel->positions.max_deg)
+        throw InputError(s.at, fmt::format("angle {}° is outside the servo's 0..{}°", s.angle_deg,
+                                           spec.dynamixel->positions.max_deg));
+      pos = spec.dynamixel->positions.units_of(s.angle_deg);
       break;
     case Segment::Kind::state: {
       const StateSpec* st = spec.state(s.state);

@@ -52,12 +52,12 @@ std::string violation_line(const FileResult& r, const Violation& v) {
   const std::string measured = format_duration(r.timescale.seconds(v.measured), res);
   std::string what;
   if (v.rule == Rule::signal)
-    what = v.expected == 0
+    what = v.pulses == 0
                ? fmt::format("{} holds no complete pulse in the {} captured (a wrong --signal, a dead pin or an "
                              "unplugged probe? `servoscope signals {}` lists what the file holds)",
                              r.signal.empty() ? "the signal" : r.signal, measured, r.file)
                : fmt::format("{} holds {} complete pulse{} in the {} captured, the spec asks at least {}", r.signal,
-                             v.expected, v.expected == 1 ? "" : "s", measured, v.limit);
+                             v.pulses, v.pulses == 1 ? "" : "s", measured, v.limit);
   else if (v.rule == Rule::register_mismatch && v.relation == '!')
     what = fmt::format("no pulse on the pin where the {} registers give {} on {} (the simulator did not draw it, or "
                        "the firmware drives another pin)",

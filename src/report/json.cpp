@@ -105,7 +105,7 @@ json result_json(const FileResult& r, const Spec* spec) {
     for (auto& v : r.violations.kept()) {
       if (v.rule == Rule::signal) {
         list[k]["limit"] = v.limit;
-        list[k]["pulses"] = v.expected;
+        list[k]["pulses"] = v.pulses;
         list[k]["message"] = violation_line(r, v);
       }
       ++k;

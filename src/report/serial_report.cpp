@@ -20,8 +20,11 @@ constexpr auto kReplace = nlohmann::json::error_handler_t::replace;
 double res_of(const SerialCapture& c) { return c.shown_resolution(); }
 std::string at_text(const SerialCapture& c, Tick t) { return format_instant(t, c.timescale, res_of(c)); }
 
-// What a packet says, in words: the instruction and its registers, or the status's errors.
+// What a packet says, in words: the instruction and its registers, or the
+// status's errors; positions also in degrees, by the AX-12A's map (decode
+// has no spec to give another).
 std::string meaning(const dxl::Packet& p) {
+  const dxl::PositionMap map;
   using namespace dxl;
   auto regs = [&](std::uint8_t addr, std::size_t from, std::size_t n) {
     std::string out;
@@ -33,7 +36,7 @@ std::string meaning(const dxl::Packet& p) {
         const int v = size == 2 ? p.params[from + i] | (p.params[from + i + 1] << 8) : p.params[from + i];
         out += fmt::format(" {} = {}", rn, v);
         if (a == goal_position || a == present_position || a == cw_limit || a == ccw_limit)
-          out += fmt::format(" ({:.1f}°)", degrees(v));
+          out += fmt::format(" ({:.1f}°)", map.degrees(v));
         if (a == return_delay) out += fmt::format(" ({} µs)", v * 2);
         i += static_cast<std::size_t>(size);
       } else {
@@ -189,7 +192,7 @@ void write_serial_text(std::ostream& out, const SerialResult& r, const Spec& spe
   out << "  " << summary_body(c) << "\n";
   if (r.goals)
     out << fmt::format("  goal positions {}..{} units ({:.1f}..{:.1f}°), limits {}..{}\n", r.min_goal, r.max_goal,
-                       dxl::degrees(r.min_goal), dxl::degrees(r.max_goal), d.cw_limit, d.ccw_limit);
+                       d.positions.degrees(r.min_goal), d.positions.degrees(r.max_goal), d.cw_limit, d.ccw_limit);
   const double res = res_of(c);
   if (r.update.count())
     out << fmt::format("  update period {} mean ({}..{}), {} intervals\n", format_duration(c.timescale.seconds_f(r.update.mean()), res),

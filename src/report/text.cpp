@@ -122,8 +122,8 @@ void write_spec_text(std::ostream& out, const Spec& s) {
   if (s.dynamixel) {
     const auto& d = *s.dynamixel;
     out << fmt::format("  dynamixel    AX-12A ID {} at {:.0f} bd ± {:g} %, Protocol 1.0\n", d.id, d.baud, d.baud_tolerance * 100);
-    out << fmt::format("  goal-limit   {}..{} ({:.1f}..{:.1f}°)\n", d.cw_limit, d.ccw_limit, dxl::degrees(d.cw_limit),
-                       dxl::degrees(d.ccw_limit));
+    out << fmt::format("  goal-limit   {}..{} ({:.1f}..{:.1f}°)\n", d.cw_limit, d.ccw_limit, d.positions.degrees(d.cw_limit),
+                       d.positions.degrees(d.ccw_limit));
     if (d.has_update) out << fmt::format("  update       {} … {} between goal writes\n", ms(d.update_min), ms(d.update_max));
     if (d.has_gap) out << fmt::format("  update-gap   ≤ {} without a goal write\n", ms(d.max_gap));
     if (d.status)

@@ -91,3 +91,25 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(Spec, MissingFileIsAnError) {
   EXPECT_THROW(load_spec("/nonexistent/spec.toml"), InputError);
 }
+
+// The position map is the servo's, a spec key: the AX-12A's 0..1023 over
+// 0..300° by default (a unit 0.2933°, ROBOTIS e-Manual), an MX-28's
+// 0..4095 over 0..360° given (0.088° a unit: 180° is its centre, 2048).
+TEST(Spec, ADynamixelsPositionMapIsItsOwn) {
+  const char* states = "[[state]]\nid = 1\naction = \"ahead\"\nangle_deg = 180\n";
+  const Spec ax = parse_spec(std::string("[dynamixel]\n") + states, "ax.toml");
+  EXPECT_EQ(ax.dynamixel->positions.max, 1023);
+  EXPECT_EQ(ax.dynamixel->ccw_limit, 1023);
+  EXPECT_EQ(ax.state(1)->position, 614);  // 180 × 1023 / 300 = 613.8
+  EXPECT_DOUBLE_EQ(ax.angle_max, 300);
+  const Spec mx = parse_spec(std::string("[dynamixel]\nposition_max = 4095\nposition_max_deg = 360\n") + states, "mx.toml");
+  EXPECT_EQ(mx.dynamixel->ccw_limit, 4095);  // the limits default to the whole range
+  EXPECT_EQ(mx.state(1)->position, 2048);    // 180 × 4095 / 360 = 2047.5
+  EXPECT_NEAR(mx.dynamixel->positions.degrees(1), 0.0879, 1e-4);
+  EXPECT_DOUBLE_EQ(mx.angle_max, 360);
+  // beyond the map: the AX-12A's 300° do not hold 330°, nor its 1023 units 2000
+  EXPECT_THROW(parse_spec("[dynamixel]\n[[state]]\nid = 1\naction = \"a\"\nangle_deg = 330\n", "ax.toml"), InputError);
+  EXPECT_THROW(parse_spec("[dynamixel]\nccw_limit = 2000\n", "ax.toml"), InputError);
+  EXPECT_NO_THROW(parse_spec("[dynamixel]\nposition_max = 4095\nccw_limit = 2000\n", "mx.toml"));
+  EXPECT_THROW(parse_spec("[dynamixel]\nposition_max_deg = 400\n", "mx.toml"), InputError);
+}

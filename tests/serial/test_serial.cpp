@@ -843,3 +843,20 @@ TEST(PlotCommand, DrawsTheGoalTimelineWithItsViolations) {
 
 }  // namespace
 }  // namespace servoscope
+
+// A Dynamixel whose positions are not the AX-12A's: an MX-28 spec
+// (position_max 4095 over 360°, the e-Manual's 0.088° a unit) makes 180° the
+// goal 2048, which generate writes and check reads back, in the spec's units
+// and degrees.
+TEST(DynamixelSpec, AnMx28SpecWritesAndChecksItsOwnUnits) {
+  const std::string spec = servoscope::test::write_file(
+      "mx28.toml", "name = \"MX-28\"\n[dynamixel]\nposition_max = 4095\nposition_max_deg = 360\n"
+                   "[[state]]\nid = 1\naction = \"ahead\"\nangle_deg = 180\n");
+  const std::string vcd = (servoscope::test::temp_dir() / "mx28.vcd").string();
+  ASSERT_EQ(servoscope::test::run_servoscope(fmt::format("generate --spec '{}' --schedule '0.2s state=1' --state-signal PORTD "
+                                                         "-o '{}'", spec, vcd)).status, 0);
+  const auto r = servoscope::test::run_servoscope(fmt::format("check '{}' --spec '{}' --signal DXL --state-signal PORTD", vcd, spec));
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("goal positions 2048..2048 units (180.0..180.0°), limits 0..4095"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("goal 2048..2048 (spec 2048)"), std::string::npos) << r.out;
+}

@@ -50,7 +50,8 @@ struct Violation {
   char relation = '>';   // measured `relation` limit
   std::uint32_t line = 0;  // source line of `at`
   int state = -1;          // Para-analyzer state in force at `at`; -1 unknown
-  int expected = -1;       // para-state: the state the Para-analyzer gives; signal: the pulses found
+  int expected = -1;       // para-state: the state the Para-analyzer gives (-1: none)
+  std::uint64_t pulses = 0;  // signal: the complete pulses found (its limit is the fewest the spec asks)
 };
 
 // Every violation counted; the first `cap` of each rule kept, in the order

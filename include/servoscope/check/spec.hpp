@@ -11,6 +11,7 @@
 #include "servoscope/para/para.hpp"
 #include "servoscope/read/evidence.hpp"
 #include "servoscope/base/time.hpp"
+#include "servoscope/serial/dynamixel.hpp"
 
 namespace servoscope {
 
@@ -34,7 +35,8 @@ struct DynamixelSpec {
   int id = 1;
   double baud = 1e6;                 // the AX-12A's default, 2 M/(1 + 1)
   double baud_tolerance = 0.03;      // the e-Manual: under 3 % does not disturb the link
-  int cw_limit = 0, ccw_limit = 1023;  // units; the goal must stay within
+  dxl::PositionMap positions;          // units ↔ degrees (position_max, position_max_deg)
+  int cw_limit = 0, ccw_limit = 1023;  // units; the goal must stay within (default: 0..position_max)
   int position_tolerance = 0;        // units a state's goal may be off
   bool has_update = false;           // update_min_ms/update_max_ms given
   Femtos update_nominal = 20'000'000'000'000, update_min = 0, update_max = 0;

@@ -23,7 +23,7 @@ class GoalRecorder final : public SerialListener {
   void on_goal(const dxl::GoalWrite& g, int state) override;
 
   Timescale timescale;
-  MinMaxSeries goals;  // degrees
+  MinMaxSeries goals;  // position units (drawn in degrees by the spec's map)
   std::vector<StateSegment> segments;
   bool segments_truncated = false;
   Tick first = -1, last = 0;

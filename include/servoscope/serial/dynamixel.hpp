@@ -43,9 +43,15 @@ int register_size(std::uint8_t address);               // 2 for the two-byte reg
 std::string error_names(std::uint8_t error);
 std::uint8_t checksum(std::uint8_t id, std::uint8_t length, std::uint8_t code, std::span<const std::uint8_t> params);
 
-// A position in units (0–1023) as degrees (0–300°: 1023 is 300°, a unit 0.2933°).
-inline double degrees(int units) { return units * 300.0 / 1023.0; }
-inline int units_of(double deg) { return static_cast<int>(std::lround(deg * 1023.0 / 300.0)); }
+// A servo's map from position units to degrees: `max` units are `max_deg`
+// degrees, linearly from 0. The AX-12A's by default (0..1023 over 0..300°, a
+// unit 0.2933°); a spec's [dynamixel] sets another (an MX-28: 4095 over 360°).
+struct PositionMap {
+  int max = 1023;
+  double max_deg = 300;
+  double degrees(int units) const { return units * max_deg / max; }
+  int units_of(double deg) const { return static_cast<int>(std::lround(deg * max / max_deg)); }
+};
 
 struct Packet {
   enum class Problem : std::uint8_t {
