@@ -222,6 +222,19 @@ std::string_view MemorySource::next() {
 }
 
 namespace {
+// The reader of `format`, or of the format `head` shows ("": detect it),
+// and that format's id: the one step every way of reading a capture takes.
+struct Chosen {
+  std::string format;
+  std::unique_ptr<Reader> reader;
+};
+Chosen choose_reader(const std::string& file, std::string_view head, std::string_view format, CaptureSink& sink,
+                     Warnings& warnings, const AnalogOptions& analog) {
+  Chosen c{format.empty() ? detect_format(file, head) : std::string(format), nullptr};
+  c.reader = make_reader(c.format, file, sink, warnings, analog);
+  return c;
+}
+
 // Enough of a live stream's head to know its format by.
 bool head_complete(std::string_view head) {
   if (head.find("$enddefinitions") != std::string_view::npos) return true;
@@ -257,16 +270,14 @@ std::string read_capture(ByteSource& source, const std::string& file, std::strin
       head.append(chunk);
     }
     if (stopped) {
-      auto reader = make_reader(format.empty() ? detect_format(file, head) : std::string(format), file, sink, warnings, analog);
-      reader->feed(head);
+      choose_reader(file, head, format, sink, warnings, analog).reader->feed(head);
       throw *stopped;
     }
   }
   const std::string_view first = head.empty() ? chunk : std::string_view(head);
   if (live) refuse_unstreamable_head(file, first, format);
-  std::string fmt_id = format.empty() ? detect_format(file, first) : std::string(format);
-  if (live) refuse_unstreamable_head(file, first, fmt_id);
-  auto reader = make_reader(fmt_id, file, sink, warnings, analog);
+  if (live && format.empty()) refuse_unstreamable_head(file, first, detect_format(file, first));
+  auto [fmt_id, reader] = choose_reader(file, first, format, sink, warnings, analog);
   if (!head.empty()) {
     reader->feed(head);
     if (reader->done()) return fmt_id;
@@ -310,8 +321,7 @@ std::string read_capture(const std::string& file, std::string_view format, Captu
       std::string head(kDetectHead, '\0');
       head.resize(in->read_at(head.data(), head.size(), 0));
       if (!is_zip(head)) {
-        std::string fmt_id = format.empty() ? detect_format(file, head) : std::string(format);
-        auto reader = make_reader(fmt_id, file, sink, warnings, analog);
+        auto [fmt_id, reader] = choose_reader(file, head, format, sink, warnings, analog);
         read_in_pieces(*in, 0, *reader, pieces, progress);
         return fmt_id;
       }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "csv_layout.hpp"
+#include "servoscope/base/text.hpp"  // iequals, istarts_with: how every dialect compares names
 
 namespace servoscope::csv {
 
@@ -31,7 +32,6 @@ const std::vector<Dialect>& dialects();
 
 // ---- pieces every dialect uses (fields.cpp) ----
 bool number(std::string_view s, double& v);  // parse_number, decimal point
-bool starts_with_ci(std::string_view s, std::string_view prefix);
 [[noreturn]] void fail(const std::string& file, std::uint32_t line, const std::string& msg);
 // Seconds per unit of a time (base 's') or volts per unit of a value (base
 // 'v'): "(ms)", "us", "µs" (U+00B5 or U+03BC), "(mV)"…; 0 when unknown.

@@ -42,7 +42,6 @@ bool is_number(std::string_view s) {
 
 bool number(std::string_view s, double& v) { return parse_number(s, false, v); }
 
-bool starts_with_ci(std::string_view s, std::string_view p) { return istarts_with(s, p); }
 
 void fail(const std::string& file, std::uint32_t line, const std::string& msg) { throw InputError({file, line, 0}, msg); }
 

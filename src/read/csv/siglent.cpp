@@ -23,7 +23,7 @@ Layout parse_siglent(const std::string& file, const std::vector<HeadLine>& head)
     if (f[0] == "Source")
       for (std::size_t c = 1; c < f.size(); ++c)
         if (!f[c].empty()) sources.emplace_back(f[c]);
-    if (starts_with_ci(f[0], "Second")) {
+    if (istarts_with(f[0], "Second")) {
       L.has_time_col = true;
       for (std::size_t c = 1; c < f.size(); ++c)
         if (!f[c].empty())

@@ -22,12 +22,12 @@ Layout parse_tek_mdo(const std::string& file, const std::vector<HeadLine>& head)
     if (f[0] == "Sample Interval" && f.size() > 1 && number(f[1], v)) interval = v;
     if (f[0] == "Zero Index" && f.size() > 1 && number(f[1], v)) zero = v, has_zero = true;
     if (f[0] == "Horizontal Units" && f.size() > 1 && f[1] == "Hz") fail(file, head[i].line, "a frequency record (Horizontal Units Hz), not a time record");
-    if (starts_with_ci(f[0], "TIME")) {
+    if (istarts_with(f[0], "TIME")) {
       // TIME,CH1,CH2 (digital blocks may bring TIME columns of their own: the first one is used)
       L.has_time_col = true;
       L.time_col = 0;
       for (std::size_t c = 1; c < f.size(); ++c)
-        if (!f[c].empty() && !starts_with_ci(f[c], "TIME")) L.channels.push_back({std::string(f[c]), c, 1.0});
+        if (!f[c].empty() && !istarts_with(f[c], "TIME")) L.channels.push_back({std::string(f[c]), c, 1.0});
       L.first_data = i + 1;
       if (interval > 0) {
         L.uniform = true;

@@ -227,8 +227,7 @@ class VcdReader final : public Reader, public Splittable {
   VcdReader(const VcdReader& parent, CaptureSink& sink, Warnings& warnings)
       : file_(parent.file_), sink_(&sink), warnings_(&warnings), mode_(Mode::body),
         id1_(parent.id1_), fast1_(parent.fast1_), ids_(parent.ids_), have_time_(true),
-        values_before_time_(parent.values_before_time_), probes_(parent.probes_), probe_head_(parent.probe_head_),
-        probe_next_(parent.probe_next_) {
+        values_before_time_(parent.values_before_time_), lists_(parent.lists_) {
     header_.timescale = parent.header_.timescale;
   }
 
@@ -313,8 +312,9 @@ class VcdReader final : public Reader, public Splittable {
   }
 
   void deliver(std::int32_t head, const char* vb, const char* ve) {
-    for (std::int32_t k = head; k >= 0; k = probe_next_[static_cast<std::size_t>(k)])
-      sink_->on_value(static_cast<std::size_t>(k), time_, decode_bits(vb, ve, probes_[static_cast<std::size_t>(k)].bit), line_);
+    const ProbeLists& l = *lists_;
+    for (std::int32_t k = head; k >= 0; k = l.next[static_cast<std::size_t>(k)])
+      sink_->on_value(static_cast<std::size_t>(k), time_, decode_bits(vb, ve, l.probes[static_cast<std::size_t>(k)].bit), line_);
   }
 
   // Handles the token [t, e) and returns where scanning resumes.
@@ -412,7 +412,7 @@ class VcdReader final : public Reader, public Splittable {
       fail(ib, fmt::format("unknown identifier code '{}' (no $var declares it)",
                            printable(std::string_view(ib, static_cast<std::size_t>(ie - ib)))));
     if (!have_time_) first_value_before_time();
-    deliver(probe_head_[static_cast<std::size_t>(sig)], vb, ve);
+    deliver(lists_->head[static_cast<std::size_t>(sig)], vb, ve);
   }
 
   // Values before the first time stamp (simavr writes no #0) are at time 0.
@@ -621,21 +621,22 @@ class VcdReader final : public Reader, public Splittable {
 
   void start_body() {
     mode_ = Mode::body;
-    probes_ = sink_->on_header(header_);
-    probe_head_.assign(header_.signal_count, -1);
-    probe_next_.assign(probes_.size(), -1);
+    ProbeLists& l = own_lists_;
+    l.probes = sink_->on_header(header_);
+    l.head.assign(header_.signal_count, -1);
+    l.next.assign(l.probes.size(), -1);
     // build each signal's list of probes, in probe order
-    for (std::size_t k = probes_.size(); k-- > 0;) {
-      auto s = probes_[k].signal;
+    for (std::size_t k = l.probes.size(); k-- > 0;) {
+      auto s = l.probes[k].signal;
       if (s >= header_.signal_count) throw std::logic_error("probe of an undeclared signal");
-      probe_next_[k] = probe_head_[s];
-      probe_head_[s] = static_cast<std::int32_t>(k);
+      l.next[k] = l.head[s];
+      l.head[s] = static_cast<std::int32_t>(k);
     }
     // one-character ids: probe list head, -1 when not followed, -2 undeclared
     fast1_.fill(-2);
     for (std::size_t c = 0; c < 256; ++c)
-      if (id1_[c] >= 0) fast1_[c] = probe_head_[static_cast<std::size_t>(id1_[c])];
-    if (probes_.empty()) done_ = true;
+      if (id1_[c] >= 0) fast1_[c] = l.head[static_cast<std::size_t>(id1_[c])];
+    if (l.probes.empty()) done_ = true;
   }
 
   std::string file_;
@@ -669,8 +670,16 @@ class VcdReader final : public Reader, public Splittable {
   std::string pending_value_;
   Tick time_ = 0, start_ = 0;
   bool have_time_ = false, values_before_time_ = false;
-  std::vector<Probe> probes_;
-  std::vector<std::int32_t> probe_head_, probe_next_;
+  // The probes the sink asked for, and for each signal the first of its
+  // probes and for each probe the next of its signal's: set once, at the
+  // header, then only read, so a piece's reader reads its parent's (a copy
+  // per piece had cost 4 MB a piece of a VCD of 10^6 declarations).
+  struct ProbeLists {
+    std::vector<Probe> probes;
+    std::vector<std::int32_t> head, next;
+  };
+  ProbeLists own_lists_;
+  const ProbeLists* lists_ = &own_lists_;
 };
 
 }  // namespace
