@@ -27,7 +27,9 @@ std::string plot_path(const std::string& out, PlotKind kind, bool several_kinds,
 
 bool plot_applies(PlotKind kind, const FileResult& r, const Spec* spec) {
   switch (kind) {
-    case PlotKind::zoom: return r.resolution > r.timescale.fs_per_tick && r.pulses() > 0;  // sampled volts
+    // sampled volts: edges taken from levels (a logic CSV's time column may
+    // be coarser than its ticks too, and has no samples to draw)
+    case PlotKind::zoom: return r.levels.has_value() && r.pulses() > 0;
     case PlotKind::lattice: return spec && !spec->states.empty();
     default: return true;
   }
@@ -78,6 +80,7 @@ std::vector<std::string> draw_plots(const PlotRequest& req, const FileResult& r,
         } f;
         f.at = rise;
         AnalysisOptions a = measurement_only(analysis);
+        a.signal = r.signal;  // this result's, of the several a run may check
         a.listener = &f;
         analyse(r.file, a);
         if (!f.have) throw PlotError(fmt::format("{}: no pulse rises at or after --zoom-at {}", r.file, req.zoom_at_text));

@@ -114,6 +114,7 @@ PulseZoom zoom_on_pulse(const std::string& file, const AnalysisOptions& options,
   const Tick w = std::max<Tick>(fall - rise, 1);
   PulseZoom z(rise - w / 2, fall + w / 2);
   AnalysisOptions o = measurement_only(options);
+  o.signal = first.signal;  // this result's, of the several a run may check
   o.tap = {&z, z.from, z.to};
   analyse(file, o);
   if (!z.have_levels || z.samples.count() == 0)

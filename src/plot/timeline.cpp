@@ -20,7 +20,8 @@ void timeline(const PlotContext& c, const std::string& out) {
   g << "set title " << q(fmt::format("{} — {}: {} pulses, {}", fs::path(res.file).filename().string(), res.signal,
                                      res.pulses(), res.verdict() == "pass"        ? std::string("pass")
                                      : res.verdict() == "uncertain" ? std::string("UNCERTAIN")
-                                                                    : fmt::format("FAIL ({} violations)", res.violations.total())))
+                                                                    : fmt::format("FAIL ({} violation{})", res.violations.total(),
+                                                                                  res.violations.total() == 1 ? "" : "s")))
     << "\n";
   g << "set xlabel 'time (s)'\nset ylabel 'pulse width (ms)'\nset grid lc rgb '#dddddd'\n" << time_range(res);
   g << fmt::format("set yrange [{}:{}]\nset ytics nomirror\n", ylo, yhi);

@@ -56,14 +56,6 @@ std::string violation_text(const FileResult& r, const Violation& v) {
   return at == std::string::npos ? line : line.substr(at + 13);
 }
 
-std::string rule_counts(const FileResult& r) {
-  std::string s;
-  for (std::size_t i = 0; i < kRuleCount; ++i)
-    if (const auto n = r.violations.count(static_cast<Rule>(i)))
-      s += fmt::format("{}{} {}", s.empty() ? "" : ", ", rule_name(static_cast<Rule>(i)), n);
-  return s;
-}
-
 // Markdown table cells hold no '|' nor line breaks.
 std::string cell(std::string_view s) {
   std::string out;
@@ -227,6 +219,38 @@ void write_markdown_summary(std::ostream& out, const std::vector<FileOutcome>& o
                        r.width.count() ? d(ts.seconds(r.width.min())) : "-", r.width.count() ? d(ts.seconds(r.width.max())) : "-",
                        r.period.count() ? d(ts.seconds_f(r.period.mean())) : "-", cell(rule_counts(r)));
   }
+  if (outcomes.size() > 1) {
+    // a rule a row over all the signals: who failed it, who could not be
+    // judged, and how many passed (18 servos' passes are one number, not 90 rows)
+    out << "\n| rule | verdict | signals |\n|---|---|---|\n";
+    for (std::size_t i = 0; i < kRuleCount; ++i) {
+      const Rule rule = static_cast<Rule>(i);
+      std::size_t judged = 0, pass = 0;
+      std::string bad, unjudged;
+      for (const auto& o : outcomes) {
+        if (!o.result) continue;
+        const FileResult& r = *o.result;
+        const std::string who = outcome_label(outcomes, o);
+        if (!r.not_judged[i].empty()) {
+          unjudged += fmt::format("{}{}: not judged, {}", unjudged.empty() ? "" : "; ", who, r.not_judged[i]);
+          continue;
+        }
+        if (!r.checked[i]) continue;
+        ++judged;
+        if (const auto n = r.violations.count(rule)) bad += fmt::format("{}{} ({} violation{})", bad.empty() ? "" : ", ", who, n, n == 1 ? "" : "s");
+        else ++pass;
+      }
+      if (!judged && unjudged.empty()) continue;
+      std::string said = bad.empty() ? fmt::format("all {} passed", judged)
+                                     : fmt::format("{}; {} passed", bad, pass);
+      if (!unjudged.empty()) said += (judged ? "; " : "") + unjudged;
+      out << fmt::format("| {} | {} | {} |\n", rule_name(rule), bad.empty() ? (judged ? "pass" : "not judged") : "FAIL", cell(said));
+    }
+    for (const auto& o : outcomes)
+      if (o.result)
+        for (const auto& dbt : o.result->doubts)
+          out << fmt::format("| {} | UNCERTAIN | {}: {} |\n", cell(dbt.figure), cell(outcome_label(outcomes, o)), cell(dbt.reason));
+  } else {
   out << "\n| capture | signal | rule | verdict |\n|---|---|---|---|\n";
   for (const auto& o : outcomes) {
     if (!o.result) continue;
@@ -243,6 +267,7 @@ void write_markdown_summary(std::ostream& out, const std::vector<FileOutcome>& o
     }
     for (const auto& dbt : r.doubts)
       out << fmt::format("| {} | {} | {} | UNCERTAIN: {} |\n", cell(r.file), cell(r.signal), cell(dbt.figure), cell(dbt.reason));
+  }
   }
   for (const auto& o : outcomes) {
     if (!o.result || o.result->state_source.empty()) continue;

@@ -34,6 +34,34 @@ bool within_resolution(const FileResult& r, const Violation& v) {
   return (d < 0 ? -d : d) <= r.resolution;
 }
 
+std::string rule_counts(const FileResult& r) {
+  std::string s;
+  for (std::size_t i = 0; i < kRuleCount; ++i)
+    if (const auto n = r.violations.count(static_cast<Rule>(i)))
+      s += fmt::format("{}{} {}", s.empty() ? "" : ", ", rule_name(static_cast<Rule>(i)), n);
+  return s;
+}
+
+namespace {
+std::size_t distinct_files(const std::vector<FileOutcome>& outcomes) {
+  std::size_t files = 0;
+  for (std::size_t i = 0; i < outcomes.size(); ++i) files += i == 0 || outcomes[i].file != outcomes[i - 1].file;
+  return files;
+}
+}  // namespace
+
+std::string outcome_label(const std::vector<FileOutcome>& outcomes, const FileOutcome& o) {
+  const std::string signal = o.result ? o.result->signal : std::string();
+  if (distinct_files(outcomes) == 1 && !signal.empty()) return signal;
+  return signal.empty() ? o.file : o.file + ": " + signal;
+}
+
+std::string outcomes_counted(const std::vector<FileOutcome>& outcomes) {
+  const std::size_t files = distinct_files(outcomes);
+  return files == outcomes.size() ? fmt::format("{} file{}", files, files == 1 ? "" : "s")
+                                  : fmt::format("{} signals of {} file{}", outcomes.size(), files, files == 1 ? "" : "s");
+}
+
 std::string state_label(int s) { return fmt::format("state {} {}", s, para::state_symbol(s)); }
 
 namespace {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <set>
 #include <sstream>
 
 #include "servoscope/para/para.hpp"
@@ -60,6 +61,10 @@ pre { background: #f8f8f8; padding: 0.8em; overflow-x: auto; }
 figure { margin: 1.2em 0; }
 figure svg { max-width: 100%; height: auto; }
 figcaption { font-size: 0.9em; color: #555; }
+details { margin-top: 1.2em; }
+details > summary { cursor: pointer; list-style-position: outside; }
+details > summary h2 { display: inline; border: none; }
+.uncertain { background: #fff2c2; color: #6b5200; }
 )";
 
 }  // namespace
@@ -87,26 +92,63 @@ void write_html_report(std::ostream& out, const std::vector<FileOutcome>& outcom
   out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>servoscope report: " << word
       << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n";
   out << "<h1>servoscope report</h1>\n";
-  out << fmt::format("<div class=\"verdict {}\" id=\"verdict\">{} — {} file{}: {} passed, {} failed{}{}{}</div>\n",
-                     pass ? "pass" : "fail", word, outcomes.size(), outcomes.size() == 1 ? "" : "s",
-                     outcomes.size() - failed - errors - uncertain, failed,
+  out << fmt::format("<div class=\"verdict {}\" id=\"verdict\">{} — {}: {} passed, {} failed{}{}{}</div>\n",
+                     pass ? "pass" : "fail", word, outcomes_counted(outcomes), outcomes.size() - failed - errors - uncertain, failed,
                      uncertain ? fmt::format(", {} uncertain", uncertain) : "",
                      errors ? fmt::format(", {} unreadable", errors) : "", counts.empty() ? "" : esc(fmt::format(" ({})", counts)));
   std::ostringstream spec_text;
   write_spec_text(spec_text, spec);
   out << "<pre>" << esc(spec_text.str()) << "</pre>\n";
 
+  // several results (a robot's servos): a table of verdicts first, then each
+  // in a section of its own, open when it did not pass, folded when it did
+  const bool several = outcomes.size() > 1;
+  auto badge = [](const FileResult& r) {
+    return fmt::format("<span class=\"badge {}\">{}</span>", r.verdict() == "pass" ? "pass" : r.verdict() == "fail" ? "fail" : "uncertain",
+                       verdict_word(r));
+  };
+  if (several) {
+    out << "<table><tr><th class=\"l\">signal</th><th class=\"l\">verdict</th><th>pulses</th><th>width min … max</th>"
+           "<th>period</th><th class=\"l\">violations</th></tr>\n";
+    for (std::size_t f = 0; f < outcomes.size(); ++f) {
+      const FileOutcome& o = outcomes[f];
+      const std::string label = esc(outcome_label(outcomes, o));
+      if (!o.result) {
+        out << fmt::format("<tr><td class=\"l\"><a href=\"#file-{}\">{}</a></td><td class=\"l\"><span class=\"badge fail\">ERROR"
+                           "</span></td><td></td><td></td><td></td><td class=\"l\">{}</td></tr>\n",
+                           f, label, esc(o.error_message.empty() ? o.error : o.error_message));
+        continue;
+      }
+      const FileResult& r = *o.result;
+      const auto& ts = r.timescale;
+      std::string note = rule_counts(r);
+      if (r.violations.total() == 0 && !r.doubts.empty()) note = "doubt: " + r.doubts.front().figure;
+      out << fmt::format("<tr><td class=\"l\"><a href=\"#file-{}\">{}</a></td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td>"
+                         "<td class=\"l\">{}</td></tr>\n",
+                         f, label, badge(r), r.pulses(),
+                         r.width.count() ? esc(dur(r, ts.seconds(r.width.min())) + " … " + dur(r, ts.seconds(r.width.max()))) : "-",
+                         r.period.count() ? esc(dur(r, ts.seconds_f(r.period.mean()))) : "-", esc(note));
+    }
+    out << "</table>\n";
+  }
+
   int fig = 0;
+  std::set<std::string> captioned;  // a figure's caption once a page, not once a servo
   for (std::size_t f = 0; f < outcomes.size(); ++f) {
     const FileOutcome& o = outcomes[f];
     const Spec& file_spec = o.spec_or(spec);
     if (!o.result) {
-      out << fmt::format("<h2>{} <span class=\"badge fail\">ERROR</span></h2>\n<pre>{}</pre>\n", esc(o.file), esc(o.error));
+      out << fmt::format("<h2 id=\"file-{}\">{} <span class=\"badge fail\">ERROR</span></h2>\n<pre>{}</pre>\n", f, esc(o.file),
+                         esc(o.error));
       continue;
     }
     const FileResult& r = *o.result;
-    out << fmt::format("<h2 id=\"file-{}\">{} <span class=\"badge {}\">{}</span></h2>\n", f, esc(r.file),
-                       r.passed() ? "pass" : "fail", r.verdict() == "pass" ? "PASS" : r.verdict() == "fail" ? "FAIL" : "UNCERTAIN");
+    const std::string title = several ? esc(outcome_label(outcomes, o)) : esc(r.file);
+    if (several)
+      out << fmt::format("<details id=\"file-{}\"{}><summary><h2>{} {}</h2></summary>\n", f, r.passed() ? "" : " open", title,
+                         badge(r));
+    else
+      out << fmt::format("<h2 id=\"file-{}\">{} {}</h2>\n", f, title, badge(r));
     out << fmt::format("<p>signal <b>{}</b>, {}, {} {}, {} captured</p>\n", esc(r.signal), esc(r.format),
                        r.resolution > r.timescale.fs_per_tick ? "resolution" : "timescale",
                        esc(r.resolution > r.timescale.fs_per_tick ? format_duration(seconds_from_femtos(r.resolution), 1e-15, 0)
@@ -158,8 +200,10 @@ void write_html_report(std::ostream& out, const std::vector<FileOutcome>& outcom
       out << "</table>\n";
     }
     if (f < figures.size())
-      for (const auto& fg : figures[f])
-        out << "<figure>" << inline_svg(fg.svg, ++fig) << "<figcaption>" << esc(fg.caption) << "</figcaption></figure>\n";
+      for (const auto& fg : figures[f]) {
+        const bool first = captioned.insert(fg.caption).second || fg.kind.empty();
+        out << "<figure>" << inline_svg(fg.svg, ++fig) << "<figcaption>" << esc(first ? fg.caption : fg.kind) << "</figcaption></figure>\n";
+      }
     if (r.violations.total()) {
       // up to max_violations of each rule, so that a flood of one hides no other; in time order
       std::vector<const Violation*> rows;
@@ -180,6 +224,7 @@ void write_html_report(std::ostream& out, const std::vector<FileOutcome>& outcom
       }
       out << "</table>\n";
     }
+    if (several) out << "</details>\n";
   }
   for (const auto& fg : shared)
     out << "<figure>" << inline_svg(fg.svg, ++fig) << "<figcaption>" << esc(fg.caption) << "</figcaption></figure>\n";

@@ -46,7 +46,7 @@ std::string html_report_page(const std::vector<FileOutcome>& outcomes, const Spe
       if (!plot_applies(k, *outcomes[i].result, &outcomes[i].spec_or(spec))) continue;
       req.kinds = {k};
       for (const auto& p : draw_plots(req, *outcomes[i].result, *recorders[i], &outcomes[i].spec_or(spec), a, (dir / fmt::format("f{}.svg", i)).string(), false))
-        figures[i].push_back({caption, read(p)});
+        figures[i].push_back({caption, read(p), std::string(plot_kind_name(k))});
     }
   }
   std::vector<HtmlFigure> shared;
@@ -61,7 +61,7 @@ std::string html_report_page(const std::vector<FileOutcome>& outcomes, const Spe
     render_plot(PlotKind::lattice, c, p);
     shared.push_back({"The Para-analyzer's lattice for the spec's control values" +
                           std::string(c.trajectory.empty() ? "." : ", with the sensor log's (μ, λ) trajectory."),
-                      read(p)});
+                      read(p), "lattice"});
   }
   std::ostringstream page;
   write_html_report(page, outcomes, spec, figures, shared);

@@ -142,20 +142,60 @@ void write_spec_text(std::ostream& out, const Spec& s) {
                        s.zone_deg, s.angle_min, s.angle_max);
 }
 
+namespace {
+// Several results (the servos of a robot, several files): one line each
+// first, so that 18 servos read as one table; the full account follows only
+// for those that did not pass.
+void write_overview(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& spec) {
+  std::size_t w = 6, sw = 4;
+  bool own = false;  // the signals are held to more than one spec: each row names its own
+  for (const auto& o : outcomes) {
+    w = std::max(w, outcome_label(outcomes, o).size());
+    own = own || o.spec_or(spec).path != outcomes.front().spec_or(spec).path;
+    sw = std::max(sw, o.spec_or(spec).name.size());
+  }
+  w = std::min<std::size_t>(w, 48);
+  sw = own ? std::min<std::size_t>(sw, 40) + 2 : 0;
+  auto spec_cell = [&](const FileOutcome& o) { return own ? fmt::format("{:<{}}", o.spec_or(spec).name, sw) : std::string(); };
+  out << fmt::format("\n{}:\n  {:<{}}  {}{:<9} {:>7}  {:>25}  {:>12}  {}\n", outcomes_counted(outcomes), "signal", w,
+                     own ? fmt::format("{:<{}}", "spec", sw) : "", "verdict", "pulses", "width min … max", "period", "violations");
+  for (const auto& o : outcomes) {
+    const std::string label = outcome_label(outcomes, o);
+    if (!o.result) {
+      out << fmt::format("  {:<{}}  {}{:<9} (see the error above)\n", label, w, spec_cell(o), "ERROR");
+      continue;
+    }
+    const FileResult& r = *o.result;
+    const auto& ts = r.timescale;
+    auto d = [&](double s) { return format_file_duration(r, s); };
+    const std::string widths = r.width.count() ? d(ts.seconds(r.width.min())) + " … " + d(ts.seconds(r.width.max())) : "-";
+    std::string note = rule_counts(r);
+    if (r.violations.total() == 0 && !r.doubts.empty()) note = "doubt: " + r.doubts.front().figure;
+    std::string line = fmt::format("  {:<{}}  {}{:<9} {:>7}  {:>25}  {:>12}  {}", label, w, spec_cell(o), verdict_word(r), r.pulses(), widths,
+                                   r.period.count() ? d(ts.seconds_f(r.period.mean())) : "-", note);
+    while (line.back() == ' ') line.pop_back();
+    out << line << "\n";
+  }
+}
+}  // namespace
+
 void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcomes, const Spec& spec,
                       std::size_t max_lines) {
   std::size_t passed = 0, failed = 0, errors = 0, uncertain = 0;
   std::array<std::uint64_t, kRuleCount> totals{};
+  const bool several = outcomes.size() > 1;
+  if (several) write_overview(out, outcomes, spec);
   for (auto& o : outcomes) {
-    out << "\n";
     if (!o.result) {
       ++errors;
-      out << o.file << ": ERROR (see the error above)\n";
+      if (!several) out << "\n" << o.file << ": ERROR (see the error above)\n";
       continue;
     }
     const FileResult& r = *o.result;
     const Spec& file_spec = o.spec_or(spec);
     (r.verdict() == "pass" ? passed : r.verdict() == "fail" ? failed : uncertain) += 1;
+    if (several && r.passed() && r.warnings.list().empty()) continue;  // its line in the table says it all
+    out << "\n";
     out << fmt::format("{}: {}  {}\n", r.file, verdict_word(r), header_line(r));
     if (o.spec) out << fmt::format("  spec \"{}\" ({})\n", o.spec->name, o.spec->path);
     out << fmt::format("  {:<8} {:>8}  {:>14} {:>14} {:>14} {:>14}\n", "", "count", "min", "mean", "max", "stddev");
@@ -212,13 +252,7 @@ void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcome
     total += totals[i];
   }
   // several signals of one file are several results: say both counts
-  std::size_t files = 0;
-  for (std::size_t i = 0; i < outcomes.size(); ++i) files += i == 0 || outcomes[i].file != outcomes[i - 1].file;
-  const std::string counted =
-      files == outcomes.size() ? fmt::format("{} file{}", files, files == 1 ? "" : "s")
-                               : fmt::format("{} signals of {} file{}", outcomes.size(), files, files == 1 ? "" : "s");
-  out << fmt::format("\n{}: {} passed, {} failed", counted, passed,
-                     failed);
+  out << fmt::format("\n{}: {} passed, {} failed", outcomes_counted(outcomes), passed, failed);
   if (uncertain) out << fmt::format(", {} uncertain", uncertain);
   if (errors) out << fmt::format(", {} unreadable", errors);
   if (total) out << fmt::format(" ({} violation{}: {})", total, total == 1 ? "" : "s", counts);

@@ -378,12 +378,20 @@ TEST(Channels, EveryServoOfARobotInOneRun) {
   for (auto& [name, ms] : want) EXPECT_NE(junit.find("<testsuite name=\"" + f + ":" + name + "\""), std::string::npos) << name;
   EXPECT_NE(junit.find("<property name=\"spec\" value=\"" + pan + "\"/>"), std::string::npos);
 
-  // the text report: a section per signal, its own spec named, both counts
+  // the text report: a table of the signals first, each row its own spec's
+  // name; a passing signal's line is all it gets, both counts at the end
   auto t = run_servoscope(fmt::format("check '{}' --signal 'Channel 4={}' --signal 'Channel 1' --spec '{}'", f, pan, hobby));
   EXPECT_EQ(t.status, 0) << t.err;
-  EXPECT_NE(t.out.find("signal Channel 4"), std::string::npos);
-  EXPECT_NE(t.out.find("  spec \"Pan servo\" (" + pan + ")"), std::string::npos) << t.out;
+  EXPECT_TRUE(search(t.out, R"(\n  Channel 4  Pan servo +PASS +\d+ )")) << t.out;
+  EXPECT_TRUE(search(t.out, R"(\n  Channel 1  Generic hobby servo, 180° +PASS +\d+ )")) << t.out;
+  EXPECT_EQ(t.out.find(": PASS  signal Channel 4"), std::string::npos) << t.out;  // folded into its row
+  EXPECT_NE(t.out.find("spec \"Pan servo\" (" + pan + ")"), std::string::npos) << t.out;
   EXPECT_NE(t.out.find("2 signals of 1 file: 2 passed, 0 failed"), std::string::npos) << t.out;
+  // a failing signal's account follows the table, in full
+  auto bad = run_servoscope(fmt::format("check '{}' --signal 'Channel 6={}' --signal 'Channel 1' --spec '{}'", f, pan, hobby));
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.out.find(": FAIL  signal Channel 6"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("  spec \"Pan servo\" (" + pan + ")"), std::string::npos) << bad.out;
 
   auto piped = run_servoscope(fmt::format("check - {}", args), SERVOSCOPE_SOURCE_DIR, f);
   EXPECT_EQ(piped.status, 1) << piped.err;
@@ -546,4 +554,61 @@ TEST(Channels, SaleaeBinaryExport) {
   auto t = run_servoscope(fmt::format("measure '{}'", write_file("channels/cut/digital_0.bin", cut)));
   EXPECT_EQ(t.status, 2);
   EXPECT_NE(t.err.find("the file ends inside its data: 2 more transitions announced"), std::string::npos) << t.err;
+}
+
+// An 18-servo hexapod (legs L1..R3 × coxa, femur, tibia) on a Saleae logic
+// analyser, checked from a bench file: the reports stay readable. Each
+// servo sweeps its own range; Channel 13 commands 2.5 ms from frame 50 on
+// (100 pulse-width violations), Channel 8 loses frames 100..104 (one 120 ms
+// frame-gap). The text and the HTML open with a verdict table, give the full
+// account only of the two that failed (in the HTML the passing ones folded),
+// and the step summary says each rule once, not once a servo.
+TEST(Channels, AHexapodOf18ServosReadsAsOneTable) {
+  std::string csv = "Time [s]";
+  for (int c = 0; c < 18; ++c) csv += fmt::format(",Channel {}", c);
+  csv += "\n0.000000000" + std::string(18 * 2, ' ');
+  for (int c = 0; c < 18; ++c) csv[csv.size() - 36 + 2 * c] = ',', csv[csv.size() - 35 + 2 * c] = '0';
+  csv += "\n";
+  std::vector<int> level(18, 0);
+  for (int frame = 0; frame < 150; ++frame) {
+    std::vector<std::tuple<int, int, int>> ev;  // µs, channel, level
+    for (int c = 0; c < 18; ++c) {
+      if (c == 8 && frame >= 100 && frame < 105) continue;
+      const int w = c == 13 && frame >= 50 ? 2500 : 1200 + (frame * (c + 1)) % 600;
+      const int rise = frame * 20000 + 1000 + c * 40;
+      ev.emplace_back(rise, c, 1);
+      ev.emplace_back(rise + w, c, 0);
+    }
+    std::sort(ev.begin(), ev.end());
+    for (auto [us, c, l] : ev) {
+      level[static_cast<std::size_t>(c)] = l;
+      csv += fmt::format("{}.{:06}000", us / 1000000, us % 1000000);
+      for (int v : level) csv += v ? ",1" : ",0";
+      csv += "\n";
+    }
+  }
+  const std::string f = write_file("hexapod/robot.csv", csv);
+  std::string bench = "description = \"hexapod\"\n[signals]\n";
+  for (int c = 0; c < 18; ++c) bench += fmt::format("\"Channel {}\" = \"{}\"\n", c, source_path("specs/hobby-servo-180.toml"));
+  const std::string b = write_file("hexapod/hexapod.toml", bench);
+  const std::string html = (temp_dir() / "hexapod/report.html").string(), md = (temp_dir() / "hexapod/summary.md").string();
+  const auto r = run_servoscope(fmt::format("check '{}' --bench '{}' --html '{}' --summary '{}'", f, b, html, md));
+  EXPECT_EQ(r.status, 1) << r.err;  // a violation, and the HTML written (its pulse zoom once took the run to exit 2)
+  EXPECT_NE(r.out.find("18 signals of 1 file:\n  signal "), std::string::npos) << r.out;
+  EXPECT_EQ(match_all(r.out, R"(\n  Channel \d+ +PASS )").size(), 16u) << r.out;
+  EXPECT_TRUE(search(r.out, R"(\n  Channel 13 +FAIL +150 .* pulse-width 100, end-dwell 1\n)")) << r.out;
+  EXPECT_TRUE(search(r.out, R"(\n  Channel 8 +FAIL +145 .* frame-gap 1\n)")) << r.out;
+  EXPECT_EQ(match_all(r.out, R"(: FAIL  signal Channel)").size(), 2u) << r.out;
+  EXPECT_EQ(r.out.find(": PASS  signal"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("violation: frame-gap 120.000 ms > 60.000 ms"), std::string::npos) << r.out;
+  const std::string page = read_file(html);
+  EXPECT_NE(page.find("FAIL — 18 signals of 1 file: 16 passed, 2 failed"), std::string::npos);
+  EXPECT_NE(page.find("<details id=\"file-13\" open>"), std::string::npos);
+  EXPECT_NE(page.find("<details id=\"file-8\" open>"), std::string::npos);
+  EXPECT_NE(page.find("<details id=\"file-0\">"), std::string::npos);  // passing: folded
+  EXPECT_EQ(match_all(page, "Pulse width against time").size(), 1u);  // a caption once, not 18 times
+  const std::string summary = read_file(md);
+  EXPECT_NE(summary.find("| pulse-width | FAIL | Channel 13 (100 violations); 17 passed |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| frame-gap | FAIL | Channel 8 (1 violation); 17 passed |"), std::string::npos) << summary;
+  EXPECT_LT(std::count(summary.begin(), summary.end(), '\n'), 40) << summary;
 }

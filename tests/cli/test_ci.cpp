@@ -149,7 +149,7 @@ TEST(Annotations, PassesNoticesAndSpecErrors) {
 }
 
 // The step summary: appended (every step of a job adds its own), a row per
-// signal with the figures the JSON has, a row per rule.
+// signal with the figures the JSON has, a row per rule (over all the signals).
 TEST(Summary, AMarkdownVerdictAppendedPerRun) {
   const std::string f = write_file("ci/summary.csv", faulty_capture());
   const std::string spec = source_path("specs/hobby-servo-180.toml");
@@ -164,8 +164,14 @@ TEST(Summary, AMarkdownVerdictAppendedPerRun) {
                                   f)),
             std::string::npos)
       << text;
-  EXPECT_NE(text.find(fmt::format("| {} | Channel 1 | period | FAIL (6 violations) |", f)), std::string::npos) << text;
-  EXPECT_NE(text.find(fmt::format("| {} | Channel 0 | frame-gap | pass |", f)), std::string::npos) << text;
+  // with several signals a rule is one row: who failed it, how many passed
+  EXPECT_NE(text.find("| period | FAIL | Channel 1 (6 violations); 1 passed |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| frame-gap | pass | all 2 passed |"), std::string::npos) << text;
+  // with one, a row per rule as before
+  const std::string one = (temp_dir() / "ci/summary-one.md").string();
+  run_servoscope(fmt::format("check '{}' --spec '{}' --signal 'Channel 1' --summary '{}'", f, spec, one));
+  EXPECT_NE(read_file(one).find(fmt::format("| {} | Channel 1 | period | FAIL (6 violations) |", f)), std::string::npos)
+      << read_file(one);
   auto nowhere = run_servoscope(fmt::format("check '{}' --spec '{}' --summary /nonexistent/dir/s.md", f, spec));
   EXPECT_EQ(nowhere.status, 2);
   EXPECT_NE(nowhere.err.find("cannot write the summary"), std::string::npos) << nowhere.err;

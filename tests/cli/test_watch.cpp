@@ -13,6 +13,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/ioctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -62,6 +63,14 @@ struct Child {
     std::signal(SIGPIPE, SIG_IGN);
   }
   void write(const std::string& s) const { EXPECT_EQ(::write(in, s.data(), s.size()), static_cast<ssize_t>(s.size())); }
+  // Waits until the child has read all that was written (a sanitized
+  // binary takes a while to start), at most 20 s.
+  void drained() const {
+    for (int i = 0, n = 1; i < 2000 && n > 0; ++i) {
+      if (::ioctl(in, FIONREAD, &n) != 0) return;
+      if (n > 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
   // What the child has printed so far (waiting up to `ms` for more).
   const std::string& read(int ms) {
     pollfd p{out, POLLIN, 0};
@@ -127,7 +136,8 @@ TEST(Watch, AnInterruptedCheckIsNeverAPass) {
   Child c(fmt::format("check - --spec '{}' --junit '{}' --json -", source_path("specs/hobby-servo-180.toml"), junit));
   c.write(kHead);
   for (int k = 0; k < 20; ++k) c.write(frame(k));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  c.drained();  // the signal comes once check has read what was sent, as a user's does
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const int status = c.stop_and_wait(SIGTERM);
   EXPECT_EQ(status, 1) << c.err();
   const auto j = nlohmann::json::parse(c.out_text);

@@ -283,7 +283,7 @@ TEST(HtmlReport, SelfContainedWithTablesAndFigures) {
   const std::string fake_svg =
       "<?xml version=\"1.0\"?>\n<svg xmlns='http://www.w3.org/2000/svg'><defs><g id='gpDot'/></defs><use xlink:href='#gpDot'/></svg>";
   std::ostringstream page;
-  write_html_report(page, outcomes, c.spec, {{{"timeline", fake_svg}}}, {{"lattice", fake_svg}});
+  write_html_report(page, outcomes, c.spec, {{{"timeline", fake_svg, "timeline"}}}, {{"lattice", fake_svg, "lattice"}});
   const std::string h = page.str();
   EXPECT_EQ(h.substr(0, 15), "<!DOCTYPE html>");
   EXPECT_NE(h.find("PASS — 1 file: 1 passed, 0 failed"), std::string::npos);

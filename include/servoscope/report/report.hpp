@@ -31,6 +31,13 @@ struct FileOutcome {
 
 // PASS, FAIL or UNCERTAIN, as the reports print a verdict.
 std::string verdict_word(const FileResult& r);
+// "pulse-width 100, end-dwell 1": each rule's violations, those that have any.
+std::string rule_counts(const FileResult& r);
+// How a run of several results names one: its signal, "file: signal" when
+// the run read several files.
+std::string outcome_label(const std::vector<FileOutcome>& outcomes, const FileOutcome& o);
+// "18 signals of 1 file", "3 files": what a run checked.
+std::string outcomes_counted(const std::vector<FileOutcome>& outcomes);
 
 // "file:123: violation: pulse-width 2.503 ms > 2.020 ms at 1.900030 s"
 std::string violation_line(const FileResult& r, const Violation& v);

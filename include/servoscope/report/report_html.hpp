@@ -19,7 +19,8 @@ namespace servoscope {
 
 struct HtmlFigure {
   std::string caption;
-  std::string svg;  // a gnuplot SVG file's text
+  std::string svg;   // a gnuplot SVG file's text
+  std::string kind;  // "timeline": said instead of the caption once the page has said it
 };
 
 // `figures[i]` belong to `outcomes[i]`; `shared` (e.g. the lattice) come after
