@@ -50,6 +50,10 @@ BusFigures bus_figures(const SerialResult& r) {
   }
   f.violations = r.counts;
   f.doubts = r.doubts;
+  if (!r.goal_runs_cut) {
+    f.sequence.emplace();
+    for (const auto& g : r.goal_runs) f.sequence->emplace_back(g.position, g.writes);
+  }
   return f;
 }
 
@@ -95,6 +99,16 @@ BusFigures parse_bus_json(const std::string& text, const std::string& path) {
       st.goals = r.count(s, "goals", sw);
       st.lowest = position(r, s, "min", sw);
       st.highest = position(r, s, "max", sw);
+    }
+  }
+  if (const auto it = o.find("goal_sequence"); it != o.end()) {
+    if (!it->is_array()) r.fail(where + ".goal_sequence is not an array");
+    f.sequence.emplace();
+    for (const json& g : *it) {
+      if (!g.is_array() || g.size() != 2 || !g[0].is_number_integer() || !g[1].is_number_integer() || g[0].get<std::int64_t>() < 0 ||
+          g[0].get<std::int64_t>() > 65535 || g[1].get<std::int64_t>() < 1)
+        r.fail(where + ".goal_sequence holds something other than [position, writes] pairs");
+      f.sequence->emplace_back(g[0].get<int>(), g[1].get<std::uint64_t>());
     }
   }
   if (const auto it = o.find("doubts"); it != o.end()) {
@@ -160,7 +174,30 @@ SignalDiff diff_buses(const BusFigures& base, const BusFigures& now, const Spec&
   // what the evidence cannot show: no goal written, or a run check doubted;
   // and without the states, a goal between the run's extremes (state 7's
   // 307 → 409 among 273..767 had given "no regression")
-  if (!(base.states_known && now.states_known))
+  // without the states, the goals written in order: the positions a run
+  // moves through, each run of one position once (how many frames it is
+  // held is timing, which the update period judges)
+  const bool ordered = !(base.states_known && now.states_known) && base.sequence && now.sequence;
+  if (ordered) {
+    const auto& b = *base.sequence;
+    const auto& n = *now.sequence;
+    std::size_t k = 0;
+    while (k < b.size() && k < n.size() && b[k].first == n[k].first) ++k;
+    FigureChange c{"signal", "goal sequence", static_cast<Femtos>(b.size()), static_cast<Femtos>(n.size()), 0, true, false, "", true};
+    if (k == b.size() && k == n.size()) {
+      c.note = fmt::format("the same {} position{} in the same order", b.size(), b.size() == 1 ? "" : "s");
+    } else {
+      c.regression = true;
+      const auto at = [&](const auto& s) {
+        return k < s.size() ? fmt::format("{} ({:.1f}°)", s[k].first, map.degrees(s[k].first)) : std::string("none");
+      };
+      c.note = fmt::format("position {} of the sequence differs: {} → {}: the firmware commands another sequence", k + 1,
+                           at(b), at(n));
+    }
+    d.regression = d.regression || c.regression;
+    d.changes.push_back(c);
+  }
+  if (!(base.states_known && now.states_known) && !ordered)
     d.cannot_tell.push_back("without a state signal in both runs only the lowest and highest goal are compared: a goal "
                             "between them can move unseen (give --state-signal)");
   for (int k = 0; k < 2; ++k) {

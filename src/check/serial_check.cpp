@@ -151,6 +151,9 @@ class SerialChecker final : public SerialListener {
     if (also_) also_->on_goal(g, state);
     if (g.id != d_.id && g.id != dxl::kBroadcast) return;
     ++r_.goals;
+    if (!r_.goal_runs.empty() && r_.goal_runs.back().position == g.position) ++r_.goal_runs.back().writes;
+    else if (r_.goal_runs.size() < SerialResult::kGoalRuns) r_.goal_runs.push_back({g.position, 1});
+    else r_.goal_runs_cut = true;
     if (r_.min_goal < 0 || g.position < r_.min_goal) r_.min_goal = g.position;
     if (g.position > r_.max_goal) r_.max_goal = g.position;
     if (g.position < d_.cw_limit || g.position > d_.ccw_limit) {

@@ -251,6 +251,12 @@ std::string serial_json(const SerialResult& r, const Spec& spec) {
   o["other_ids"] = r.other_ids;
   o["goal_min"] = r.goals ? json(r.min_goal) : json(nullptr);
   o["goal_max"] = r.goals ? json(r.max_goal) : json(nullptr);
+  // the goals in order, [position, writes] a run, while they fit (a diff compares them)
+  if (!r.goal_runs_cut) {
+    json seq = json::array();
+    for (const auto& g : r.goal_runs) seq.push_back({g.position, g.writes});
+    o["goal_sequence"] = seq;
+  }
   o["update_s"] = stats(c, r.update);
   o["status_delay_s"] = stats(c, r.response);
   json rules = json::array();

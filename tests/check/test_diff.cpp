@@ -272,13 +272,19 @@ TEST(Diff, TwoBusesStateByState) {
   // the same run: no regression, exit 0
   EXPECT_EQ(test::run_servoscope(fmt::format("diff '{0}/b1.vcd' '{0}/b1.vcd' --spec specs/corridor-dynamixel.toml "
                                              "--state-signal PORTD", dir)).status, 0);
-  // without the states, state 7's move is between the run's extremes (307..512 then 341..512): it
-  // shows only in the lowest goal here, and a same-run diff cannot say that nothing moved
+  // without the states, the goals in the order written: the same run has the same sequence
+  // (512, then 307), no regression; the moved table's second position is 341
   auto stateless = test::run_servoscope(fmt::format("diff '{0}/b1.vcd' '{0}/b1.vcd' --spec specs/corridor-dynamixel.toml", dir));
-  EXPECT_EQ(stateless.status, 1) << stateless.out;
-  EXPECT_NE(stateless.out.find("CANNOT TELL: servoscope.DXL: without a state signal in both runs only the lowest and highest goal"),
+  EXPECT_EQ(stateless.status, 0) << stateless.out;
+  EXPECT_NE(stateless.out.find("the same 2 positions in the same order"), std::string::npos) << stateless.out;
+  auto moved_stateless = test::run_servoscope(fmt::format("diff '{0}/b1.vcd' '{0}/b2.vcd' --spec specs/corridor-dynamixel.toml", dir));
+  EXPECT_EQ(moved_stateless.status, 1) << moved_stateless.out;
+  EXPECT_NE(moved_stateless.out.find("REGRESSION: servoscope.DXL: signal goal sequence: position 2 of the sequence differs: "
+                                     "307 (90.0°) → 341 (100.0°)"),
             std::string::npos)
-      << stateless.out;
+      << moved_stateless.out;
+  // a sequence too long to keep (more than 4096 runs) is not compared: then it cannot tell
+  EXPECT_EQ(moved_stateless.out.find("CANNOT TELL"), std::string::npos) << moved_stateless.out;
   // the base run as the JSON check wrote for it (what CI keeps): the same figures, the same verdict
   ASSERT_EQ(test::run_servoscope(fmt::format("check '{0}/b1.vcd' --spec specs/corridor-dynamixel.toml --state-signal PORTD "
                                              "--json '{0}/b1.json' --quiet", dir)).status, 0);

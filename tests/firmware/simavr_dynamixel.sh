@@ -88,13 +88,15 @@ assert s["new_violations"] == {"state-position": 13}, s["new_violations"]
 PY
 "$bin" diff "$out/corridor-dynamixel.vcd" "$out/corridor-dynamixel.vcd" --spec "$spec" --signal UDR0 --state-signal PORTD \
   >"$out/same.txt" || { cat "$out/same.txt" >&2; fail "the same run against itself is not 'no regression'"; }
-# without the state signal, state 7's 409 lies between the run's extremes (273..767): not
-# "no regression" (it had been), but CANNOT TELL, exit 1
+# without the state signal, state 7's 409 lies between the run's extremes (273..767), which
+# had given "no regression": the goals in the order written show it (where the good build
+# writes state 7's 307, the fault's state 7 repeats state 8's 409, one run with it, so the
+# next position comes there instead), a regression, exit 1
 rc=0
 "$bin" diff "$out/corridor-dynamixel.vcd" "$out/corridor-dynamixel-state7.vcd" --spec "$spec" --signal UDR0 \
   >"$out/stateless.txt" || rc=$?
-[ "$rc" = 1 ] && grep -q "CANNOT TELL: logic.UDR0: without a state signal" "$out/stateless.txt" ||
-  { cat "$out/stateless.txt" >&2; fail "the diff without states exits $rc and does not say it cannot tell"; }
+[ "$rc" = 1 ] && grep -q "REGRESSION: logic.UDR0: signal goal sequence: position 8 of the sequence differs: 307 (90.0°) → 273 (80.1°)" "$out/stateless.txt" ||
+  { cat "$out/stateless.txt" >&2; fail "the diff without states exits $rc and does not show the goal sequence move"; }
 # the good build's check JSON as the base (what a CI job keeps): the same regressions
 rc=0
 "$bin" diff "$out/pass.json" "$out/corridor-dynamixel-state7.vcd" --spec "$spec" --signal UDR0 --state-signal PORTD \

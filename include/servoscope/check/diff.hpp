@@ -92,6 +92,8 @@ struct BusFigures {
   std::array<State, 13> states{};
   std::array<std::uint64_t, kSerialRuleCount> violations{};
   std::vector<std::string> doubts;
+  // the goals in order, a position and its writes a run (SerialResult::goal_runs)
+  std::optional<std::vector<std::pair<int, std::uint64_t>>> sequence;
 };
 BusFigures bus_figures(const SerialResult& r);
 // The one bus of `check --json` output with a [dynamixel] spec

@@ -58,6 +58,15 @@ struct SerialResult {
   std::uint64_t presents = 0;  // Present Positions the servo reported (answers to READ)
   DurationStats update, response;  // goal to goal, instruction end to status start (ticks)
   int min_goal = -1, max_goal = -1;
+  // The goals written, in order, as runs of one position (what a diff
+  // without states compares); at most kGoalRuns runs, then `goal_runs_cut`.
+  struct GoalRun {
+    int position = 0;
+    std::uint64_t writes = 0;
+  };
+  static constexpr std::size_t kGoalRuns = 4096;
+  std::vector<GoalRun> goal_runs;
+  bool goal_runs_cut = false;
   struct StateFigures {
     std::uint64_t goals = 0, settling = 0;
     int min = -1, max = -1;
