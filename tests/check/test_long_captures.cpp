@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -209,4 +211,42 @@ TEST(LongCaptures, AScopeCsvPast9223sKeepsItsSubSampleCrossings) {
   EXPECT_EQ(rises.at[1999], rise0 + 1999 * 20'000'000'000ll);  // at 9239.98 s
   EXPECT_EQ(format_instant(rises.at[1999], r.timescale, 1e-5), "2:33:59.981029");
   EXPECT_EQ(r.end, static_cast<Tick>((kFirst + kRows - 1) * 100'000'000));
+}
+
+// The serial path past 9223 s: a Dynamixel bus the generator wrote, its
+// update 3's checksum corrupted (at 61 ms: 1 ms in, an update every 20 ms),
+// moved 10 000 s on (every time stamp plus 10^13 ns, as a capture started
+// by a soak's trigger): the bus decodes the same, and the checksum
+// violation is told at 10 000.061 s, 2:46:40.061.
+TEST(LongCaptures, ABusPast9223sIsDecodedAndJudgedAtItsInstant) {
+  const std::string spec = test::source_path("specs/corridor-dynamixel.toml");
+  const std::string shortvcd = (test::temp_dir() / "long/bus.vcd").string(), longvcd = (test::temp_dir() / "long/bus-late.vcd").string();
+  std::filesystem::create_directories(test::temp_dir() / "long");
+  ASSERT_EQ(test::run_servoscope(fmt::format("generate --spec '{}' --schedule '0.2s state=1' --bad-checksum 3 -o '{}'", spec, shortvcd))
+                .status,
+            0);
+  std::string in = test::read_file(shortvcd), out;
+  for (std::size_t at = 0; at < in.size();) {
+    const std::size_t nl = std::min(in.find('\n', at), in.size());
+    const std::string_view line(in.data() + at, nl - at);
+    if (line.size() > 1 && line[0] == '#') out += fmt::format("#{}", std::stoull(std::string(line.substr(1))) + 10'000'000'000'000ull);
+    else out += line;
+    out += '\n';
+    at = nl + 1;
+  }
+  test::write_file("long/bus-late.vcd", out);
+  const auto a = test::run_servoscope(fmt::format("check '{}' --spec '{}' --signal DXL --json -", shortvcd, spec));
+  const auto b = test::run_servoscope(fmt::format("check '{}' --spec '{}' --signal DXL --json -", longvcd, spec));
+  ASSERT_EQ(a.status, 1) << a.err;
+  ASSERT_EQ(b.status, 1) << b.err;
+  const auto ja = nlohmann::json::parse(a.out)["files"][0], jb = nlohmann::json::parse(b.out)["files"][0];
+  EXPECT_EQ(jb["goals"], ja["goals"]);
+  EXPECT_EQ(jb["goal_sequence"], ja["goal_sequence"]);
+  EXPECT_EQ(jb["violation_counts"], ja["violation_counts"]);
+  ASSERT_EQ(jb["violations"].size(), 1u) << b.out;
+  EXPECT_EQ(jb["violations"][0]["rule"], "checksum");
+  EXPECT_NEAR(ja["violations"][0]["at_s"].get<double>(), 0.061, 1e-9);
+  EXPECT_NEAR(jb["violations"][0]["at_s"].get<double>(), 10000.061, 1e-9);
+  const auto text = test::run_servoscope(fmt::format("check '{}' --spec '{}' --signal DXL", longvcd, spec));
+  EXPECT_NE(text.out.find("violation: checksum at 2:46:40.06100000"), std::string::npos) << text.out;
 }
