@@ -184,3 +184,43 @@ TEST(SigrokSession, ADynamixelBusAndItsLineLowAtTheEnd) {
   ASSERT_EQ(r.response.count(), 3u);
   EXPECT_NEAR(r.capture.timescale.seconds_f(r.response.mean()), 500e-6, 125e-9);
 }
+
+// A bus on two lines in a sigrok session: the controller's TX on probe 1,
+// the servo's side on probe 2 (as a logic analyser on a board's TX and RX
+// pins records it), 8 MHz, from the generator's plan with a dropped status
+// on update 1. Read with --rx, every packet is where the plan put it, each
+// status 500 µs after its instruction, and the missing one is the rule's.
+TEST(SigrokSession, ADynamixelBusOnTwoLines) {
+  const Spec spec = load_spec(test::source_path("specs/corridor-dynamixel.toml"));
+  DynamixelImpairments impair;
+  impair.drop_status = 1;
+  const DynamixelPlan plan = plan_dynamixel(parse_schedule("0.06s state=3", "--schedule"), spec, impair, 0, false, true);
+  const PulseTrain tx = draw_line(plan, 0), rx = draw_line(plan, 1);
+  constexpr Femtos kSample = 125'000'000;  // 8 MHz
+  const Femtos end = std::max(tx.end, rx.end) + 1'000'000'000'000;
+  std::string samples(static_cast<std::size_t>(end / kSample), '\0');
+  for (int lane = 0; lane < 2; ++lane)
+    for (const PlannedPulse& p : (lane ? rx : tx).pulses)
+      for (Femtos i = (p.rise + kSample - 1) / kSample; i * kSample < p.fall && i < static_cast<Femtos>(samples.size()); ++i)
+        samples[static_cast<std::size_t>(i)] |= static_cast<char>(1 << lane);
+  std::map<std::string, std::string> e{
+      {"version", "2"},
+      {"metadata", "[device 1]\ncapturefile=logic-1\ntotal probes=2\nsamplerate=8 MHz\nprobe1=TXD\nprobe2=RXD\nunitsize=1\n"}};
+  chunked(e, "logic-1", samples, 1u << 16);
+  const std::string f = session("bus2.sr", e);
+  SerialOptions o;
+  o.signal = "TXD";
+  o.rx = "RXD";
+  const SerialResult r = check_serial(f, o, spec);
+  EXPECT_EQ(r.capture.format, "sigrok-session");
+  EXPECT_EQ(r.capture.framing_errors, 0u);
+  std::size_t statuses = 0;
+  for (const auto& p : plan.packets) statuses += p.status;
+  EXPECT_EQ(r.instructions, plan.packets.size() - statuses);
+  EXPECT_EQ(r.statuses, statuses);
+  EXPECT_EQ(r.statuses + 1, r.instructions);  // update 1's status was dropped
+  EXPECT_EQ(r.goals, 3u);
+  EXPECT_EQ(r.counts[static_cast<std::size_t>(SerialRule::status_delay)], 1u);  // the missing answer, the rule's
+  ASSERT_EQ(r.response.count(), statuses);
+  EXPECT_NEAR(r.capture.timescale.seconds_f(r.response.mean()), 500e-6, 125e-9);
+}
