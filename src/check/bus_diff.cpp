@@ -5,6 +5,8 @@
 // firmware writes from its table: any change of it is a regression.
 #include <fmt/format.h>
 
+#include <filesystem>
+
 #include <cmath>
 
 #include "figure_change.hpp"
@@ -57,15 +59,34 @@ BusFigures bus_figures(const SerialResult& r) {
   return f;
 }
 
-BusFigures parse_bus_json(const std::string& text, const std::string& path) {
+BusFigures parse_bus_json(const std::string& text, const std::string& path, const std::string& match) {
   const json doc = report_json::parse(text, path);
   const report_json::Reader r(path);
   if (!doc.is_object() || doc.value("protocol", "") != "dynamixel" || !doc.contains("files") || !doc["files"].is_array())
     r.fail("not the JSON of `servoscope check` with a [dynamixel] spec (docs/schema/dynamixel.schema.json)");
-  if (doc["files"].size() != 1)
-    r.fail(fmt::format("holds {} buses: diff compares one (check each capture to a JSON of its own)", doc["files"].size()));
-  const json& o = doc["files"][0];
-  const std::string where = "files[0]";
+  const json& files = doc["files"];
+  std::size_t pick = 0;
+  if (files.size() != 1) {
+    // several captures checked in one run: the one this diff's other run names
+    auto name_of = [](const std::string& p) { return std::filesystem::path(p).filename().string(); };
+    std::vector<std::size_t> hits;
+    std::string list;
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      const std::string f = files[i].is_object() && files[i].contains("file") && files[i]["file"].is_string()
+                                ? files[i]["file"].get<std::string>()
+                                : std::string("?");
+      list += (list.empty() ? "" : ", ") + f;
+      if (!match.empty() && (f == match || name_of(f) == name_of(match))) hits.push_back(i);
+    }
+    if (hits.size() != 1)
+      r.fail(fmt::format("holds {} buses ({}){}: diff compares one, the other run's capture by its file name", files.size(),
+                         list.empty() ? "none" : list,
+                         match.empty() ? "" : hits.empty() ? fmt::format(", none of them {}", name_of(match))
+                                                           : fmt::format(", {} of them {}", hits.size(), name_of(match))));
+    pick = hits[0];
+  }
+  const json& o = files[pick];
+  const std::string where = fmt::format("files[{}]", pick);
   if (!o.is_object()) r.fail(where + " is not an object");
   if (o.contains("error"))
     r.fail(fmt::format("{} records an error, not a run: {}", where, o["error"].is_string() ? o["error"].get<std::string>() : "?"));
@@ -121,7 +142,9 @@ BusFigures parse_bus_json(const std::string& text, const std::string& path) {
   return f;
 }
 
-BusFigures load_bus_json(const std::string& path) { return parse_bus_json(report_json::read(path), path); }
+BusFigures load_bus_json(const std::string& path, const std::string& match) {
+  return parse_bus_json(report_json::read(path), path, match);
+}
 
 SignalDiff diff_buses(const BusFigures& base, const BusFigures& now, const Spec& limits) {
   SignalDiff d;

@@ -94,11 +94,12 @@ std::vector<SignalDiff> diff_bus_runs(const DiffOptions& o, const Spec& spec) {
   so.state_signal = o.state_signal;
   so.analog = analysis_options(o.capture).analog;
   // a capture, or the JSON `check --json` wrote for one
-  auto figures = [&](const std::string& f) {
-    return f != "-" && is_run_json(f) ? load_bus_json(f) : bus_figures(check_serial(f, so, spec));
+  // (a JSON of several captures gives the one the other run names)
+  auto figures = [&](const std::string& f, const std::string& other) {
+    return f != "-" && is_run_json(f) ? load_bus_json(f, other) : bus_figures(check_serial(f, so, spec));
   };
-  const BusFigures base = figures(o.base);
-  return {diff_buses(base, figures(o.now), spec)};
+  const BusFigures base = figures(o.base, o.now);
+  return {diff_buses(base, figures(o.now, o.base), spec)};
 }
 
 int run(const DiffOptions& o) {

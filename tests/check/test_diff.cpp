@@ -315,3 +315,35 @@ TEST(Diff, TwoBusesStateByState) {
   EXPECT_EQ(test::run_servoscope(diff + " --plot x.svg").status, 2);
   EXPECT_EQ(test::run_servoscope(fmt::format("diff '{0}/b1.vcd' '{0}/b1.vcd' --rx RXD", dir)).status, 2);
 }
+
+// A base kept as the JSON of one check of several buses (CI checks every
+// capture of a run at once): diff takes the entry the other run's capture
+// names by its file name — the moved table's x.vcd against the base's x.vcd
+// regresses (state 7's goal 307 → 341), y.vcd's entry is not taken for it,
+// and a name the JSON does not hold is an error that lists what it holds.
+TEST(Diff, ABusAgainstOneOfSeveralInACheckJson) {
+  const std::string dir = test::temp_dir().string() + "/several";
+  std::filesystem::create_directories(dir + "/base");
+  std::filesystem::create_directories(dir + "/new");
+  std::string table = test::read_file(test::source_path("specs/corridor-dynamixel.toml"));
+  table.replace(table.find("angle_deg = 90\n", table.find("id = 7\n")), 15, "angle_deg = 100\n");
+  test::write_file("several/moved.toml", table);
+  const std::string schedule = "--schedule '0.1s state=1; 0.2s state=7' --state-signal PORTD";
+  ASSERT_EQ(test::run_servoscope(fmt::format("generate --spec specs/corridor-dynamixel.toml {} -o '{}/base/x.vcd'", schedule, dir)).status, 0);
+  ASSERT_EQ(test::run_servoscope(fmt::format("generate --spec specs/corridor-dynamixel.toml --schedule '0.2s state=3' -o '{}/base/y.vcd'", dir)).status, 0);
+  ASSERT_EQ(test::run_servoscope(fmt::format("generate --spec '{0}/moved.toml' {1} -o '{0}/new/x.vcd'", dir, schedule)).status, 0);
+  test::run_servoscope(fmt::format("check '{0}/base/x.vcd' '{0}/base/y.vcd' --spec specs/corridor-dynamixel.toml --json '{0}/all.json' "
+                                   "--quiet", dir));
+  const auto d = test::run_servoscope(fmt::format("diff '{0}/all.json' '{0}/new/x.vcd' --spec specs/corridor-dynamixel.toml --json -", dir));
+  EXPECT_EQ(d.status, 1) << d.out << d.err;
+  const auto s = nlohmann::json::parse(d.out)["signals"][0];
+  EXPECT_NE(s["base"].get<std::string>().find("base/x.vcd"), std::string::npos) << d.out;
+  bool moved = false;
+  for (const auto& c : s["changes"])
+    if (c["figure"] == "lowest goal" && c["scope"] == "signal") moved = c["base"] == 307 && c["new"] == 341 && c["regression"].get<bool>();
+  EXPECT_TRUE(moved) << d.out;
+  const auto none = test::run_servoscope(fmt::format("diff '{0}/all.json' '{0}/base/z.vcd' --spec specs/corridor-dynamixel.toml", dir));
+  EXPECT_EQ(none.status, 2);
+  EXPECT_NE(none.err.find("holds 2 buses (" + dir + "/base/x.vcd, " + dir + "/base/y.vcd), none of them z.vcd"), std::string::npos)
+      << none.err;
+}

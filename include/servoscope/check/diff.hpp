@@ -98,8 +98,11 @@ struct BusFigures {
 BusFigures bus_figures(const SerialResult& r);
 // The one bus of `check --json` output with a [dynamixel] spec
 // (docs/schema/dynamixel.schema.json); InputError for anything else.
-BusFigures parse_bus_json(const std::string& text, const std::string& path);
-BusFigures load_bus_json(const std::string& path);
+// A JSON of several buses (check of several captures) gives the one whose
+// file is `match` (the other run's capture, by its path or its file name);
+// without one, or with none or two that match, an error lists its files.
+BusFigures parse_bus_json(const std::string& text, const std::string& path, const std::string& match = "");
+BusFigures load_bus_json(const std::string& path, const std::string& match = "");
 
 // Two checks of a bus judged the same way as two pulse trains: the goal
 // positions, per state when both runs know the states (any change is a
