@@ -45,6 +45,7 @@ dxl=specs/corridor-dynamixel.toml
 run check-dynamixel check "$tmp/dxl.vcd" --spec $dxl --signal DXL --state-signal PORTD
 "$bin" generate --spec $dxl --schedule '0.2s state=1; 0.2s state=7' --state-signal PORTD -o "$tmp/dxl-clean.vcd" >/dev/null 2>&1
 "$bin" diff "$tmp/dxl-clean.vcd" "$tmp/dxl.vcd" --spec $dxl --signal DXL --state-signal PORTD --json "$tmp/diff-bus.json" >/dev/null || true
+"$bin" diff "$tmp/dxl-clean.vcd" "$tmp/dxl.vcd" --spec $dxl --signal DXL --json "$tmp/diff-bus-sequence.json" >/dev/null || true
 "$bin" scan captures/simavr/corridor.vcd --json "$tmp/scan.json" >/dev/null
 # para's three shapes: a point (with a spec's action), a grid (the seed chain's undecided points), a sensor log
 "$bin" para 0.7 0.4 --spec specs/corridor-robot.toml --json "$tmp/para-point.json" >/dev/null
