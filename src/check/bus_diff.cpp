@@ -207,8 +207,20 @@ SignalDiff diff_buses(const BusFigures& base, const BusFigures& now, const Spec&
     std::size_t k = 0;
     while (k < b.size() && k < n.size() && b[k].first == n[k].first) ++k;
     FigureChange c{"signal", "goal sequence", static_cast<Femtos>(b.size()), static_cast<Femtos>(n.size()), 0, true, false, "", true};
-    if (k == b.size() && k == n.size()) {
-      c.note = fmt::format("the same {} position{} in the same order", b.size(), b.size() == 1 ? "" : "s");
+    // the same positions: how long each inner one was held (the first and
+    // the last run only as long as each capture happened to last)
+    std::size_t held = 1;
+    if (k == b.size() && k == n.size())
+      while (held + 1 < b.size() && b[held].second == n[held].second) ++held;
+    if (k == b.size() && k == n.size() && held + 1 >= b.size()) {
+      c.note = fmt::format("the same {} position{} in the same order, each inner one held as long", b.size(),
+                           b.size() == 1 ? "" : "s");
+    } else if (k == b.size() && k == n.size()) {
+      c.regression = true;
+      c.note = fmt::format("position {} of the sequence, {} ({:.1f}°), is held for {} write{} where it was {}: the firmware "
+                           "changes its command at another time",
+                           held + 1, b[held].first, map.degrees(b[held].first), n[held].second, n[held].second == 1 ? "" : "s",
+                           b[held].second);
     } else {
       c.regression = true;
       const auto at = [&](const auto& s) {

@@ -276,7 +276,8 @@ TEST(Diff, TwoBusesStateByState) {
   // (512, then 307), no regression; the moved table's second position is 341
   auto stateless = test::run_servoscope(fmt::format("diff '{0}/b1.vcd' '{0}/b1.vcd' --spec specs/corridor-dynamixel.toml", dir));
   EXPECT_EQ(stateless.status, 0) << stateless.out;
-  EXPECT_NE(stateless.out.find("the same 2 positions in the same order"), std::string::npos) << stateless.out;
+  EXPECT_NE(stateless.out.find("the same 2 positions in the same order, each inner one held as long"), std::string::npos)
+      << stateless.out;
   auto moved_stateless = test::run_servoscope(fmt::format("diff '{0}/b1.vcd' '{0}/b2.vcd' --spec specs/corridor-dynamixel.toml", dir));
   EXPECT_EQ(moved_stateless.status, 1) << moved_stateless.out;
   EXPECT_NE(moved_stateless.out.find("REGRESSION: servoscope.DXL: signal goal sequence: position 2 of the sequence differs: "
@@ -346,4 +347,23 @@ TEST(Diff, ABusAgainstOneOfSeveralInACheckJson) {
   EXPECT_EQ(none.status, 2);
   EXPECT_NE(none.err.find("holds 2 buses (" + dir + "/base/x.vcd, " + dir + "/base/y.vcd), none of them z.vcd"), std::string::npos)
       << none.err;
+}
+
+// Without states, a goal held longer is a change too: two generated buses
+// command 512, 563 (state 3), 307 (state 7), state 3 for 100 ms (5 updates)
+// in one and 140 ms (7) in the other. The sequences' positions agree; the
+// inner one's hold does not (the first and last are only as long as each
+// capture lasted, and are not compared).
+TEST(Diff, ABusGoalHeldLongerWithoutStatesIsARegression) {
+  const std::string dir = test::temp_dir().string();
+  ASSERT_EQ(test::run_servoscope(fmt::format("generate --spec specs/corridor-dynamixel.toml --schedule '0.1s state=1; 0.1s state=3; "
+                                             "0.2s state=7' -o '{}/h1.vcd'", dir)).status, 0);
+  ASSERT_EQ(test::run_servoscope(fmt::format("generate --spec specs/corridor-dynamixel.toml --schedule '0.1s state=1; 0.14s state=3; "
+                                             "0.26s state=7' -o '{}/h2.vcd'", dir)).status, 0);
+  const auto r = test::run_servoscope(fmt::format("diff '{0}/h1.vcd' '{0}/h2.vcd' --spec specs/corridor-dynamixel.toml", dir));
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("position 2 of the sequence, 563 (165.1°), is held for 7 writes where it was 5"), std::string::npos) << r.out;
+  const auto same = test::run_servoscope(fmt::format("diff '{0}/h1.vcd' '{0}/h1.vcd' --spec specs/corridor-dynamixel.toml", dir));
+  EXPECT_EQ(same.status, 0) << same.out;
+  EXPECT_NE(same.out.find("the same 3 positions in the same order, each inner one held as long"), std::string::npos) << same.out;
 }
