@@ -248,8 +248,8 @@ void mark_cut(FileResult& r, FileResult::Cut cut, bool live) {
 
 // Reads the capture into `p`; a read stopped early (Interrupted, or on a
 // live stream an input error) is judged as far as it got. Returns the format.
-template <class Cut>
-std::string read_judged(const std::string& name, const AnalysisOptions& options, Cut&& cut_short,
+template <class CutShort>
+std::string read_judged(const std::string& name, const AnalysisOptions& options, CutShort&& cut_short,
                         const std::function<std::string()>& read) {
   try {
     return read();

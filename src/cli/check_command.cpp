@@ -43,6 +43,7 @@ struct WatchOptions {
   bool follow = false;
   std::string duration;      // "8h": stop after this much wall-clock time
   std::string every = "10s";  // not on a terminal: a summary line this often
+  double duration_s = 0, every_s = 10;  // the two above, parsed once before any work
 };
 
 // SIGINT and SIGTERM stop the read (the reports of what was read are still
@@ -258,8 +259,8 @@ std::vector<FileOutcome> check_all(const CheckOptions& o, const AnalysisOptions&
         AnalysisOptions af = a_file;
         std::optional<WatchedFile> whole;
         if (o.watch.on) {
-          monitor.emplace(seconds_option(o.watch.every, "--every"), o.quiet || o.json == "-", o.max_lines);
-          const double duration = o.watch.duration.empty() ? 0 : hours_option(o.watch.duration, "--duration");
+          monitor.emplace(o.watch.every_s, o.quiet || o.json == "-", o.max_lines);
+          const double duration = o.watch.duration_s;
           struct stat st {};
           if (!o.watch.follow && o.files[i] != "-" && ::stat(o.files[i].c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
             // a file that is already whole: read as check reads it (on every
@@ -332,8 +333,13 @@ AnnotationOptions annotation_options() {
 
 int run_checks(const CheckOptions& o, bool annotate);
 
-int run(const CheckOptions& o) {
+int run(const CheckOptions& given) {
   install_stop_handlers();
+  CheckOptions o = given;
+  if (o.watch.on) {  // a bad duration is a usage error now, not a file's error later
+    o.watch.every_s = seconds_option(o.watch.every, "--every");
+    o.watch.duration_s = o.watch.duration.empty() ? 0 : hours_option(o.watch.duration, "--duration");
+  }
   const bool annotate = github_annotations(o);
   try {
     return run_checks(o, annotate);

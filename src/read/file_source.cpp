@@ -222,15 +222,28 @@ std::string_view MemorySource::next() {
 }
 
 namespace {
+// A format a stream cannot be: one that needs the whole file.
+void refuse_unstreamable_head(const std::string& file, std::string_view head, std::string_view format) {
+  if (is_zip(head) || format == "sigrok-session")
+    throw InputError({file, 0, 0}, "a sigrok session (.sr) is a zip, read whole once it is written: `servoscope check` "
+                                   "it when the capture ends, or stream sigrok-cli as VCD (-O vcd) into watch");
+  if (format == "saleae-binary")
+    throw InputError({file, 0, 0}, "a Saleae binary export is read whole once it is written: `servoscope check` it "
+                                   "when the capture ends, or stream a CSV or VCD export into watch");
+}
+
 // The reader of `format`, or of the format `head` shows ("": detect it),
 // and that format's id: the one step every way of reading a capture takes.
+// `live`: a stream, which a format that needs the whole file cannot be.
 struct Chosen {
   std::string format;
   std::unique_ptr<Reader> reader;
 };
 Chosen choose_reader(const std::string& file, std::string_view head, std::string_view format, CaptureSink& sink,
-                     Warnings& warnings, const AnalogOptions& analog) {
+                     Warnings& warnings, const AnalogOptions& analog, bool live = false) {
+  if (live) refuse_unstreamable_head(file, head, format);  // a zip before detection, which knows none
   Chosen c{format.empty() ? detect_format(file, head) : std::string(format), nullptr};
+  if (live) refuse_unstreamable_head(file, head, c.format);
   c.reader = make_reader(c.format, file, sink, warnings, analog);
   return c;
 }
@@ -241,15 +254,6 @@ bool head_complete(std::string_view head) {
   return static_cast<std::size_t>(std::count(head.begin(), head.end(), '\n')) >= 64;
 }
 
-// A format a stream cannot be: one that needs the whole file.
-void refuse_unstreamable_head(const std::string& file, std::string_view head, std::string_view format) {
-  if (is_zip(head) || format == "sigrok-session")
-    throw InputError({file, 0, 0}, "a sigrok session (.sr) is a zip, read whole once it is written: `servoscope check` "
-                                   "it when the capture ends, or stream sigrok-cli as VCD (-O vcd) into watch");
-  if (format == "saleae-binary")
-    throw InputError({file, 0, 0}, "a Saleae binary export is read whole once it is written: `servoscope check` it "
-                                   "when the capture ends, or stream a CSV or VCD export into watch");
-}
 }  // namespace
 
 std::string read_capture(ByteSource& source, const std::string& file, std::string_view format, CaptureSink& sink,
@@ -270,14 +274,12 @@ std::string read_capture(ByteSource& source, const std::string& file, std::strin
       head.append(chunk);
     }
     if (stopped) {
-      choose_reader(file, head, format, sink, warnings, analog).reader->feed(head);
+      choose_reader(file, head, format, sink, warnings, analog, live).reader->feed(head);
       throw *stopped;
     }
   }
   const std::string_view first = head.empty() ? chunk : std::string_view(head);
-  if (live) refuse_unstreamable_head(file, first, format);
-  if (live && format.empty()) refuse_unstreamable_head(file, first, detect_format(file, first));
-  auto [fmt_id, reader] = choose_reader(file, first, format, sink, warnings, analog);
+  auto [fmt_id, reader] = choose_reader(file, first, format, sink, warnings, analog, live);
   if (!head.empty()) {
     reader->feed(head);
     if (reader->done()) return fmt_id;

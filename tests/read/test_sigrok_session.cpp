@@ -148,6 +148,16 @@ TEST(SigrokSession, RefusesWhatItCannotRead) {
   EXPECT_NE(error_of(nodata, "C").find("no logic-1 or logic-1-1 data"), std::string::npos) << error_of(nodata, "C");
 }
 
+// A line's high stretches as logic samples: bit `bit` of each sample of
+// `interval` that falls within one of `line`'s pulses set.
+namespace {
+void draw_samples(std::string& samples, const PulseTrain& line, Femtos interval, int bit) {
+  for (const PlannedPulse& p : line.pulses)
+    for (Femtos i = (p.rise + interval - 1) / interval; i * interval < p.fall && i < static_cast<Femtos>(samples.size()); ++i)
+      samples[static_cast<std::size_t>(i)] |= static_cast<char>(1 << bit);
+}
+}  // namespace
+
 // A Dynamixel bus in a session, as a logic analyser at 8 MHz records it:
 // the packets are the ones the plan wrote, at its times. The line falls when
 // the plan ends and the capture goes on 1 ms (the bus powered down before the
@@ -160,9 +170,7 @@ TEST(SigrokSession, ADynamixelBusAndItsLineLowAtTheEnd) {
   constexpr Femtos kSample = 125'000'000;  // 8 MHz
   const Femtos end = line.end + 1'000'000'000'000;
   std::string samples(static_cast<std::size_t>(end / kSample), '\0');
-  for (const PlannedPulse& p : line.pulses)  // the line's high stretches
-    for (Femtos i = (p.rise + kSample - 1) / kSample; i * kSample < p.fall && i < static_cast<Femtos>(samples.size()); ++i)
-      samples[static_cast<std::size_t>(i)] = 1;
+  draw_samples(samples, line, kSample, 0);
   ASSERT_EQ(samples.back(), 0);  // low at the end
   std::map<std::string, std::string> e{
       {"version", "2"},
@@ -199,10 +207,8 @@ TEST(SigrokSession, ADynamixelBusOnTwoLines) {
   constexpr Femtos kSample = 125'000'000;  // 8 MHz
   const Femtos end = std::max(tx.end, rx.end) + 1'000'000'000'000;
   std::string samples(static_cast<std::size_t>(end / kSample), '\0');
-  for (int lane = 0; lane < 2; ++lane)
-    for (const PlannedPulse& p : (lane ? rx : tx).pulses)
-      for (Femtos i = (p.rise + kSample - 1) / kSample; i * kSample < p.fall && i < static_cast<Femtos>(samples.size()); ++i)
-        samples[static_cast<std::size_t>(i)] |= static_cast<char>(1 << lane);
+  draw_samples(samples, tx, kSample, 0);
+  draw_samples(samples, rx, kSample, 1);
   std::map<std::string, std::string> e{
       {"version", "2"},
       {"metadata", "[device 1]\ncapturefile=logic-1\ntotal probes=2\nsamplerate=8 MHz\nprobe1=TXD\nprobe2=RXD\nunitsize=1\n"}};
