@@ -19,9 +19,17 @@ VcdWriter::VcdWriter(std::FILE* out, Timescale capture, std::vector<Signal> sign
   factor_ = factor;
   fmt::print(out_, "$comment\n  {}\n$end\n$timescale {} $end\n$scope module servoscope $end\n", comment,
              ts.to_string());
-  for (std::size_t i = 0; i < signals_.size(); ++i)
+  std::string open;  // the inner scope open now
+  for (std::size_t i = 0; i < signals_.size(); ++i) {
+    if (signals_[i].scope != open) {
+      if (!open.empty()) fmt::print(out_, "$upscope $end\n");
+      open = signals_[i].scope;
+      if (!open.empty()) fmt::print(out_, "$scope module {} $end\n", open);
+    }
     fmt::print(out_, "$var {} {} {} {} $end\n", signals_[i].real ? "real" : "wire", signals_[i].real ? 64 : signals_[i].width,
                static_cast<char>('!' + i), signals_[i].name);
+  }
+  if (!open.empty()) fmt::print(out_, "$upscope $end\n");
   fmt::print(out_, "$upscope $end\n$enddefinitions $end\n");
 }
 

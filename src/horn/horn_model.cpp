@@ -91,13 +91,17 @@ void HornModel::command(Tick at, double deg) {
   }
 }
 
-void HornModel::finish(Tick end) {
-  while (!pending_.empty() && pending_.front().first <= end) {
+void HornModel::run_to(Tick t) {
+  while (!pending_.empty() && pending_.front().first <= t) {
     apply(pending_.front().first, pending_.front().second);
     pending_.pop_front();
   }
+  if (started_) advance(t);
+}
+
+void HornModel::finish(Tick end) {
+  run_to(end);
   pending_.clear();  // due after the capture's end: never seen to act
-  if (started_) advance(end);
 }
 
 }  // namespace servoscope

@@ -22,6 +22,7 @@ class VcdWriter {
     std::string name;
     std::uint32_t width = 1;
     bool real = false;  // a `real` variable (IEEE 1364 §18.2.1): GTKWave draws it as an analog trace
+    std::string scope = {};  // a scope of its own inside the top one ("robot"), "" = the top one
   };
   VcdWriter(std::FILE* out, Timescale capture, std::vector<Signal> signals, const std::string& comment);
   void change(Tick t, std::size_t signal, Value v);

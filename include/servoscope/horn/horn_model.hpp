@@ -45,6 +45,10 @@ class HornModel {
   // A command in degrees known at `at` (a Dynamixel goal write's end), in
   // time order; it takes effect after the dead time, as a pulse's does.
   void command(Tick at, double deg);
+  // The motion up to `t`, with every command due by then (a loop that
+  // asks where the horn is now, scripts/corridor); no earlier time may
+  // follow. The commands due later stay pending.
+  void run_to(Tick t);
   // The capture ends: the commands still pending and the motion up to `end`.
   void finish(Tick end);
   bool started() const { return started_; }

@@ -49,7 +49,7 @@ struct Probe {
 };
 
 struct Value {
-  std::uint64_t bits = 0;  // low 64 bits of the value
+  std::uint64_t bits = 0;  // low 64 bits of the value; of a VCD `real`, the double's (std::bit_cast)
   bool known = false;      // false when any selected bit is x, z or similar
 };
 

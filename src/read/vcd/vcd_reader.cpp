@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <bit>
 #include <charconv>
 #include <cstring>
 #include <optional>
@@ -130,6 +131,7 @@ class VcdReader final : public Reader, public Splittable {
       out->error = e;
     }
     out->body = r.body_;
+    if (r.body_ == Body::real_id) out->odd = true;  // a real's value without its id yet: read in one pass
     out->section = r.section_;
     out->pending = std::move(r.pending_value_);
     out->time = r.time_;
@@ -352,6 +354,7 @@ class VcdReader final : public Reader, public Splittable {
         double d;
         auto r = std::from_chars(t + 1, e, d);
         if (r.ec != std::errc() || r.ptr != e) fail(t, fmt::format("bad real value '{}'", std::string_view(t, static_cast<std::size_t>(e - t))));
+        pending_real_ = d;
         body_ = Body::real_id;
         return e;
       }
@@ -433,8 +436,13 @@ class VcdReader final : public Reader, public Splittable {
         return;
       case Body::real_id: {
         body_ = Body::normal;
-        if (lookup(t, e) < 0) fail(t, fmt::format("unknown identifier code '{}' (no $var declares it)", printable(tok)));
+        const std::int32_t sig = lookup(t, e);
+        if (sig < 0) fail(t, fmt::format("unknown identifier code '{}' (no $var declares it)", printable(tok)));
         if (!have_time_) first_value_before_time();
+        // a real's probes get the double's bits (a pose, a horn angle)
+        const ProbeLists& l = *lists_;
+        for (std::int32_t k = l.head[static_cast<std::size_t>(sig)]; k >= 0; k = l.next[static_cast<std::size_t>(k)])
+          sink_->on_value(static_cast<std::size_t>(k), time_, Value{std::bit_cast<std::uint64_t>(pending_real_), true}, line_);
         return;
       }
       case Body::normal: return;
@@ -668,6 +676,7 @@ class VcdReader final : public Reader, public Splittable {
   Body body_ = Body::normal;
   std::string_view section_;  // open $dumpvars etc., points at a literal below
   std::string pending_value_;
+  double pending_real_ = 0;  // a real value waiting for its id
   Tick time_ = 0, start_ = 0;
   bool have_time_ = false, values_before_time_ = false;
   // The probes the sink asked for, and for each signal the first of its
