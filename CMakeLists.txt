@@ -64,7 +64,7 @@ include(GNUInstallDirs)
 # only the stages below it, and its headers refuse to be included from a
 # stage below theirs (include/servoscope/base/stage.hpp), so a wrong include
 # fails the build. None of them prints.
-set(SERVOSCOPE_STAGES base para avr read measure serial horn check generate plot report cli)
+set(SERVOSCOPE_STAGES base para avr read measure serial horn world check generate plot report cli)
 
 # servoscope_stage(NAME SOURCES… [LINKS targets…]): the library of stage NAME.
 function(servoscope_stage name)
@@ -95,6 +95,7 @@ add_subdirectory(src/read)
 add_subdirectory(src/measure)
 add_subdirectory(src/serial)
 add_subdirectory(src/horn)
+add_subdirectory(src/world)
 add_subdirectory(src/check)
 add_subdirectory(src/generate)
 add_subdirectory(src/plot)
@@ -103,11 +104,12 @@ add_subdirectory(src/report)
 # Everything but the command line: what a C++ program links to use servoscope.
 add_library(servoscope_core INTERFACE)
 target_link_libraries(servoscope_core INTERFACE servoscope_report servoscope_plot servoscope_generate
-                      servoscope_check servoscope_horn servoscope_serial servoscope_measure servoscope_read servoscope_avr servoscope_para servoscope_base)
+                      servoscope_check servoscope_world servoscope_horn servoscope_serial servoscope_measure servoscope_read servoscope_avr servoscope_para servoscope_base)
 
 set_target_properties(servoscope_core PROPERTIES EXPORT_NAME core)
 
 add_subdirectory(src/cli)
+add_subdirectory(loop)
 
 # Installed: the tool (bin, man page, bash completion, the example specs) and,
 # for C++ programs, the library as a CMake package: find_package(servoscope)

@@ -6,6 +6,7 @@
 #include <iterator>
 
 #include "toml_guard.hpp"
+#include "toml_reader.hpp"
 
 #include <fmt/format.h>
 
@@ -21,75 +22,7 @@
 namespace servoscope {
 namespace {
 
-class SpecReader {
- public:
-  explicit SpecReader(const std::string& path) : path_(path) {}
-
-  [[noreturn]] void fail(const toml::node* n, const std::string& msg) const {
-    std::uint32_t line = n ? static_cast<std::uint32_t>(n->source().begin.line) : 0;
-    std::uint32_t col = n ? static_cast<std::uint32_t>(n->source().begin.column) : 0;
-    throw InputError({path_, line, col}, msg);
-  }
-
-  // Rejects keys the schema does not know, so a typo is never ignored.
-  void only(const toml::table& t, std::string_view where, std::initializer_list<std::string_view> keys) const {
-    for (auto&& [k, v] : t) {
-      bool ok = false;
-      for (auto key : keys) ok = ok || k.str() == key;
-      if (!ok) {
-        std::string list;
-        for (auto key : keys) list += (list.empty() ? "" : ", ") + std::string(key);
-        fail(&v, fmt::format("unknown key '{}'{}; expected one of: {}", k.str(),
-                             where.empty() ? std::string() : fmt::format(" in [{}]", where), list));
-      }
-    }
-  }
-
-  const toml::table* section(const toml::table& root, std::string_view name, bool required) const {
-    const toml::node* n = root.get(name);
-    if (!n) {
-      if (required) fail(nullptr, fmt::format("missing section [{}]", name));
-      return nullptr;
-    }
-    if (!n->is_table()) fail(n, fmt::format("'{}' must be a table: [{}]", name, name));
-    return n->as_table();
-  }
-
-  std::optional<double> number(const toml::table& t, std::string_view section, std::string_view key,
-                               bool required) const {
-    const toml::node* n = t.get(key);
-    if (!n) {
-      if (required) fail(&t, fmt::format("[{}] needs '{}'", section, key));
-      return std::nullopt;
-    }
-    double v = 0;
-    if (auto i = n->as_integer()) v = static_cast<double>(i->get());
-    else if (auto f = n->as_floating_point()) v = f->get();
-    else fail(n, fmt::format("{}.{} must be a number", section, key));
-    if (!std::isfinite(v)) fail(n, fmt::format("{}.{} must be finite", section, key));
-    last_ = n;
-    return v;
-  }
-
-  // A duration key: value × unit seconds, positive and below 9000 s.
-  std::optional<Femtos> duration(const toml::table& t, std::string_view section, std::string_view key, double unit,
-                                 bool required, bool allow_zero = false) const {
-    auto v = number(t, section, key, required);
-    if (!v) return std::nullopt;
-    if (*v < 0 || (*v == 0 && !allow_zero) || *v * unit > 9000)
-      fail(last_, fmt::format("{}.{} = {} is out of range (must be {} and below 9000 s)", section, key, *v,
-                              allow_zero ? "≥ 0" : "> 0"));
-    return femtos_from_seconds(*v * unit);
-  }
-
-  const toml::node* last() const { return last_; }
-
- private:
-  std::string path_;
-  mutable const toml::node* last_ = nullptr;
-};
-
-DynamixelSpec parse_dynamixel(const SpecReader& r, const toml::table& t) {
+DynamixelSpec parse_dynamixel(const TomlReader& r, const toml::table& t) {
   r.only(t, "dynamixel", {"id", "baud", "baud_tolerance_pct", "position_max", "position_max_deg", "cw_limit", "ccw_limit",
                           "position_tolerance",
                           "update_ms", "update_min_ms", "update_max_ms", "max_gap_ms", "status", "return_delay_us",
@@ -157,7 +90,7 @@ DynamixelSpec parse_dynamixel(const SpecReader& r, const toml::table& t) {
 // The [servo] keys a PWM servo and a bus servo share: its name, dead time,
 // stall current, start and reach tolerance (each caller then holds the
 // tolerance to its own deadband).
-void servo_common(const SpecReader& r, const toml::table& t, ServoSpec& v) {
+void servo_common(const TomlReader& r, const toml::table& t, ServoSpec& v) {
   v.line = static_cast<std::uint32_t>(t.source().begin.line);
   if (const toml::node* n = t.get("model")) {
     if (!n->is_string()) r.fail(n, "servo.model must be a string");
@@ -181,7 +114,7 @@ void servo_common(const SpecReader& r, const toml::table& t, ServoSpec& v) {
 // [servo]: the servo's mechanics (horn/servo.hpp). The map defaults to the
 // spec's own [pulse] and [angle]; speed, stops and deadband have no honest
 // default and must be given.
-ServoSpec parse_servo(const SpecReader& r, const toml::table& t, const Spec& s) {
+ServoSpec parse_servo(const TomlReader& r, const toml::table& t, const Spec& s) {
   r.only(t, "servo", {"model", "pulse_us", "angle_deg", "centre_us", "centre_deg", "deg_per_us", "accept_us", "stops_deg",
                       "s_per_60deg", "rated_voltage", "deadband_us", "deadband_is", "dead_time_ms", "stall_current_a",
                       "start_deg", "max_stall_ms", "reach_tolerance_deg", "max_buzz_ms"});
@@ -276,7 +209,7 @@ ServoSpec parse_servo(const SpecReader& r, const toml::table& t, const Spec& s) 
 // [servo] beside [dynamixel]: the AX-12A's mechanics as its control table
 // gives them (docs/dynamixel.md). The goal positions are the commands, the
 // angle limits the stops, the compliance margin the deadband.
-ServoSpec parse_bus_servo(const SpecReader& r, const toml::table& t, const DynamixelSpec& d) {
+ServoSpec parse_bus_servo(const TomlReader& r, const toml::table& t, const DynamixelSpec& d) {
   r.only(t, "servo", {"model", "max_rpm", "rated_voltage", "rpm_per_unit", "moving_speed", "compliance_margin",
                       "dead_time_ms", "stall_current_a", "start_deg", "reach_tolerance_deg"});
   ServoSpec v;
@@ -315,11 +248,11 @@ Spec load_spec(const std::string& path) { return parse_spec(read_toml_file(path,
 
 Spec parse_spec(const std::string& text, const std::string& path) {
   const toml::table root = parse_toml(text, path, "spec");
-  SpecReader r(path);
+  TomlReader r(path);
   Spec s;
   s.path = path;
   r.only(root, "", {"name", "description", "manufacturer", "pulse", "period", "angle", "end_angle", "para", "evidence", "regression",
-                    "state", "dynamixel", "servo"});
+                    "state", "dynamixel", "servo", "displacement"});
   if (auto* n = root.get("name")) {
     if (!n->is_string()) r.fail(n, "name must be a string");
     s.name = n->as_string()->get();
@@ -378,6 +311,15 @@ Spec parse_spec(const std::string& text, const std::string& path) {
 
   if (const toml::table* servo = r.section(root, "servo", false)) {
     s.servo = s.dynamixel ? parse_bus_servo(r, *servo, *s.dynamixel) : parse_servo(r, *servo, s);
+  }
+
+  if (auto* d = r.section(root, "displacement", false)) {
+    r.only(*d, "displacement", {"min_clearance_m"});
+    s.displacement_line = static_cast<std::uint32_t>(d->source().begin.line);
+    if (auto v = r.number(*d, "displacement", "min_clearance_m", false)) {
+      if (*v < 0 || *v > 100) r.fail(r.last(), "displacement.min_clearance_m must be 0..100 (metres)");
+      s.min_clearance_m = *v;
+    }
   }
 
   if (auto* end = r.section(root, "end_angle", false)) {

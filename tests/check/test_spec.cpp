@@ -81,7 +81,7 @@ INSTANTIATE_TEST_SUITE_P(
         SpecCase{"zone_big", "[pulse]\nmin_ms = 1\nmax_ms = 2\n[end_angle]\nzone_deg = 90\nmax_dwell_s = 1\n",
                  ":5:12: error: end_angle.zone_deg must be ≥ 0 and less than half the angle range"},
         SpecCase{"unknown_section", "[pulse]\nmin_ms = 1\nmax_ms = 2\n[motor]\nx = 1\n",
-                 ":4:1: error: unknown key 'motor'; expected one of: name, description, manufacturer, pulse, period, angle, end_angle, para, evidence, regression, state, dynamixel, servo"},
+                 ":4:1: error: unknown key 'motor'; expected one of: name, description, manufacturer, pulse, period, angle, end_angle, para, evidence, regression, state, dynamixel, servo, displacement"},
         SpecCase{"servo_key", "[pulse]\nmin_ms = 1\nmax_ms = 2\n[servo]\nx = 1\n",
                  ":5:5: error: unknown key 'x' in [servo]; expected one of: model, pulse_us, angle_deg, centre_us, centre_deg, deg_per_us, accept_us, stops_deg, s_per_60deg, rated_voltage, deadband_us, deadband_is, dead_time_ms, stall_current_a, start_deg, max_stall_ms, reach_tolerance_deg, max_buzz_ms"},
         SpecCase{"regression_key", "[pulse]\nmin_ms = 1\nmax_ms = 2\n[regression]\njitter_us = 1\n",

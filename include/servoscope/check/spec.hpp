@@ -73,6 +73,10 @@ struct Spec {
   // [servo]: the servo's mechanics, for the horn model and its rules
   // (stall, reach, buzz; end-dwell then on the horn's angle)
   std::optional<ServoSpec> servo;
+  // [displacement]: the robot's track, with a world file (check --world):
+  // the least clearance from its footprint to a wall (unset: reported, not judged)
+  std::optional<double> min_clearance_m;
+  std::uint32_t displacement_line = 0;
 
   // [end_angle]: optional (rule `end-dwell` is off without it)
   bool has_end_dwell = false;
