@@ -34,6 +34,13 @@
  * and a scenario (-DSCENARIO_FLIP, corridor_scenario.h) whose evidence flips
  * between states 5 and 7 every two frames, faster than an SG90 can turn
  *                                                           → reach (the horn model)
+ *
+ * -DCORRIDOR_LIVE builds it for the closed loop (scripts/corridor,
+ * docs/corridor.md): the six distances come from the ADC, channels ADC0..ADC5
+ * (PC0..PC5) for s1..s6, each a ranger's analog output of 10 mV per cm
+ * against AVCC = 5 V, read once a frame at TOP; the CPU sleeps (idle)
+ * between interrupts; the loop writes the VCD, so the firmware declares no
+ * traces.
  */
 #include <avr/interrupt.h>
 #include <avr/io.h>
@@ -46,6 +53,7 @@
 #include "corridor_scenario.h"
 
 AVR_MCU(F_CPU, "atmega328p");
+#ifndef CORRIDOR_LIVE
 AVR_MCU_VCD_FILE("servo.vcd", 1000);
 const struct avr_mmcu_vcd_trace_t _traces[] _MMCU_ = {
     {AVR_MCU_VCD_SYMBOL("PORTD"), .what = (void*)&PORTD},
@@ -57,6 +65,7 @@ const struct avr_mmcu_vcd_trace_t _traces[] _MMCU_ = {
     {AVR_MCU_VCD_SYMBOL("TCCR1B"), .what = (void*)&TCCR1B},
 };
 AVR_MCU_VCD_PORT_PIN('B', 1, "OC1A");
+#endif
 
 #ifdef FAULT_PRESCALER
 #define CLOCK_SELECT ((1 << CS11) | (1 << CS10))
@@ -79,6 +88,26 @@ static void hal_write_ocr1a(uint16_t ticks) {
 
 static void hal_write_portd(uint8_t state) { PORTD = state; }
 static void hal_stop_timer(void) { TCCR1B = 0; }
+
+#ifdef CORRIDOR_LIVE
+/* One conversion of channel `ch`: 10 bits of Vin / AVCC, at 125 kHz (16 MHz
+ * / 128), 13 ADC clocks, 104 µs. */
+static uint16_t adc_read(uint8_t ch) {
+  ADMUX = (1 << REFS0) | ch; /* AVCC reference */
+  ADCSRA |= 1 << ADSC;
+  while (ADCSRA & (1 << ADSC)) {
+  }
+  return ADC;
+}
+
+/* 10 mV per cm: cm = ADC × 5000 mV / 1024 / 10, rounded, held to 255 */
+static void hal_read_cm(uint8_t cm[6]) {
+  for (uint8_t i = 0; i < 6; ++i) {
+    const uint32_t v = ((uint32_t)adc_read(i) * 500u + 512u) / 1024u;
+    cm[i] = v > 255 ? 255 : (uint8_t)v;
+  }
+}
+#endif
 
 #ifdef FAULT_UNBUFFERED
 static volatile uint8_t phase_high;
@@ -118,6 +147,13 @@ int main(void) {
   TCCR1A = (1 << COM1A1) | (1 << WGM11); /* non-inverting, mode 14 */
   TCCR1B = (1 << WGM13) | (1 << WGM12) | CLOCK_SELECT;
   TIMSK1 = 1 << TOIE1;
+#endif
+#ifdef CORRIDOR_LIVE
+  ADCSRA = (1 << ADEN) | (1 << ADPS2) | (1 << ADPS1) | (1 << ADPS0); /* on, clk / 128 */
+  DIDR0 = 0x3f;                                                        /* ADC0..5: no digital input */
+  sei();
+  set_sleep_mode(SLEEP_MODE_IDLE); /* Timer1 and the ADC run on */
+  for (;;) sleep_mode();
 #endif
   sei();
   while (!*(volatile uint8_t*)&ctl.done) { /* set by the interrupt */

@@ -3,6 +3,10 @@
  *   hal_write_ocr1a(ticks)   the compare value for a pulse of `ticks` ticks
  *   hal_write_portd(state)   the state number on PORTD
  *   hal_stop_timer()         the run is over: stop the signal
+ *   hal_read_cm(cm)          with -DCORRIDOR_LIVE: the six distances now, in
+ *                            cm (the closed loop, scripts/corridor, feeds
+ *                            them to the ADC); without it, the scripted
+ *                            corridor of corridor_scenario.h
  * On the AVR these write the registers; on the host they log the writes as
  * a timer trace (docs/timer-trace.md). */
 #ifndef CORRIDOR_CONTROL_H
@@ -20,6 +24,9 @@ typedef struct {
 static void hal_write_ocr1a(uint16_t ticks);
 static void hal_write_portd(uint8_t state);
 static void hal_stop_timer(void);
+#ifdef CORRIDOR_LIVE
+static void hal_read_cm(uint8_t cm[6]);
+#endif
 
 static inline uint16_t corridor_ticks_of(uint8_t state) {
   uint16_t t = spec_state_ticks[state];
@@ -53,6 +60,16 @@ static inline void corridor_on_top(corridor_ctl* c) {
     c->current_ticks = c->pending_ticks;
     hal_write_ocr1a(c->current_ticks);
   }
+#ifdef CORRIDOR_LIVE
+  /* the world answers: no script, no end */
+  uint8_t cm[6];
+  hal_read_cm(cm);
+  const uint8_t live = corridor_decide(cm);
+  hal_write_portd(live);
+  c->pending_ticks = corridor_ticks_of(live);
+  ++c->frames;
+  return;
+#endif
   if (c->segment >= CORRIDOR_SEGMENTS) {
     hal_stop_timer();
     c->done = 1;

@@ -43,6 +43,7 @@ servoscope_test(read test_sigrok_session)
 target_link_libraries(test_sigrok_session PRIVATE PkgConfig::LIBZIP)  # it writes sessions
 servoscope_test(measure test_pulse)
 servoscope_test(horn test_horn)
+servoscope_test(world test_world)
 servoscope_test(check test_spec)
 servoscope_test(check test_checker)
 servoscope_test(check test_long_captures)
@@ -132,6 +133,15 @@ set_tests_properties(report.json_matches_its_schema PROPERTIES SKIP_RETURN_CODE 
 add_test(NAME ci.firmware_job
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ci/firmware_job.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(ci.firmware_job PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS install)
+
+# The closed corridor loop: the firmware steers a simulated robot in each
+# world of worlds/, and check --world judges where it went.
+add_test(NAME corridor.worlds_give_their_expected_outcomes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/corridor_loop.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
+set_tests_properties(corridor.worlds_give_their_expected_outcomes PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS firmware)
+if(TARGET servoscope-corridor)
+  add_dependencies(test_cli servoscope-corridor)
+endif()
 
 # servoscope diff on two builds of the corridor firmware.
 add_test(NAME simavr.diff_finds_a_moved_table_entry

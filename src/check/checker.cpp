@@ -16,6 +16,9 @@ std::string_view rule_name(Rule r) {
     case Rule::stall: return "stall";
     case Rule::reach: return "reach";
     case Rule::buzz: return "buzz";
+    case Rule::collision: return "collision";
+    case Rule::clearance: return "clearance";
+    case Rule::progress: return "progress";
   }
   return "?";
 }

@@ -15,6 +15,7 @@
 #include "servoscope/read/signal_select.hpp"
 #include "state_sources.hpp"
 #include "timer_stage.hpp"
+#include "displacement_stage.hpp"
 #include "horn_stage.hpp"
 
 namespace servoscope {
@@ -399,8 +400,7 @@ static void refuse_serial_spec(const AnalysisOptions& options) {
                      "`servoscope check` or list its packets with `servoscope decode`");
 }
 
-FileResult analyse(const std::string& file, const AnalysisOptions& options) {
-  refuse_serial_spec(options);
+static FileResult analyse_pin(const std::string& file, const AnalysisOptions& options) {
   FileResult sim = analyse_chosen(file, options);
   const std::uint64_t mismatches = sim.violations.count(Rule::register_mismatch);
   // The simulator's pin does not follow the registers: what the firmware
@@ -429,6 +429,14 @@ FileResult analyse(const std::string& file, const AnalysisOptions& options) {
                    sim.signal, sim.pulses(), sim.register_pin.size() > 2 ? "Timer" + sim.register_pin.substr(2, 1) : "timer", mismatches, sim.register_cause),
        0});
   return chip;
+}
+
+FileResult analyse(const std::string& file, const AnalysisOptions& options) {
+  refuse_serial_spec(options);
+  FileResult r = analyse_pin(file, options);
+  // where the robot went, when a world says where the walls are
+  if (options.world) judge_displacement(r, file, options);
+  return r;
 }
 
 std::vector<FileResult> analyse_signals(const std::string& file, const AnalysisOptions& options,

@@ -23,6 +23,7 @@
 #include "output_file.hpp"
 #include "progress.hpp"
 #include "plots.hpp"
+#include "servoscope/check/world_file.hpp"
 #include "servoscope/check/bench.hpp"
 #include "servoscope/report/ci.hpp"
 #include "servoscope/report/report.hpp"
@@ -198,6 +199,7 @@ struct CheckOptions {
   std::string plot, plot_kind = "timeline", html;
   std::string annotations = "auto", summary;
   std::string rx;  // a [dynamixel] spec: the servo's line
+  std::string world;  // the corridor the track is judged in
   WatchOptions watch;
   CLI::App* app = nullptr;
 };
@@ -381,7 +383,7 @@ int run_checks(const CheckOptions& o, bool annotate) {
       throw CLI::ValidationError("--spec", "a [dynamixel] spec checks one bus a run: give one --signal, no --bench");
     if (o.app && o.app->count("--plot-kind"))
       throw CLI::ValidationError("--plot-kind", "a [dynamixel] spec's plot is the goal-position timeline, FILE-goals.svg");
-    for (const char* opt : {"--states", "--sensors", "--infer-states", "--elf", "--chip-pin", "--register-pin", "--bench"})
+    for (const char* opt : {"--states", "--sensors", "--infer-states", "--elf", "--chip-pin", "--register-pin", "--bench", "--world"})
       if (o.app && o.app->count(opt)) throw CLI::ValidationError(opt, "does not apply to a [dynamixel] spec (yet): see specs/README.md");
     SerialCheckRequest q(o.files, spec);
     q.signal = wanted.empty() ? o.capture.signal : wanted[0].signal;
@@ -431,6 +433,13 @@ int run_checks(const CheckOptions& o, bool annotate) {
   a.states_log = o.states;
   a.sensors_log = o.sensors;
   a.infer_states = o.infer_states;
+  std::optional<World> world;
+  if (!o.world.empty()) {
+    if (!signals.empty() || o.files.size() > 1 || !o.bench.empty())
+      throw CLI::ValidationError("--world", "judges one robot's track: one capture, one signal");
+    world = load_world(o.world);
+    a.world = &*world;
+  }
   a.clock_hz = parse_clock(o.clock, "--clock");
   std::optional<FirmwareInfo> firmware;
   std::string clock_source = o.clock_given ? "--clock" : "";
@@ -606,6 +615,10 @@ void add_check_options(CLI::App& app, const std::shared_ptr<CheckOptions>& o) {
                 "A log of the six ultrasonic distances: servoscope computes the states (alone), or checks para-state "
                 "against --state-signal/--states.");
   g->add_flag("--infer-states", o->infer_states, "No state source: classify each pulse to the state whose window holds it.");
+  app.add_option("--world", o->world,
+                 "A world file (docs/corridor.md): judge the robot's track the capture carries (robot.x_m, robot.y_m,\n"
+                 "as scripts/corridor writes them) for collision, clearance ([displacement] in the spec) and progress.")
+      ->check(CLI::ExistingFile);
   auto* t = app.add_option_group("registers",
                                  "Timer register traces in a simavr VCD (Timer1: OCR1AL/H, OCR1BL/H, ICR1L/H, TCCR1A/B;\n"
                                  "Timer0/2: TCCRnA/B, OCRnA/B; the ATmega8's Timer2: TCCR2, OCR2):");

@@ -270,9 +270,12 @@ void write_markdown_summary(std::ostream& out, const std::vector<FileOutcome>& o
   }
   }
   // the horn model's figures: one line a signal, said to be predicted
-  for (const auto& o : outcomes)
+  for (const auto& o : outcomes) {
     if (o.result && o.result->horn)
       out << fmt::format("\n**{} {}**, horn: {}\n", cell(o.result->file), cell(o.result->signal), cell(horn_text(*o.result)));
+    if (o.result && o.result->displacement)
+      out << fmt::format("\n**{} {}**, track: {}\n", cell(o.result->file), cell(o.result->signal), cell(track_text(*o.result)));
+  }
   for (const auto& o : outcomes) {
     if (!o.result || o.result->state_source.empty()) continue;
     const FileResult& r = *o.result;

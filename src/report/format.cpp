@@ -31,6 +31,8 @@ std::string unresolved_text(const FileResult& r, const FileResult::Unresolved& u
 
 bool within_resolution(const FileResult& r, const Violation& v) {
   if (v.relation != '<' && v.relation != '>') return false;  // not a measured limit
+  // the track's rules are in metres, and a late goal is late by whole steps
+  if (v.rule == Rule::collision || v.rule == Rule::clearance || v.rule == Rule::progress) return false;
   // in 128 bits: a measured duration of a long capture times its tick need not fit 64
   const __int128 d = static_cast<__int128>(v.measured) * r.timescale.fs_per_tick - v.limit;
   return (d < 0 ? -d : d) <= r.resolution;
@@ -97,6 +99,29 @@ std::string horn_text(const FileResult& r) {
   return r.horn ? horn_text(*r.horn, r.timescale, shown_time_resolution(r)) : std::string();
 }
 
+std::string track_text(const FileResult& r) {
+  if (!r.displacement) return {};
+  const DisplacementFigures& d = *r.displacement;
+  const std::string who = fmt::format("in world \"{}\" ({}), from the capture's {} and {} (a scripts/corridor run's track is "
+                                      "the bicycle model's prediction, not a measurement)",
+                                      d.world, d.world_file, d.x_signal, d.y_signal);
+  if (d.poses == 0) return fmt::format("no pose {}", who);
+  const double res = shown_time_resolution(r);
+  std::string goal = d.goal_at ? fmt::format("passed the goal x = {:g} m at {}", d.goal_x_m,
+                                             format_instant(*d.goal_at, r.timescale, res))
+                               : fmt::format("never passed the goal x = {:g} m (timeout {:g} s)", d.goal_x_m,
+                                             seconds_from_femtos(d.timeout));
+  std::string contact = d.contacts ? fmt::format("touched a wall {} time{} ({} in contact)", d.contacts, d.contacts == 1 ? "" : "s",
+                                                 format_duration(r.timescale.seconds(d.touching), res))
+                                   : "never touched a wall";
+  return fmt::format("{} poses {}: from ({:.3f}, {:.3f}) to ({:.3f}, {:.3f}) m, {:.3f} m driven; {}; {}; least clearance "
+                     "{:.3f} m (footprint radius {:g} m) at {}, by the wall of {}:{}{}",
+                     d.poses, who, d.start.x, d.start.y, d.end.x, d.end.y, d.travelled_m, goal, contact,
+                     d.least_clearance_m, d.radius_m, format_instant(d.least_at, r.timescale, res), d.world_file,
+                     d.least_wall_line,
+                     d.min_clearance_m ? fmt::format(" (the spec asks ≥ {:g} m)", *d.min_clearance_m) : std::string());
+}
+
 std::string horn_settling_text(const std::array<DurationStats, 13>& settling, const std::array<std::uint64_t, 13>& overtaken,
                                int state, Timescale ts, double resolution_s) {
   const DurationStats& h = settling[static_cast<std::size_t>(state)];
@@ -154,6 +179,18 @@ std::string violation_line(const FileResult& r, const Violation& v) {
                        measured, format_duration(seconds_from_femtos(v.limit), res), v.angle, v.angle_limit);
   else if (v.rule == Rule::end_dwell && r.horn)
     what = fmt::format("{} > {} with the horn at an end", measured, format_duration(seconds_from_femtos(v.limit), res));
+  else if (v.rule == Rule::collision)
+    what = fmt::format("the footprint touches the wall of {}:{} at ({:.3f}, {:.3f}) m", r.displacement ? r.displacement->world_file : "the world",
+                       v.world_line, v.x_m, v.y_m);
+  else if (v.rule == Rule::clearance)
+    what = fmt::format("{:.3f} m < {:g} m from the footprint to the wall of {}:{} at ({:.3f}, {:.3f}) m", v.metres,
+                       v.metres_limit, r.displacement ? r.displacement->world_file : "the world", v.world_line, v.x_m, v.y_m);
+  else if (v.rule == Rule::progress && v.relation == '!')
+    what = fmt::format("the goal x = {:g} m not passed in the timeout of {} (the track's {} end at ({:.3f}, {:.3f}) m)", v.metres,
+                       format_duration(seconds_from_femtos(v.limit), res), measured, v.x_m, v.y_m);
+  else if (v.rule == Rule::progress)
+    what = fmt::format("the goal x = {:g} m passed only after {} > the timeout of {}", v.metres, measured,
+                       format_duration(seconds_from_femtos(v.limit), res));
   else if (v.rule == Rule::para_state)
     what = fmt::format("logged {}, the Para-analyzer gives {}", state_label(v.state), state_label(v.expected));
   else if (v.relation == '!')

@@ -178,6 +178,7 @@ void write_html_report(std::ostream& out, const std::vector<FileOutcome>& outcom
     }
     out << "</table>\n";
     if (r.horn) out << "<p><b>Horn</b> — " << esc(horn_text(r)) << "</p>\n";
+    if (r.displacement) out << "<p><b>Track</b> — " << esc(track_text(r)) << "</p>\n";
     if (!r.state_source.empty()) {
       const bool horn = r.horn.has_value();
       out << fmt::format("<p>states from {}</p>\n", esc(r.state_source));

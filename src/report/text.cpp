@@ -262,6 +262,7 @@ void write_check_text(std::ostream& out, const std::vector<FileOutcome>& outcome
     }
     for (auto& d : r.doubts) out << fmt::format("  {:<18}UNCERTAIN: {}\n", d.figure, d.reason);
     if (r.horn) out << fmt::format("  horn: {}\n", horn_text(r));
+    if (r.displacement) out << fmt::format("  track: {}\n", track_text(r));
     if (!r.state_source.empty()) write_state_table(out, r, file_spec);
     for (auto& w : r.warnings.list()) out << w.to_string() << "\n";
     if (r.warnings.dropped()) out << fmt::format("{}: … {} more warnings\n", r.file, r.warnings.dropped());

@@ -22,6 +22,7 @@
 #include "servoscope/check/states.hpp"
 #include "servoscope/avr/timer.hpp"
 #include "servoscope/horn/horn_figures.hpp"
+#include "servoscope/check/displacement.hpp"
 
 namespace servoscope {
 
@@ -88,6 +89,11 @@ struct AnalysisOptions {
   // Judge the pin the real chip draws from the traced timer registers, not
   // the simulator's. analyse() does so by itself when the two disagree.
   bool chip_pin = false;
+
+  // The corridor the robot drove in (check --world): the track the capture
+  // carries (robot.x_m, robot.y_m) judged for collision, clearance and
+  // progress (displacement.hpp).
+  const World* world = nullptr;
 };
 
 struct FileResult {
@@ -125,6 +131,7 @@ struct FileResult {
   // states, how long each state's change took to bring the horn within the
   // reach tolerance of the state's angle.
   std::optional<HornFigures> horn;
+  std::optional<DisplacementFigures> displacement;  // with a world: where the robot went
   std::array<DurationStats, 13> horn_settling;
   std::array<std::uint64_t, 13> horn_unsettled{};  // changes overtaken by the next before the horn settled
 

@@ -41,9 +41,13 @@ enum class Rule : std::uint8_t {
   // on the horn model's angle, with a [servo] table (horn_stage.hpp)
   stall,
   reach,
-  buzz
+  buzz,
+  // on the robot's track, with a world file (displacement.hpp)
+  collision,
+  clearance,
+  progress
 };
-inline constexpr std::size_t kRuleCount = 12;
+inline constexpr std::size_t kRuleCount = 15;
 inline constexpr std::size_t kBaseRules = 5;  // the rules every spec has; the rest need states or registers
 std::string_view rule_name(Rule r);
 inline bool is_optional_rule(Rule r) { return static_cast<std::size_t>(r) >= kBaseRules; }
@@ -62,6 +66,11 @@ struct Violation {
   // reach, the command's angle and the nearest the horn came; buzz, the
   // largest pulse-to-pulse step (degrees) and the deadband's.
   double angle = 0, angle_limit = 0;
+  // The track's rules: where the robot was (metres); clearance, the least
+  // distance from its footprint to a wall and the spec's limit; collision,
+  // the wall's line in the world file (in `line`'s stead: not the capture's).
+  double x_m = 0, y_m = 0, metres = 0, metres_limit = 0;
+  std::uint32_t world_line = 0;
 };
 
 // Every violation counted; the first `cap` of each rule kept, in the order

@@ -61,6 +61,8 @@ std::string format_file_duration(const FileResult& r, double seconds);
 // and pressing on one, and the charge drawn there.
 std::string horn_text(const FileResult& r);
 std::string horn_text(const HornFigures& h, Timescale ts, double resolution_s);  // (a bus's)
+// With a world: where the robot went, and where its figures come from.
+std::string track_text(const FileResult& r);
 // A state's settling on the horn: "3: 43.2 ms … 134.9 ms, 1 overtaken", "-".
 std::string horn_settling_text(const FileResult& r, int state);
 std::string horn_settling_text(const std::array<DurationStats, 13>& settling, const std::array<std::uint64_t, 13>& overtaken,

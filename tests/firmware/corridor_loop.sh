@@ -1,0 +1,135 @@
+#!/usr/bin/env bash
+# The closed corridor loop (docs/corridor.md): scripts/corridor runs the
+# corridor firmware under libsimavr in each world of worlds/, and
+# `servoscope check --world` judges the track. Expected outcomes: the
+# straight corridor passes; the bend reaches its goal and fails `reach`
+# once (the horn model: one state held 59 ms where the turn needs 243 ms);
+# the obstacle makes the robot swerve into the far wall (collision); the
+# narrow turn cannot be made by this robot at all (its turning circle is
+# wider than the corridor: collision). Then the rules on a hand-made track
+# whose figures are plain arithmetic, determinism, and bad input.
+# Exit 77 (skipped) without the AVR tools or the loop.
+. "$(dirname "$0")/../lib.sh"
+need avr-gcc
+build=$(dirname "$bin")
+[ -x "$build/servoscope-corridor" ] || { echo "servoscope-corridor was not built (no libsimavr-dev): skipped"; exit 77; }
+spec=$src/specs/corridor-robot.toml
+run() {  # world: $tmp/world.vcd, and the check's text and exit status
+  SERVOSCOPE_BUILD=$build "$src/scripts/corridor" "$src/worlds/$1.toml" -o "$tmp/$1.vcd" 2>"$tmp/$1.loop" ||
+    fail "$1: the loop failed: $(cat "$tmp/$1.loop")"
+  set +e
+  "$bin" check "$tmp/$1.vcd" --spec "$spec" --state-signal PORTD --world "$src/worlds/$1.toml" --json "$tmp/$1.json" \
+    >"$tmp/$1.txt" 2>&1
+  echo $? >"$tmp/$1.rc"
+  set -e
+}
+expect() {  # world status rule-that-fails…
+  local w=$1 rc=$2
+  shift 2
+  [ "$(cat "$tmp/$w.rc")" = "$rc" ] || { cat "$tmp/$w.txt" >&2; fail "$w: exit $(cat "$tmp/$w.rc"), expected $rc"; }
+  local failing
+  failing=$(/usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(' '.join(sorted(k for k,v in d['violation_counts'].items() if v)))" "$tmp/$w.json")
+  [ "$failing" = "$*" ] || { cat "$tmp/$w.txt" >&2; fail "$w: failing rules '$failing', expected '$*'"; }
+}
+for w in straight bend obstacle narrow; do run "$w"; done
+expect straight 0
+expect bend 1 reach
+expect obstacle 1 collision
+expect narrow 1 collision
+grep -q "passed the goal x = 9.5 m" "$tmp/straight.txt" || fail "straight: the goal is not reported"
+grep -q "the robot passed the goal" "$tmp/straight.loop" || fail "straight: the loop did not stop at the goal"
+grep -q "the bicycle model's prediction, not a measurement" "$tmp/straight.txt" || fail "the track is not said to be predicted"
+# a collision stops the run short of the goal: progress cannot be told
+grep -q "progress *not judged: the track ends" "$tmp/narrow.txt" || fail "narrow: progress should be not judged"
+# the narrow turn: the robot meets the far wall of the turn (x = 3.225 m) with its footprint
+/usr/bin/python3 - "$tmp/narrow.json" <<'PY' || fail "narrow: the collision is not at the turn's far wall"
+import json, sys
+v = [v for v in json.load(open(sys.argv[1]))['violations'] if v['rule'] == 'collision'][0]
+x, y = v['where_m']
+assert abs(x + 0.12 - 3.225) < 0.002 and v['world_line'] == 36, v
+PY
+
+# deterministic: the same world gives the same VCD, byte for byte
+SERVOSCOPE_BUILD=$build "$src/scripts/corridor" "$src/worlds/straight.toml" -o "$tmp/again.vcd" 2>/dev/null
+cmp "$tmp/straight.vcd" "$tmp/again.vcd" || fail "two runs of one world differ"
+# the firmware really steers: the straight corridor's track follows the
+# states the firmware wrote, and the pin's widths are the state table's
+grep -Eq "^ +9 QF→⊥ +[0-9]+ +1\.111 ms" "$tmp/straight.txt" || fail "straight: state 9's pulses are not the table's 1.111 ms"
+
+# The rules on a track of plain arithmetic: 1 m/s along y = 0 for 10 s, a
+# wall along y = 0.5 and one across the way at x = 6 (world below). The
+# footprint (0.12 m) touches it when the centre reaches x = 5.88, at
+# 5.88 s, and the track goes on through it; the least clearance is -0.12 m
+# (the centre on the wall), under the spec's 0.2 m; the goal (x = 9) is
+# passed at 9 s, after the 8 s timeout.
+cat >"$tmp/track.vcd" <<'VCD'
+$timescale 1 ms $end
+$scope module robot $end
+$var real 64 x x_m $end
+$var real 64 y y_m $end
+$var wire 1 p pin $end
+$upscope $end
+$enddefinitions $end
+VCD
+/usr/bin/python3 - "$tmp/track.vcd" <<'PY'
+import sys
+# a pose every 10 ms, and a 1 ms pulse every 20 ms on the pin beside it
+with open(sys.argv[1], 'a') as f:
+    for ms in range(0, 10001, 10):
+        f.write(f"#{ms}\nr{ms / 1000:.3f} x\nr0 y\n" + ("1p\n" if ms % 20 == 0 else ""))
+        if ms % 20 == 0 and ms < 10000: f.write(f"#{ms + 1}\n0p\n")
+PY
+cat >"$tmp/track.toml" <<'TOML'
+[robot]
+radius_m = 0.12
+[[wall]]
+from = [0.0, 0.5]
+to = [10.0, 0.5]
+[[wall]]
+from = [6.0, -1.0]
+to = [6.0, 1.0]
+[goal]
+x_m = 9.0
+timeout_s = 8
+TOML
+cat >"$tmp/track-spec.toml" <<'TOML'
+name = "track rules"
+[pulse]
+min_ms = 0.5
+max_ms = 2.5
+[period]
+nominal_ms = 20
+[displacement]
+min_clearance_m = 0.2
+TOML
+set +e
+"$bin" check "$tmp/track.vcd" --spec "$tmp/track-spec.toml" --signal pin --world "$tmp/track.toml" --json "$tmp/track.json" >"$tmp/track.txt" 2>&1
+rc=$?
+set -e
+[ "$rc" = 1 ] || { cat "$tmp/track.txt" >&2; fail "hand-made track: exit $rc, expected 1"; }
+/usr/bin/python3 - "$tmp/track.json" <<'PY' || { cat "$tmp/track.txt" >&2; fail "hand-made track: wrong figures"; }
+import json, sys
+f = json.load(open(sys.argv[1]))
+v = {r: [x for x in f['violations'] if x['rule'] == r] for r in ('collision', 'clearance', 'progress')}
+c = v['collision'][0]
+assert abs(c['at_s'] - 5.88) < 1e-9 and abs(c['where_m'][0] - 5.88) < 1e-9, c
+assert abs(v['clearance'][0]['clearance_m'] + 0.12) < 1e-9 and v['clearance'][0]['min_clearance_m'] == 0.2, v['clearance']
+p = v['progress'][0]
+assert abs(p['at_s'] - 8.0) < 1e-9 and p['goal_x_m'] == 9.0 and abs(p['measured'] - 9.0) < 1e-9 and p['relation'] == '>', p
+t = f['track']
+assert t['poses'] == 1001 and abs(t['travelled_m'] - 10.0) < 1e-9 and abs(t['goal_at_s'] - 9.0) < 1e-9, t
+# in contact from 5.88 s until the footprint leaves the wall's far side at 6.12 s (steps of 10 ms)
+assert t['contacts'] == 1 and abs(t['touching_s'] - 0.24) < 0.011, t
+PY
+
+# bad input: located errors, exit 2
+printf '[robot]\nradius = 0.1\n' >"$tmp/bad.toml"
+set +e
+"$bin" check "$tmp/straight.vcd" --spec "$spec" --world "$tmp/bad.toml" >"$tmp/bad.txt" 2>&1; rc=$?
+set -e
+[ "$rc" = 2 ] && grep -q "bad.toml:2:[0-9]*: error: unknown key 'radius' in \[robot\]" "$tmp/bad.txt" || { cat "$tmp/bad.txt" >&2; fail "a typo in a world is not a located error"; }
+set +e
+"$bin" check "$src/captures/simavr/sweep.vcd" --spec "$spec" --world "$src/worlds/straight.toml" >"$tmp/nopose.txt" 2>&1; rc=$?
+set -e
+[ "$rc" = 2 ] && grep -q "needs the robot's track" "$tmp/nopose.txt" || { cat "$tmp/nopose.txt" >&2; fail "a capture without a pose is not refused"; }
+echo "corridor loop: 4 worlds as expected, the hand-made track's figures exact, deterministic"
