@@ -208,7 +208,7 @@ void judge_displacement(FileResult& r, const std::string& file, const AnalysisOp
         fmt::format("the track ends {:.3f} s after its start at x = {:.3f} m, short of goal.x_m = {:g} m and before the "
                     "timeout of {:g} s: whether the robot would have got there cannot be told",
                     ts.seconds(f.last - f.first), f.end.x, f.goal_x_m, seconds_from_femtos(f.timeout));
-    r.doubts.push_back({"track", r.not_judged[idx(Rule::progress)], 0});
+    r.doubts.push_back({"track", "it stops short of the goal before the timeout: progress cannot be judged", 0});
   }
   r.displacement = f;
 }
