@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 
 #include "servoscope/read/formats.hpp"
+#include "servoscope/read/signal_select.hpp"
+#include "state_bits.hpp"
 #include "servoscope/world/geometry.hpp"
 
 namespace servoscope {
@@ -15,7 +17,8 @@ namespace {
 // comes: constant memory, whatever the run's length.
 class Track final : public CaptureSink {
  public:
-  Track(FileResult& r, const World& w, ViolationLog& log) : r_(r), w_(w), log_(log) {}
+  Track(FileResult& r, const World& w, ViolationLog& log, const std::string& state_signal)
+      : r_(r), w_(w), log_(log), state_signal_(state_signal) {}
 
   std::vector<Probe> on_header(const CaptureHeader& h) override {
     ts_ = h.timescale;
@@ -37,11 +40,25 @@ class Track final : public CaptureSink {
                                    h.format, !x && !y ? "neither" : !x ? "no x_m" : "no y_m"));
     f_.x_signal = x->path;
     f_.y_signal = y->path;
-    return {Probe{x->signal, -1}, Probe{y->signal, -1}};
+    std::vector<Probe> probes{Probe{x->signal, -1}, Probe{y->signal, -1}};
+    // the state, to colour the path by (the first pass has judged it)
+    if (!state_signal_.empty()) {
+      const auto parts = StateBits::parts(state_signal_);
+      for (auto part : parts)
+        probes.push_back(parts.size() == 1 ? select_value(h, r_.file, part).probe : select_signal(h, r_.file, part).probe);
+      bits_ = StateBits(parts.size());
+      f_.state_signal = state_signal_;
+    }
+    return probes;
   }
 
   void on_value(std::size_t probe, Tick t, Value v, std::uint32_t line) override {
     if (have_value_ && t != now_) flush();
+    if (probe >= 2) {  // a part of the state signal
+      const std::uint64_t st = bits_.set(probe - 2, v);
+      state_ = st > 12 ? 0 : static_cast<int>(st);
+      return;
+    }
     now_ = t;
     line_ = line;
     have_value_ = true;
@@ -101,7 +118,39 @@ class Track final : public CaptureSink {
     prev_t_ = t;
     f_.last = t;
     f_.end = p;
+    keep(t, p);
   }
+
+  // The plot's reduced track: every stride-th pose, the stride doubled
+  // (every other point dropped) whenever the points fill up; the newest
+  // pose held apart, so that the track's end is always drawn.
+  void keep(Tick t, Vec2 p) {
+    const TrackPoint point{t, p, state_signal_.empty() ? -1 : state_};
+    if ((f_.poses - 1) % f_.stride == 0) {
+      if (f_.points.size() == kMaxTrackPoints) {
+        std::size_t k = 0;
+        for (std::size_t i = 0; i < f_.points.size(); i += 2) f_.points[k++] = f_.points[i];
+        f_.points.resize(k);
+        f_.stride *= 2;
+      }
+      if ((f_.poses - 1) % f_.stride == 0) {
+        f_.points.push_back(point);
+        last_kept_ = true;
+        return;
+      }
+    }
+    last_ = point;
+    last_kept_ = false;
+  }
+
+ public:
+  // The last pose, when the stride passed it by.
+  void close() {
+    if (!last_kept_ && f_.poses) f_.points.push_back(last_);
+    last_kept_ = true;
+  }
+
+ private:
 
   // One step of the track, nearest a wall at `at` (`where`), `clearance`
   // from the footprint's edge.
@@ -135,6 +184,11 @@ class Track final : public CaptureSink {
   const World& w_;
   ViolationLog& log_;
   Timescale ts_;
+  std::string state_signal_;
+  StateBits bits_;
+  int state_ = 0;
+  TrackPoint last_;
+  bool last_kept_ = true;
   DisplacementFigures f_;
   Tick now_ = 0, prev_t_ = 0;
   std::uint32_t line_ = 0;
@@ -151,10 +205,12 @@ void judge_displacement(FileResult& r, const std::string& file, const AnalysisOp
   const World& w = *options.world;
   if (options.source || options.live || file == "-")
     throw InputError({r.file, 0, 0}, "--world reads the capture a second time, for the track: give it a file, not a stream");
-  Track track(r, w, r.violations);
+  Track track(r, w, r.violations, options.state_signal);
   Warnings ignored;  // the first pass has said what the file's oddities are
   read_capture(file, options.format, track, ignored);
+  track.close();
   DisplacementFigures f = track.figures();
+  f.walls = w.walls;
   f.world = w.name;
   f.world_file = w.path;
   f.goal_x_m = w.goal.x_m;

@@ -426,6 +426,8 @@ int run_checks(const CheckOptions& o, bool annotate) {
   if (!o.html.empty()) html = OutputFile(o.html);
   if (!o.plot.empty()) check_plot_directory(o.plot);
   const std::vector<PlotKind> plot_kinds = o.plot.empty() ? std::vector<PlotKind>{} : parse_plot_kinds(o.plot_kind, "--plot-kind");
+  if (o.world.empty() && std::find(plot_kinds.begin(), plot_kinds.end(), PlotKind::path) != plot_kinds.end())
+    throw CLI::ValidationError("--plot-kind", "path draws the robot's track among the walls: it needs --world WORLD.toml");
   AnalysisOptions a = analysis_options(capture);
   a.spec = &spec;
   a.max_violations = o.max_violations;

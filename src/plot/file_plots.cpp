@@ -32,6 +32,7 @@ bool plot_applies(PlotKind kind, const FileResult& r, const Spec* spec) {
     case PlotKind::zoom: return r.levels.has_value() && r.pulses() > 0;
     case PlotKind::lattice: return spec && !spec->states.empty();
     case PlotKind::horn: return spec && spec->servo && r.pulses() > 0;
+    case PlotKind::path: return r.displacement && r.displacement->poses > 0;
     default: return true;
   }
 }
@@ -65,6 +66,7 @@ std::vector<std::string> draw_plots(const PlotRequest& req, const FileResult& r,
                           ? fmt::format("{}: the zoom plot needs a scope capture with pulses ({} has edges only, or no pulse)",
                                         r.file, r.format)
                           : k == PlotKind::horn ? fmt::format("the horn plot needs a spec with a [servo] table, and pulses")
+                          : k == PlotKind::path ? fmt::format("the path plot needs the robot's track: check --world WORLD.toml")
                                                 : fmt::format("the lattice plot needs a spec with [[state]] entries"));
     }
     if (k == PlotKind::zoom && !zoom) {

@@ -94,5 +94,6 @@ void period(const PlotContext& c, const std::string& out);
 void lattice(const PlotContext& c, const std::string& out);
 void zoom(const PlotContext& c, const std::string& out);
 void horn(const PlotContext& c, const std::string& out);
+void path(const PlotContext& c, const std::string& out);
 
 }  // namespace servoscope::plotting

@@ -24,6 +24,7 @@ std::string_view plot_kind_name(PlotKind k) {
     case PlotKind::lattice: return "lattice";
     case PlotKind::zoom: return "zoom";
     case PlotKind::horn: return "horn";
+    case PlotKind::path: return "path";
   }
   return "?";
 }
@@ -68,6 +69,10 @@ void render_plot(PlotKind kind, const PlotContext& c, const std::string& out) {
     case PlotKind::horn:
       if (!c.recorder->horn) throw PlotError("the horn plot needs a spec with a [servo] table");
       return horn(c, out);
+    case PlotKind::path:
+      if (!c.result->displacement || c.result->displacement->poses == 0)
+        throw PlotError("the path plot needs a capture with the robot's track, checked with --world");
+      return path(c, out);
   }
 }
 

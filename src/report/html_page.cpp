@@ -33,13 +33,15 @@ std::string html_report_page(const std::vector<FileOutcome>& outcomes, const Spe
     s << in.rdbuf();
     return s.str();
   };
-  const std::array<std::pair<PlotKind, const char*>, 5> per_file{
+  const std::array<std::pair<PlotKind, const char*>, 6> per_file{
       {{PlotKind::timeline, "Pulse width against time: the spec's band (green) and tolerance (yellow), state windows, violations."},
        {PlotKind::histogram, "Pulse widths, per state when states are known, with each state's window."},
        {PlotKind::period, "Frame period and its jitter about the nominal."},
        {PlotKind::zoom, "One pulse as sampled: state levels, the 50 % reference with its hysteresis band, the crossings."},
        {PlotKind::horn, "The commanded angle and the horn's angle as the horn model predicts it (a model, not a measurement): "
-                        "the mechanical stops dashed, the stretches pressing on a stop (stall) shaded red."}}};
+                        "the mechanical stops dashed, the stretches pressing on a stop (stall) shaded red."},
+       {PlotKind::path, "The robot's track among the world's walls, coloured by the Para-analyzer state in force, the footprint "
+                        "drawn red where it touched a wall (the track a scripts/corridor run predicts, not a measurement)."}}};
   std::vector<std::vector<HtmlFigure>> figures(outcomes.size());
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
     if (!outcomes[i].result) continue;

@@ -49,6 +49,19 @@ x, y = v['where_m']
 assert abs(x + 0.12 - 3.225) < 0.002 and v['world_line'] == 36, v
 PY
 
+# the path plot: the walls, the track by state, the footprint where it touched
+if command -v gnuplot >/dev/null; then
+  "$bin" check "$tmp/obstacle.vcd" --spec "$spec" --state-signal PORTD --world "$src/worlds/obstacle.toml" \
+    --plot "$tmp/path.svg" --plot-kind path -q && fail "obstacle: the plotted check passed"
+  for want in "walls" "state 9 QF→⊥" "state 11 QF→⊤" "collision: the footprint (0.12 m) touching" "not a measurement"; do
+    grep -qF "$want" "$tmp/path.svg" || fail "the path plot lacks '$want'"
+  done
+  if "$bin" check "$tmp/obstacle.vcd" --spec "$spec" --plot "$tmp/nopath.svg" --plot-kind path -q 2>"$tmp/nopath.txt"; then
+    fail "a path plot without --world was drawn"
+  fi
+  grep -q "path draws the robot's track among the walls: it needs --world" "$tmp/nopath.txt" || { cat "$tmp/nopath.txt" >&2; fail "no reason given for the missing path plot"; }
+fi
+
 # deterministic: the same world gives the same VCD, byte for byte
 SERVOSCOPE_BUILD=$build "$src/scripts/corridor" "$src/worlds/straight.toml" -o "$tmp/again.vcd" 2>/dev/null
 cmp "$tmp/straight.vcd" "$tmp/again.vcd" || fail "two runs of one world differ"

@@ -18,11 +18,21 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "servoscope/base/time.hpp"
 #include "servoscope/world/world.hpp"
 
 namespace servoscope {
+
+// One pose of the track as a plot draws it, with the Para-analyzer state in
+// force (-1: no state source).
+struct TrackPoint {
+  Tick t = 0;
+  Vec2 at;
+  int state = -1;
+};
+inline constexpr std::size_t kMaxTrackPoints = 4096;
 
 struct DisplacementFigures {
   std::string world, world_file;  // its name, and the file it came from
@@ -42,6 +52,13 @@ struct DisplacementFigures {
   Femtos timeout = 0;
   std::optional<double> min_clearance_m;  // the spec's limit (none: reported, not judged)
   double radius_m = 0;
+  // For the path plot: the walls, and the track reduced to at most
+  // kMaxTrackPoints poses evenly spaced in steps (every pose while it fits,
+  // then every second, fourth, …), the last pose always among them.
+  std::vector<Wall> walls;
+  std::vector<TrackPoint> points;
+  std::uint64_t stride = 1;
+  std::string state_signal;  // where the points' states came from ("" = none)
 };
 
 }  // namespace servoscope

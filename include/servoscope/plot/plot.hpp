@@ -27,9 +27,9 @@
 
 namespace servoscope {
 
-enum class PlotKind { timeline, histogram, period, lattice, zoom, horn };
+enum class PlotKind { timeline, histogram, period, lattice, zoom, horn, path };
 inline constexpr PlotKind kPlotKinds[] = {PlotKind::timeline, PlotKind::histogram, PlotKind::period, PlotKind::lattice,
-                                          PlotKind::zoom, PlotKind::horn};
+                                          PlotKind::zoom, PlotKind::horn, PlotKind::path};
 std::string_view plot_kind_name(PlotKind k);
 std::optional<PlotKind> parse_plot_kind(std::string_view name);
 
