@@ -90,23 +90,8 @@ static void hal_write_portd(uint8_t state) { PORTD = state; }
 static void hal_stop_timer(void) { TCCR1B = 0; }
 
 #ifdef CORRIDOR_LIVE
-/* One conversion of channel `ch`: 10 bits of Vin / AVCC, at 125 kHz (16 MHz
- * / 128), 13 ADC clocks, 104 µs. */
-static uint16_t adc_read(uint8_t ch) {
-  ADMUX = (1 << REFS0) | ch; /* AVCC reference */
-  ADCSRA |= 1 << ADSC;
-  while (ADCSRA & (1 << ADSC)) {
-  }
-  return ADC;
-}
-
-/* 10 mV per cm: cm = ADC × 5000 mV / 1024 / 10, rounded, held to 255 */
-static void hal_read_cm(uint8_t cm[6]) {
-  for (uint8_t i = 0; i < 6; ++i) {
-    const uint32_t v = ((uint32_t)adc_read(i) * 500u + 512u) / 1024u;
-    cm[i] = v > 255 ? 255 : (uint8_t)v;
-  }
-}
+#include "corridor_adc.h"
+static void hal_read_cm(uint8_t cm[6]) { corridor_adc_read_cm(cm); }
 #endif
 
 #ifdef FAULT_UNBUFFERED
@@ -149,8 +134,7 @@ int main(void) {
   TIMSK1 = 1 << TOIE1;
 #endif
 #ifdef CORRIDOR_LIVE
-  ADCSRA = (1 << ADEN) | (1 << ADPS2) | (1 << ADPS1) | (1 << ADPS0); /* on, clk / 128 */
-  DIDR0 = 0x3f;                                                        /* ADC0..5: no digital input */
+  corridor_adc_init();
   sei();
   set_sleep_mode(SLEEP_MODE_IDLE); /* Timer1 and the ADC run on */
   for (;;) sleep_mode();

@@ -18,6 +18,11 @@
  *
  * Fault for the tests (-DFAULT_STATE7): state 7 commands 120° (position
  * 409, state 8's) instead of its 90° (307)          → state-position in state 7 only
+ *
+ * -DCORRIDOR_LIVE builds it for the closed loop (scripts/corridor --firmware
+ * dynamixel, docs/corridor.md): the distances from the ADC (corridor_adc.h),
+ * no scripted end, the CPU asleep (idle) between frames; the loop writes the
+ * VCD, so the firmware declares no traces.
  */
 #include <avr/interrupt.h>
 #include <avr/io.h>
@@ -30,11 +35,15 @@
 #include "corridor_scenario.h"
 
 AVR_MCU(F_CPU, "atmega328p");
+#ifdef CORRIDOR_LIVE
+#include "corridor_adc.h"
+#else
 AVR_MCU_VCD_FILE("servo.vcd", 1000);
 const struct avr_mmcu_vcd_trace_t _traces[] _MMCU_ = {
     {AVR_MCU_VCD_SYMBOL("PORTD"), .what = (void*)&PORTD},
     {AVR_MCU_VCD_SYMBOL("UDR0"), .what = (void*)&UDR0},
 };
+#endif
 
 static volatile uint8_t tick;
 
@@ -78,6 +87,29 @@ int main(void) {
   TCCR1B = (1 << WGM12) | (1 << CS11);            /* CTC, prescaler 8 */
   TIMSK1 = 1 << OCIE1A;
   sei();
+#ifdef CORRIDOR_LIVE
+  corridor_adc_init();
+  set_sleep_mode(SLEEP_MODE_IDLE);
+  for (;;) {
+    /* asleep until the frame's interrupt (checked with interrupts off, so
+     * that it cannot come between the check and the sleep) */
+    cli();
+    while (!tick) {
+      sleep_enable();
+      sei();
+      sleep_cpu();
+      sleep_disable();
+      cli();
+    }
+    tick = 0;
+    sei();
+    uint8_t cm[6];
+    corridor_adc_read_cm(cm);
+    const uint8_t state = corridor_decide(cm);
+    PORTD = state;
+    write_goal(SPEC_DXL_ID, position_of(state));
+  }
+#endif
   uint8_t segment = 0, frames_left = corridor_scenario[0].frames;
   while (segment < CORRIDOR_SEGMENTS) {
     while (!tick) {

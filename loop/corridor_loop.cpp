@@ -1,13 +1,18 @@
 // servoscope-corridor: the seed paper's corridor, closed (docs/corridor.md).
 //
-// The corridor firmware (firmware/corridor.c built with -DCORRIDOR_LIVE)
-// runs under libsimavr. Every physics step (1 ms by default) the loop puts
+// The corridor firmware (firmware/corridor.c built with -DCORRIDOR_LIVE, or
+// firmware/corridor_dynamixel.c for the AX-12A on its bus) runs under
+// libsimavr. Every physics step (1 ms by default) the loop puts
 // the six distances the world gives at the robot's pose on the ADC pins the
 // firmware reads; the firmware's servo pulses drive the horn model (the
 // spec's [servo] table); the horn's angle steers the robot by the kinematic
-// bicycle model. One VCD holds it all: the servo pin OC1A and PORTD (the
-// state) as simavr's own trace names them, and, as real variables in the
-// scope `robot`, the pose, the distances, the horn and the steering.
+// bicycle model. With a [dynamixel] spec the bytes the USART sends are
+// decoded as Protocol 1.0 packets instead, and each Goal Position write
+// drives the horn model at the AX-12A's speed in force. One VCD holds it
+// all: the servo pin OC1A (or the USART's data register UDR0, at every
+// write) and PORTD (the state) as simavr's own trace names them, and, as
+// real variables in the scope `robot`, the pose, the distances, the horn
+// and the steering.
 //
 // The firmware is real and really runs; the robot is not. Its motion and
 // the horn's angle are the models' predictions, and the VCD says so.
@@ -27,6 +32,7 @@ extern "C" {
 #include "avr_adc.h"
 #include "avr_extint.h"
 #include "avr_ioport.h"
+#include "avr_uart.h"
 #include "sim_avr.h"
 #include "sim_elf.h"
 #include "sim_io.h"
@@ -38,6 +44,7 @@ extern "C" {
 #include "servoscope/check/world_file.hpp"
 #include "servoscope/generate/vcd_writer.hpp"
 #include "servoscope/horn/horn_model.hpp"
+#include "servoscope/serial/dynamixel.hpp"
 #include "servoscope/world/geometry.hpp"
 
 namespace servoscope {
@@ -64,6 +71,38 @@ constexpr double kAvcc = 5000;
 
 enum Var : std::size_t { kPin, kPort, kX, kY, kHeading, kHorn, kSteering, kS1 };
 
+// The bus: UDR0's writes as the bytes go out on the wire (one after the
+// other, 10 bits each at the spec's baud), parsed as Protocol 1.0 packets;
+// each Goal Position the spec's servo is sent becomes the horn's command.
+class Bus final : public dxl::PacketSink {
+ public:
+  Bus(const DynamixelSpec& d, HornModel& horn, double cpu_hz)
+      : d_(d), horn_(horn), byte_cycles_(static_cast<Tick>(std::llround(10 * cpu_hz / d.baud))),
+        parser_(*this, dxl::ParserOptions{0, 0, 1}) {}
+  void on_write(Tick t, std::uint8_t value) {
+    UartByte b;
+    b.start = std::max(t, free_);
+    b.end = free_ = b.start + byte_cycles_;
+    b.value = value;
+    parser_.on_byte(b);
+  }
+  void on_packet(const dxl::Packet& p) override {
+    goals_.clear();
+    model_.apply(p, goals_);
+    for (const dxl::GoalWrite& g : goals_)
+      if (g.id == d_.id) horn_.command(p.end, d_.positions.degrees(g.position)), ++goals;
+  }
+  std::uint64_t goals = 0;
+
+ private:
+  const DynamixelSpec& d_;
+  HornModel& horn_;
+  Tick byte_cycles_, free_ = 0;
+  dxl::PacketParser parser_;
+  dxl::ServoModel model_;
+  std::vector<dxl::GoalWrite> goals_;
+};
+
 struct Loop {
   const World& world;
   const ServoSpec& servo;
@@ -83,14 +122,17 @@ struct Loop {
   Tick stopped_at = 0;
   std::uint64_t pulses = 0;
 
-  Loop(const World& w, const ServoSpec& s, Timescale t, std::FILE* out, const std::string& comment)
-      : world(w), servo(s), ts(t), horn(s, t, now), vcd(out, t, signals(), comment), written(kS1 + 6, NAN) {
+  std::optional<Bus> bus;
+
+  Loop(const World& w, const ServoSpec& s, Timescale t, std::FILE* out, const std::string& comment, bool on_bus)
+      : world(w), servo(s), ts(t), horn(s, t, now), vcd(out, t, signals(on_bus), comment), written(kS1 + 6, NAN) {
     pose.at = w.robot.start;
     pose.heading_deg = w.robot.heading_deg;
   }
 
-  static std::vector<VcdWriter::Signal> signals() {
-    std::vector<VcdWriter::Signal> v{{"OC1A", 1, false, ""}, {"PORTD", 8, false, ""}};
+  static std::vector<VcdWriter::Signal> signals(bool on_bus) {
+    std::vector<VcdWriter::Signal> v{on_bus ? VcdWriter::Signal{"UDR0", 8, false, "", true} : VcdWriter::Signal{"OC1A", 1, false, ""},
+                                     {"PORTD", 8, false, ""}};
     for (const char* n : {"x_m", "y_m", "heading_deg", "horn_deg", "steering_deg"}) v.push_back({n, 64, true, "robot"});
     for (int i = 1; i <= 6; ++i) v.push_back({fmt::format("s{}_m", i), 64, true, "robot"});
     return v;
@@ -114,6 +156,12 @@ struct Loop {
       ++pulses;
       rise = -1;
     }
+  }
+
+  void on_udr(std::uint32_t value) {
+    const Tick t = static_cast<Tick>(avr->cycle);
+    vcd.change(t, kPin, Value{value & 0xffu, true});
+    bus->on_write(t, static_cast<std::uint8_t>(value));
   }
 
   void on_port(std::uint32_t value) { vcd.change(static_cast<Tick>(avr->cycle), kPort, Value{value & 0xffu, true}); }
@@ -163,6 +211,7 @@ struct Loop {
 
 void pin_changed(avr_irq_t*, std::uint32_t value, void* param) { static_cast<Loop*>(param)->on_pin(value); }
 void port_written(avr_irq_t*, std::uint32_t value, void* param) { static_cast<Loop*>(param)->on_port(value); }
+void udr_written(avr_irq_t*, std::uint32_t value, void* param) { static_cast<Loop*>(param)->on_udr(value); }
 avr_cycle_count_t physics_step(avr_t*, avr_cycle_count_t when, void* param) {
   auto* loop = static_cast<Loop*>(param);
   loop->physics(static_cast<Tick>(when));
@@ -180,7 +229,9 @@ int run(int argc, char** argv) {
       "The robot's motion is predicted, not measured. Usually run through scripts/corridor."};
   std::string firmware, world_path, spec_path, out_path;
   std::string duration_text, step_text = "1ms";
-  app.add_option("--firmware", firmware, "the corridor firmware ELF (firmware/corridor.c built with -DCORRIDOR_LIVE)")
+  app.add_option("--firmware", firmware,
+                 "the corridor firmware ELF (firmware/corridor.c or, with a [dynamixel] spec, firmware/corridor_dynamixel.c, "
+                 "built with -DCORRIDOR_LIVE)")
       ->required();
   app.add_option("--world", world_path, "the world file (docs/corridor.md)")->required();
   app.add_option("--spec", spec_path, "the spec whose [servo] table turns pulses into the horn's angle")->required();
@@ -189,10 +240,14 @@ int run(int argc, char** argv) {
   app.add_option("--step", step_text, "the physics step (default 1ms)");
   CLI11_PARSE(app, argc, argv);
 
-  const World world = load_world(world_path);
+  World world = load_world(world_path);
   const Spec spec = load_spec(spec_path);
-  if (!spec.servo || spec.dynamixel)
-    throw InputError({spec_path, 0, 0}, "the loop needs a hobby servo's [servo] table (the horn model) in the spec");
+  if (!spec.servo)
+    throw InputError({spec_path, 0, 0}, "the loop needs the servo's [servo] table (the horn model) in the spec");
+  const bool on_bus = spec.dynamixel.has_value();
+  // straight ahead, unless the world says: the servo's mid angle
+  if (!world.robot.straight_given)
+    world.robot.straight_deg = on_bus ? spec.dynamixel->positions.max_deg / 2 : (spec.angle_min + spec.angle_max) / 2;
 
   elf_firmware_t fw{};
   if (elf_read_firmware(firmware.c_str(), &fw) != 0) throw InputError({firmware, 0, 0}, "simavr cannot read this ELF");
@@ -227,19 +282,31 @@ int run(int argc, char** argv) {
   std::FILE* out = std::fopen(out_path.c_str(), "wb");
   if (!out) throw InputError({out_path, 0, 0}, "cannot write the VCD");
   const std::string comment = fmt::format(
-      "servoscope-corridor: {} in world {} ({}), servo {} from {}. OC1A and PORTD are the simulated chip's; "
+      "servoscope-corridor: {} in world {} ({}), servo {} from {}. {} and PORTD are the simulated chip's; "
       "everything in scope robot is predicted by models (horn: docs/servo-model.md; motion: kinematic bicycle, "
       "docs/corridor.md), not measured",
-      firmware, world.name, world_path, spec.servo->model.empty() ? "[servo]" : spec.servo->model, spec_path);
-  Loop loop(world, *spec.servo, ts, out, comment);
+      firmware, world.name, world_path, spec.servo->model.empty() ? "[servo]" : spec.servo->model, spec_path,
+      on_bus ? "UDR0 (each write, a byte on the bus)" : "OC1A");
+  Loop loop(world, *spec.servo, ts, out, comment, on_bus);
   loop.avr = avr;
   loop.step = ts.floor_ticks(step);
   loop.dt = seconds_from_femtos(loop.step * ts.fs_per_tick);
   loop.end = ts.floor_ticks(duration);
   for (int i = 0; i < 6; ++i) loop.adc.push_back(avr_io_getirq(avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0 + i));
-  loop.vcd.change(0, kPin, Value{0, true});
   loop.vcd.change(0, kPort, Value{0, true});
-  avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('B'), 1), pin_changed, &loop);
+  if (on_bus) {
+    loop.bus.emplace(*spec.dynamixel, loop.horn, static_cast<double>(avr->frequency));
+    // simavr's USART usleeps on every poll of its status register (and
+    // echoes lines to the console) by default: off, to run at full speed
+    std::uint32_t flags = 0;
+    avr_ioctl(avr, AVR_IOCTL_UART_GET_FLAGS('0'), &flags);
+    flags &= ~static_cast<std::uint32_t>(AVR_UART_FLAG_POLL_SLEEP | AVR_UART_FLAG_STDIO);
+    avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
+    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT), udr_written, &loop);
+  } else {
+    loop.vcd.change(0, kPin, Value{0, true});
+    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('B'), 1), pin_changed, &loop);
+  }
   avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('D'), IOPORT_IRQ_REG_PORT), port_written, &loop);
   loop.physics(0);
   avr_cycle_timer_register(avr, static_cast<avr_cycle_count_t>(loop.step), physics_step, &loop);
@@ -250,8 +317,9 @@ int run(int argc, char** argv) {
   loop.vcd.finish(loop.stopped_at);
   const bool ok = std::fclose(out) == 0;
   if (!ok) throw InputError({out_path, 0, 0}, "cannot write the VCD");
-  fmt::print(stderr, "servoscope-corridor: {} ({} pulses, {:.3f} s simulated): {}\n", out_path, loop.pulses,
-             ts.seconds(loop.stopped_at), loop.why);
+  fmt::print(stderr, "servoscope-corridor: {} ({} {}, {:.3f} s simulated): {}\n", out_path,
+             on_bus ? loop.bus->goals : loop.pulses, on_bus ? "goal positions" : "pulses", ts.seconds(loop.stopped_at),
+             loop.why);
   return state == cpu_Crashed ? 3 : 0;
 }
 

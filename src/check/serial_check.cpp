@@ -1,5 +1,7 @@
 #include "servoscope/check/serial_check.hpp"
 
+#include "displacement_stage.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -22,7 +24,7 @@ std::string_view serial_rule_name(SerialRule r) {
 std::uint64_t SerialResult::total() const {
   std::uint64_t n = 0;
   for (auto c : counts) n += c;
-  return n;
+  return n + (track ? track->violations.total() : 0);
 }
 
 namespace {
@@ -417,7 +419,7 @@ class SerialChecker final : public SerialListener {
 }  // namespace
 
 SerialResult check_serial(const std::string& file, SerialOptions options, const Spec& spec, std::size_t max_violations,
-                          SerialListener* also) {
+                          SerialListener* also, const World* world) {
   if (!spec.dynamixel) throw InputError({spec.path, 0, 0}, "the spec has no [dynamixel] table: it describes a PWM servo");
   if (options.baud <= 0) options.baud = spec.dynamixel->baud;
   // a status may come as late as the tolerance allows and still be seen as one
@@ -431,6 +433,22 @@ SerialResult check_serial(const std::string& file, SerialOptions options, const 
   r.capture = read_serial(file, options, checker);
   checker.end(r.capture.end);
   r.doubts.insert(r.doubts.end(), r.capture.doubts.begin(), r.capture.doubts.end());
+  if (world) {
+    FileResult t;
+    t.file = r.capture.file;
+    t.timescale = r.capture.timescale;
+    t.resolution = r.capture.resolution;
+    t.start = r.capture.start, t.end = r.capture.end;
+    t.violations = ViolationLog(max_violations);
+    AnalysisOptions o;
+    o.world = world;
+    o.spec = &spec;
+    o.format = options.format;
+    o.state_signal = options.state_signal;
+    judge_displacement(t, file, o);
+    for (const auto& d : t.doubts) r.doubts.push_back("track: " + d.reason);
+    r.track = std::move(t);
+  }
   return r;
 }
 

@@ -72,6 +72,7 @@ World parse_world(const std::string& text, const std::string& path) {
   g.wheelbase_m = bounded(r, *robot, "robot", "wheelbase_m", g.wheelbase_m, 0, 10, false, "m");
   g.steering_deg_per_servo_deg =
       bounded(r, *robot, "robot", "steering_deg_per_servo_deg", g.steering_deg_per_servo_deg, 0, 1, false, "°/°");
+  g.straight_given = robot->get("straight_deg") != nullptr;
   g.straight_deg = bounded(r, *robot, "robot", "straight_deg", g.straight_deg, 0, 360, true, "°");
   g.radius_m = bounded(r, *robot, "robot", "radius_m", g.radius_m, 0, 10, false, "m");
 

@@ -383,9 +383,15 @@ int run_checks(const CheckOptions& o, bool annotate) {
       throw CLI::ValidationError("--spec", "a [dynamixel] spec checks one bus a run: give one --signal, no --bench");
     if (o.app && o.app->count("--plot-kind"))
       throw CLI::ValidationError("--plot-kind", "a [dynamixel] spec's plot is the goal-position timeline, FILE-goals.svg");
-    for (const char* opt : {"--states", "--sensors", "--infer-states", "--elf", "--chip-pin", "--register-pin", "--bench", "--world"})
+    for (const char* opt : {"--states", "--sensors", "--infer-states", "--elf", "--chip-pin", "--register-pin", "--bench"})
       if (o.app && o.app->count(opt)) throw CLI::ValidationError(opt, "does not apply to a [dynamixel] spec (yet): see specs/README.md");
     SerialCheckRequest q(o.files, spec);
+    std::optional<World> bus_world;
+    if (!o.world.empty()) {
+      if (o.files.size() > 1) throw CLI::ValidationError("--world", "judges one robot's track: one capture");
+      bus_world = load_world(o.world);
+      q.world = &*bus_world;
+    }
     q.signal = wanted.empty() ? o.capture.signal : wanted[0].signal;
     q.rx = o.rx;
     q.format = o.capture.format;

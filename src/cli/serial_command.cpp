@@ -151,7 +151,7 @@ int run_serial_check(const SerialCheckRequest& q) {
     SerialResult r;
     GoalRecorder rec;
     try {
-      r = check_serial(q.files[i], s, q.spec, q.max_violations, plot_dir.empty() ? nullptr : &rec);
+      r = check_serial(q.files[i], s, q.spec, q.max_violations, plot_dir.empty() ? nullptr : &rec, q.world);
     } catch (const InputError& e) {
       print_error(e.what());
       if (q.annotate) std::cout << github_command("error", e.where(), "servoscope: cannot read", e.message(), ws ? ws : "");

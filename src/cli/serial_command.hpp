@@ -12,6 +12,7 @@ struct SerialCheckRequest {
   const std::vector<std::string>& files;
   const Spec& spec;
   std::string signal, rx, format, state_signal, json, junit, summary, html, plot_dir;
+  const World* world = nullptr;  // --world: the robot's track too
   bool annotate = false;
   std::size_t max_violations = 1000, max_lines = 10;
   bool quiet = false;

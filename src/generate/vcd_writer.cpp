@@ -40,7 +40,7 @@ void VcdWriter::stamp(Tick t) {
 }
 
 void VcdWriter::change(Tick t, std::size_t s, Value v) {
-  if (seen_[s] && last_[s].known == v.known && last_[s].bits == v.bits) return;
+  if (!signals_[s].every_write && seen_[s] && last_[s].known == v.known && last_[s].bits == v.bits) return;
   seen_[s] = true;
   last_[s] = v;
   stamp(t < 0 ? 0 : t);

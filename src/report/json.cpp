@@ -9,6 +9,7 @@
 #include "servoscope/para/para.hpp"
 #include "servoscope/report/report.hpp"
 #include "horn_json.hpp"
+#include "track_json.hpp"
 
 namespace servoscope {
 namespace {
@@ -82,33 +83,7 @@ json result_json(const FileResult& r, const Spec* spec) {
   for (auto& w : r.warnings.list()) warnings.push_back({{"line", w.at.line}, {"message", w.message}});
   j["warnings"] = warnings;
   if (r.horn) j["horn"] = horn_json(*r.horn, r.timescale, "the pulses");
-  if (r.displacement) {
-    const DisplacementFigures& d = *r.displacement;
-    auto xy = [](Vec2 p) { return json::array({p.x, p.y}); };
-    json t = {{"world", valid_utf8(d.world)},
-              {"world_file", valid_utf8(d.world_file)},
-              {"x_signal", valid_utf8(d.x_signal)},
-              {"y_signal", valid_utf8(d.y_signal)},
-              {"poses", d.poses},
-              {"predicted_by", "the capture's pose: scripts/corridor's is the kinematic bicycle model's prediction, not a measurement"},
-              {"radius_m", d.radius_m},
-              {"goal_x_m", d.goal_x_m},
-              {"timeout_s", seconds_from_femtos(d.timeout)},
-              {"min_clearance_m", d.min_clearance_m ? json(*d.min_clearance_m) : json(nullptr)}};
-    if (d.poses) {
-      t["from_s"] = r.timescale.seconds(d.first);
-      t["to_s"] = r.timescale.seconds(d.last);
-      t["start_m"] = xy(d.start);
-      t["end_m"] = xy(d.end);
-      t["travelled_m"] = d.travelled_m;
-      t["least_clearance"] = {{"m", d.least_clearance_m}, {"at_s", r.timescale.seconds(d.least_at)}, {"where_m", xy(d.least_where)},
-                              {"wall_line", d.least_wall_line}};
-      t["contacts"] = d.contacts;
-      t["touching_s"] = r.timescale.seconds(d.touching);
-      t["goal_at_s"] = d.goal_at ? json(r.timescale.seconds(*d.goal_at)) : json(nullptr);
-    }
-    j["track"] = t;
-  }
+  if (r.displacement) j["track"] = track_json(r);
   if (!spec) return j;
   j["spec"] = valid_utf8(spec->path);
   j["verdict"] = std::string(r.verdict());
@@ -156,14 +131,8 @@ json result_json(const FileResult& r, const Spec* spec) {
       } else if (v.rule == Rule::buzz) {
         e["step_deg"] = v.angle;
         e["deadband_deg"] = v.angle_limit;
-      } else if (v.rule == Rule::collision || v.rule == Rule::clearance || v.rule == Rule::progress) {
-        e["where_m"] = json::array({v.x_m, v.y_m});
-        e["world_line"] = v.world_line;
-        if (v.rule == Rule::clearance) {
-          e["clearance_m"] = v.metres;
-          e["min_clearance_m"] = v.metres_limit;
-        }
-        if (v.rule == Rule::progress) e["goal_x_m"] = v.metres;
+      } else {
+        track_violation_json(v, e);
       }
       if (v.rule == Rule::stall || v.rule == Rule::reach || v.rule == Rule::buzz || (v.rule == Rule::end_dwell && r.horn))
         e["predicted"] = true;  // judged on the horn model's angle, not on a measurement
@@ -341,6 +310,69 @@ void JsonPulseWriter::finish(const FileResult& r) {
   std::string rest = j.dump(2, ' ', false, kReplace);  // "{\n  \"count\": …\n}"
   fmt::print(out_, "\n  ],\n{}", std::string_view(rest).substr(2));
   std::fputc('\n', out_);
+}
+
+json track_json(const FileResult& r) {
+  const DisplacementFigures& d = *r.displacement;
+  auto xy = [](Vec2 p) { return json::array({p.x, p.y}); };
+  json t = {{"world", valid_utf8(d.world)},
+            {"world_file", valid_utf8(d.world_file)},
+            {"x_signal", valid_utf8(d.x_signal)},
+            {"y_signal", valid_utf8(d.y_signal)},
+            {"poses", d.poses},
+            {"predicted_by", "the capture's pose: scripts/corridor's is the kinematic bicycle model's prediction, not a measurement"},
+            {"radius_m", d.radius_m},
+            {"goal_x_m", d.goal_x_m},
+            {"timeout_s", seconds_from_femtos(d.timeout)},
+            {"min_clearance_m", d.min_clearance_m ? json(*d.min_clearance_m) : json(nullptr)}};
+  if (d.poses) {
+    t["from_s"] = r.timescale.seconds(d.first);
+    t["to_s"] = r.timescale.seconds(d.last);
+    t["start_m"] = xy(d.start);
+    t["end_m"] = xy(d.end);
+    t["travelled_m"] = d.travelled_m;
+    t["least_clearance"] = {{"m", d.least_clearance_m}, {"at_s", r.timescale.seconds(d.least_at)}, {"where_m", xy(d.least_where)},
+                            {"wall_line", d.least_wall_line}};
+    t["contacts"] = d.contacts;
+    t["touching_s"] = r.timescale.seconds(d.touching);
+    t["goal_at_s"] = d.goal_at ? json(r.timescale.seconds(*d.goal_at)) : json(nullptr);
+  }
+  return t;
+}
+
+void track_violation_json(const Violation& v, json& e) {
+  if (v.rule != Rule::collision && v.rule != Rule::clearance && v.rule != Rule::progress) return;
+  e["where_m"] = json::array({v.x_m, v.y_m});
+  e["world_line"] = v.world_line;
+  if (v.rule == Rule::clearance) {
+    e["clearance_m"] = v.metres;
+    e["min_clearance_m"] = v.metres_limit;
+  }
+  if (v.rule == Rule::progress) e["goal_x_m"] = v.metres;
+}
+
+json track_rules_json(const FileResult& r) {
+  json t = r.displacement ? track_json(r) : json::object();
+  t["verdict"] = std::string(r.verdict());
+  json rules = json::array(), counts = json::object(), list = json::array(), not_judged = json::object();
+  for (Rule rule : {Rule::collision, Rule::clearance, Rule::progress}) {
+    const auto i = static_cast<std::size_t>(rule);
+    if (r.checked[i]) {
+      rules.push_back(rule_name(rule));
+      counts[std::string(rule_name(rule))] = r.violations.count(rule);
+    }
+    if (!r.not_judged[i].empty()) not_judged[std::string(rule_name(rule))] = valid_utf8(r.not_judged[i]);
+  }
+  for (const Violation& v : r.violations.kept()) {
+    json e = {{"rule", rule_name(v.rule)}, {"at_s", r.timescale.seconds(v.at)}, {"message", valid_utf8(violation_line(r, v))}};
+    track_violation_json(v, e);
+    list.push_back(e);
+  }
+  t["rules"] = rules;
+  t["violation_counts"] = counts;
+  t["not_judged"] = not_judged;
+  t["violations"] = list;
+  return t;
 }
 
 }  // namespace servoscope

@@ -10,6 +10,7 @@
 #include "servoscope/report/ci.hpp"
 #include "servoscope/report/report.hpp"
 #include "horn_json.hpp"
+#include "track_json.hpp"
 
 namespace servoscope {
 
@@ -223,6 +224,20 @@ void write_serial_text(std::ostream& out, const SerialResult& r, const Spec& spe
       out << fmt::format("  {:<15} NOT JUDGED: {}\n", serial_rule_name(rule), r.not_judged[i]);
     }
   }
+  if (r.track) {
+    // the robot's track, apart from the bus's rules (whose collision is two drivers at once)
+    const FileResult& t = *r.track;
+    for (Rule rule : {Rule::collision, Rule::clearance, Rule::progress}) {
+      const auto i = static_cast<std::size_t>(rule);
+      if (t.checked[i]) {
+        const auto n = t.violations.count(rule);
+        out << fmt::format("  track {:<9} {}\n", rule_name(rule), n ? fmt::format("FAIL {}", n) : "pass");
+      } else if (!t.not_judged[i].empty()) {
+        out << fmt::format("  track {:<9} NOT JUDGED: {}\n", rule_name(rule), t.not_judged[i]);
+      }
+    }
+    out << "  track: " << track_text(t) << "\n";
+  }
   for (std::size_t i = c.doubts.size(); i < r.doubts.size(); ++i) out << "  UNCERTAIN: " << r.doubts[i] << "\n";
   // the reader's warnings, as a PWM check prints them (a bus check had kept them to itself)
   for (const auto& w : c.warnings.list()) out << w.to_string() << "\n";
@@ -236,6 +251,8 @@ void write_serial_text(std::ostream& out, const SerialResult& r, const Spec& spe
   for (std::size_t i = 0; i < kSerialRuleCount; ++i)
     if (max_lines && r.counts[i] > max_lines)
       out << fmt::format("  … and {} more {} violations\n", r.counts[i] - max_lines, serial_rule_name(static_cast<SerialRule>(i)));
+  if (r.track)
+    for (const Violation& v : r.track->violations.kept()) out << violation_line(*r.track, v) << "\n";
 }
 
 std::string serial_json(const SerialResult& r, const Spec& spec) {
@@ -310,6 +327,7 @@ std::string serial_json(const SerialResult& r, const Spec& spec) {
     }
     o["horn"]["settling"] = settle;
   }
+  if (r.track) o["track"] = track_rules_json(*r.track);
   o["state_source"] = r.state_source;
   o["doubts"] = r.doubts;
   return o.dump(2, ' ', false, kReplace);
@@ -323,6 +341,12 @@ JunitCounts write_serial_junit_suite(std::ostream& out, const SerialResult& r, c
     else if (!r.not_judged[i].empty()) ++n.tests, ++n.skipped;
   }
   if (!r.doubts.empty()) ++n.tests, ++n.failures;
+  if (r.track)
+    for (Rule rule : {Rule::collision, Rule::clearance, Rule::progress}) {
+      const auto i = static_cast<std::size_t>(rule);
+      if (r.track->checked[i]) ++n.tests, n.failures += r.track->violations.count(rule) > 0;
+      else if (!r.track->not_judged[i].empty()) ++n.tests, ++n.skipped;
+    }
   const std::string suite = xml_escape(fmt::format("{} (Dynamixel ID {})", c.file, spec.dynamixel->id));
   out << fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" skipped=\"{}\" time=\"{:.3f}\">\n", suite, n.tests,
                      n.failures, n.skipped, seconds);
@@ -346,6 +370,29 @@ JunitCounts write_serial_junit_suite(std::ostream& out, const SerialResult& r, c
       }
     out << fmt::format("><failure type=\"{}\" message=\"{} violation{}: {}\">{}</failure></testcase>\n", name, r.counts[i],
                        r.counts[i] == 1 ? "" : "s", xml_escape(first), xml_escape(lines));
+  }
+  if (r.track) {
+    const FileResult& t = *r.track;
+    for (Rule rule : {Rule::collision, Rule::clearance, Rule::progress}) {
+      const auto i = static_cast<std::size_t>(rule);
+      if (!t.checked[i] && t.not_judged[i].empty()) continue;
+      out << fmt::format("    <testcase classname=\"{}\" name=\"track {}\" file=\"{}\"", suite, rule_name(rule), xml_escape(c.file));
+      if (!t.checked[i]) {
+        out << fmt::format("><skipped message=\"{}\"/></testcase>\n", xml_escape("not judged: " + t.not_judged[i]));
+        continue;
+      }
+      std::string first, lines;
+      for (const Violation& v : t.violations.kept())
+        if (v.rule == rule) {
+          if (first.empty()) first = violation_line(t, v);
+          lines += violation_line(t, v) + "\n";
+        }
+      const auto count = t.violations.count(rule);
+      if (count == 0) out << "/>\n";
+      else
+        out << fmt::format("><failure type=\"{}\" message=\"{} violation{}: {}\">{}</failure></testcase>\n", rule_name(rule),
+                           count, count == 1 ? "" : "s", xml_escape(first), xml_escape(lines));
+    }
   }
   if (!r.doubts.empty()) {
     std::string all;
@@ -401,6 +448,15 @@ void write_serial_markdown(std::ostream& out, const SerialResult& r, const Spec&
     const auto name = serial_rule_name(static_cast<SerialRule>(i));
     if (r.checked[i]) out << fmt::format("| {} | {} |\n", name, r.counts[i] ? fmt::format("**FAIL** ({})", r.counts[i]) : "pass");
     else if (!r.not_judged[i].empty()) out << fmt::format("| {} | not judged: {} |\n", name, r.not_judged[i]);
+  }
+  if (r.track) {
+    std::string t;
+    for (Rule rule : {Rule::collision, Rule::clearance, Rule::progress}) {
+      const auto k = static_cast<std::size_t>(rule);
+      if (r.track->checked[k])
+        t += fmt::format("{}{} {}", t.empty() ? "" : ", ", rule_name(rule), r.track->violations.count(rule) ? "FAIL" : "pass");
+    }
+    out << "\n**track** (" << t << "): " << track_text(*r.track) << "\n";
   }
   for (const auto& d : r.doubts) out << "\n**UNCERTAIN**: " << d << "\n";
   out << "\n";

@@ -8,6 +8,7 @@
 # narrow turn cannot be made by this robot at all (its turning circle is
 # wider than the corridor: collision). Then the rules on a hand-made track
 # whose figures are plain arithmetic, determinism, and bad input.
+# The same four worlds with the AX-12A bus firmware.
 # Exit 77 (skipped) without the AVR tools or the loop.
 . "$(dirname "$0")/../lib.sh"
 need avr-gcc
@@ -48,6 +49,41 @@ v = [v for v in json.load(open(sys.argv[1]))['violations'] if v['rule'] == 'coll
 x, y = v['where_m']
 assert abs(x + 0.12 - 3.225) < 0.002 and v['world_line'] == 36, v
 PY
+
+# The same loop with the AX-12A on its bus: the firmware's Goal Position
+# writes (UDR0) move the horn at the AX-12A's 354°/s. The same outcomes as
+# the hobby servo's: the straight corridor passes; the narrow turn fails
+# collision; the obstacle collision (and reach, three times: the AX-12A is
+# slower than the SG90's 600°/s); the bend reach once.
+bus_spec=$src/specs/corridor-dynamixel.toml
+for w in straight bend obstacle narrow; do
+  SERVOSCOPE_BUILD=$build "$src/scripts/corridor" "$src/worlds/$w.toml" -o "$tmp/dx-$w.vcd" --firmware dynamixel 2>"$tmp/dx-$w.loop" ||
+    fail "$w on the bus: the loop failed: $(cat "$tmp/dx-$w.loop")"
+  grep -q "goal positions" "$tmp/dx-$w.loop" || fail "$w on the bus: no goal positions: $(cat "$tmp/dx-$w.loop")"
+  set +e
+  "$bin" check "$tmp/dx-$w.vcd" --spec "$bus_spec" --signal UDR0 --state-signal PORTD --world "$src/worlds/$w.toml" \
+    --json "$tmp/dx-$w.json" >"$tmp/dx-$w.txt" 2>&1
+  echo $? >"$tmp/dx-$w.rc"
+  set -e
+done
+bus_expect() {  # world status failing-rules (the bus's, then the track's as track:RULE)
+  local w=$1 rc=$2
+  shift 2
+  [ "$(cat "$tmp/dx-$w.rc")" = "$rc" ] || { cat "$tmp/dx-$w.txt" >&2; fail "$w on the bus: exit $(cat "$tmp/dx-$w.rc"), expected $rc"; }
+  local failing
+  failing=$(/usr/bin/python3 -c "
+import json, sys
+f = json.load(open(sys.argv[1]))['files'][0]
+bus = [k for k, v in f['violation_counts'].items() if v]
+track = ['track:' + k for k, v in f['track']['violation_counts'].items() if v]
+print(' '.join(sorted(bus) + sorted(track)))" "$tmp/dx-$w.json")
+  [ "$failing" = "$*" ] || { cat "$tmp/dx-$w.txt" >&2; fail "$w on the bus: failing '$failing', expected '$*'"; }
+}
+bus_expect straight 0
+bus_expect bend 1 reach
+bus_expect obstacle 1 reach track:collision
+bus_expect narrow 1 track:collision
+grep -q "AX-12A horn model's prediction from the goal positions" "$tmp/dx-straight.txt" || fail "the bus loop's horn is not the AX-12A's"
 
 # the path plot: the walls, the track by state, the footprint where it touched
 if command -v gnuplot >/dev/null; then
@@ -145,4 +181,4 @@ set +e
 "$bin" check "$src/captures/simavr/sweep.vcd" --spec "$spec" --world "$src/worlds/straight.toml" >"$tmp/nopose.txt" 2>&1; rc=$?
 set -e
 [ "$rc" = 2 ] && grep -q "needs the robot's track" "$tmp/nopose.txt" || { cat "$tmp/nopose.txt" >&2; fail "a capture without a pose is not refused"; }
-echo "corridor loop: 4 worlds as expected, the hand-made track's figures exact, deterministic"
+echo "corridor loop: 4 worlds as expected with the hobby servo and with the AX-12A on its bus, the hand-made track's figures exact, deterministic"

@@ -23,6 +23,7 @@
 #include <string_view>
 #include <vector>
 
+#include "servoscope/check/analysis.hpp"
 #include "servoscope/check/spec.hpp"
 #include "servoscope/horn/horn_figures.hpp"
 #include "servoscope/measure/pulse.hpp"
@@ -83,6 +84,10 @@ struct SerialResult {
   std::array<std::uint64_t, 13> horn_unsettled{};
   std::string state_source;
   std::vector<std::string> doubts;  // why a figure cannot be trusted: never a plain pass
+  // With a world (check --world): the robot's track judged as a pulse
+  // check judges it (collision, clearance, progress: displacement.hpp),
+  // apart from the bus's rules, whose `collision` is two drivers at once.
+  std::optional<FileResult> track;
   std::uint64_t total() const;
   std::string_view verdict() const { return total() ? "fail" : doubts.empty() ? "pass" : "uncertain"; }
   bool passed() const { return total() == 0 && doubts.empty(); }
@@ -90,6 +95,6 @@ struct SerialResult {
 
 // Reads `file` and judges it; `options.baud` 0 takes the spec's. Throws InputError.
 SerialResult check_serial(const std::string& file, SerialOptions options, const Spec& spec,
-                          std::size_t max_violations = 1000, SerialListener* also = nullptr);
+                          std::size_t max_violations = 1000, SerialListener* also = nullptr, const World* world = nullptr);
 
 }  // namespace servoscope

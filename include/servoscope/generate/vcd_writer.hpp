@@ -23,6 +23,9 @@ class VcdWriter {
     std::uint32_t width = 1;
     bool real = false;  // a `real` variable (IEEE 1364 §18.2.1): GTKWave draws it as an analog trace
     std::string scope = {};  // a scope of its own inside the top one ("robot"), "" = the top one
+    // every change() written, an unchanged value too: a register traced at
+    // each write (simavr's UDR0, where FF FF is two bytes)
+    bool every_write = false;
   };
   VcdWriter(std::FILE* out, Timescale capture, std::vector<Signal> signals, const std::string& comment);
   void change(Tick t, std::size_t signal, Value v);

@@ -33,7 +33,11 @@ struct RobotGeometry {
   // straight_deg steering to the right (the seed's state 5, 160°, "turns
   // too much to the right").
   double steering_deg_per_servo_deg = 0.5;
+  // The horn angle that steers straight ahead. Not given: the servo's mid
+  // angle (the loop takes it from the spec: 90° for a 0..180° hobby servo,
+  // 150° for an AX-12A's 0..300°).
   double straight_deg = 90;
+  bool straight_given = false;
   double radius_m = 0.12;  // the footprint a collision is judged with
 };
 
