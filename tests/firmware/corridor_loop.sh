@@ -98,6 +98,63 @@ if command -v gnuplot >/dev/null; then
   grep -q "path draws the robot's track among the walls: it needs --world" "$tmp/nopath.txt" || { cat "$tmp/nopath.txt" >&2; fail "no reason given for the missing path plot"; }
 fi
 
+# The firmware's decisions against servoscope's own Para-analyzer, from
+# outside the firmware: the distances the VCD says the sensors saw at each
+# frame, turned into the cm the firmware read (the loop's 10 mV/cm, simavr's
+# ADC = mV × 1023 / 5000, the firmware's × 500 / 1024 rounded), run through
+# `servoscope para`; every frame's PORTD must be the state it gives.
+for w in straight obstacle bend; do
+  /usr/bin/python3 - "$tmp/$w.vcd" "$bin" "$spec" "$tmp/$w-sensors.csv" >"$tmp/$w-para.txt" <<'PY' ||
+import json, subprocess, sys
+vcd, servoscope, spec, log = sys.argv[1:5]
+ids, t = {}, 0
+rises, port, dist = [], [], {i: [] for i in range(6)}
+names = {}
+for line in open(vcd):
+    if line.startswith('$var'):
+        p = line.split(); names[p[3]] = p[4]
+    elif line.startswith('#'):
+        t = int(line[1:])
+    elif line[0] in '01' and names.get(line[1:].strip()) == 'OC1A':
+        if line[0] == '1': rises.append(t)
+    elif line.startswith('b'):
+        v, i = line[1:].split()
+        if names[i] == 'PORTD': port.append((t, int(v, 2)))
+    elif line.startswith('r'):
+        v, i = line[1:].split()
+        n = names[i]
+        if n.startswith('s') and n.endswith('_m'): dist[int(n[1]) - 1].append((t, float(v)))
+TICK = 625  # 100 ps units a CPU cycle
+def at(series, when):
+    lo, hi, best = 0, len(series) - 1, series[0][1]
+    while lo <= hi:
+        mid = (lo + hi) // 2
+        if series[mid][0] <= when: best, lo = series[mid][1], mid + 1
+        else: hi = mid - 1
+    return best
+def cm(d):  # the loop's mV, simavr's ADC (x 1023 / 5000), the firmware's rounding (x 500 / 1024)
+    mv = min(5000, round(d * 1000)); adc = mv * 1023 // 5000
+    return min(255, (adc * 500 + 512) // 1024)
+rows, want = [], []
+for r in rises[1:-1]:
+    # the ADC converts within 0.7 ms of the frame's start; the loop's step
+    # grid (1 ms) is the same every frame: take the step in force then
+    reading = [cm(at(dist[i], r + 7_000_000)) for i in range(6)]
+    early = [cm(at(dist[i], r)) for i in range(6)]
+    if reading != early: continue  # a step boundary inside the conversions: either could be read
+    rows.append(reading)
+    want.append(at(port, r + 9_000_000))  # what the firmware wrote in this frame
+with open(log, 'w') as f:
+    f.write('time_s,s1,s2,s3,s4,s5,s6\n')
+    for k, row in enumerate(rows): f.write(f"{0.02 * (k + 1):.3f}," + ",".join(map(str, row)) + "\n")
+got = [e['state'] for e in json.loads(subprocess.run([servoscope, 'para', '--sensors', log, '--spec', spec, '--json', '-'], check=True, capture_output=True, text=True).stdout)]
+bad = [(k, w, g) for k, (w, g) in enumerate(zip(want, got)) if w != g]
+print(f"{len(rows)} frames, {len(set(want))} states, {len(bad)} disagree{': ' + str(bad[:3]) if bad else ''}")
+sys.exit(1 if bad or len(rows) < 100 else 0)
+PY
+    fail "$w: the firmware's states disagree with the Para-analyzer on the distances: $(cat "$tmp/$w-para.txt")"
+done
+
 # deterministic: the same world gives the same VCD, byte for byte
 SERVOSCOPE_BUILD=$build "$src/scripts/corridor" "$src/worlds/straight.toml" -o "$tmp/again.vcd" 2>/dev/null
 cmp "$tmp/straight.vcd" "$tmp/again.vcd" || fail "two runs of one world differ"
