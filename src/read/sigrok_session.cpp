@@ -63,7 +63,7 @@ struct FileCloser {
 class EntryStream {
  public:
   EntryStream(zip_t* z, const std::string& file, std::vector<std::string> names)
-      : z_(z), file_(file), names_(std::move(names)), buf_(kChunk) {}
+      : z_(z), file_(file), names_(std::move(names)), buf_(std::make_unique_for_overwrite<char[]>(kChunk)) {}
   // The next bytes (a multiple of nothing in particular); empty at the end.
   std::string_view next() {
     while (true) {
@@ -72,10 +72,10 @@ class EntryStream {
         f_.reset(lz().fopen(z_, names_[entry_].c_str(), 0));
         if (!f_) fail(file_, 0, fmt::format("the session's {} cannot be read: {}", names_[entry_], lz().strerror(z_)));
       }
-      const zip_int64_t n = lz().fread(f_.get(), buf_.data(), buf_.size());
+      const zip_int64_t n = lz().fread(f_.get(), buf_.get(), kChunk);
       if (n < 0)
         fail(file_, 0, fmt::format("the session's {} is damaged: {}", names_[entry_], lz().file_strerror(f_.get())));
-      if (n > 0) return {buf_.data(), static_cast<std::size_t>(n)};
+      if (n > 0) return {buf_.get(), static_cast<std::size_t>(n)};
       f_.reset();
       ++entry_;
     }
@@ -88,7 +88,9 @@ class EntryStream {
   std::vector<std::string> names_;
   std::size_t entry_ = 0;
   std::unique_ptr<zip_file_t, FileCloser> f_;
-  std::vector<char> buf_;
+  // not zeroed: a vector's 1 MiB of zeros cost every channel's stream a
+  // memset and its page faults (half of the sr fuzz harness's time)
+  std::unique_ptr<char[]> buf_;
 };
 
 // Fixed-size samples from an EntryStream, across its block boundaries.
