@@ -40,11 +40,16 @@ constexpr std::size_t kDetectHead = 64u << 10;
 class FileSource : public ByteSource {
  public:
   // (the buffer is not zeroed: a vector's 1 MiB of zeros was a fault per
-  // 4 KiB page and 2–3 ms for every file, a 3000-row export too)
-  explicit FileSource(const std::string& file) : file_(file), buf_(std::make_unique_for_overwrite<char[]>(kChunk)) {
+  // 4 KiB page and 2–3 ms for every file, a 3000-row export too; and a
+  // file smaller than a chunk gets a buffer its size: under the sanitizers
+  // a 1 MiB buffer's shadow memory cost each small capture more than its
+  // reading, a fifth of the sr fuzz harness's time. A live stream's file,
+  // which may grow, keeps the whole chunk.)
+  explicit FileSource(const std::string& file, bool may_grow = false) : file_(file) {
     if (file == "-") {  // standard input: a pipe from a logic analyser, or a file redirected
       fd_ = STDIN_FILENO;
       owned_ = false;
+      buf_ = std::make_unique_for_overwrite<char[]>(cap_);
       return;
     }
     fd_ = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
@@ -56,6 +61,9 @@ class FileSource : public ByteSource {
       throw InputError({file, 0, 0}, "is a directory, not a capture file");
     }
     ::posix_fadvise(fd_, 0, 0, POSIX_FADV_SEQUENTIAL);
+    if (!may_grow && S_ISREG(st.st_mode) && static_cast<std::uint64_t>(st.st_size) < kChunk)
+      cap_ = std::max<std::size_t>(4096, static_cast<std::size_t>(st.st_size) + 1);
+    buf_ = std::make_unique_for_overwrite<char[]>(cap_);
   }
   ~FileSource() override {
     if (owned_) ::close(fd_);
@@ -66,7 +74,7 @@ class FileSource : public ByteSource {
   std::string_view next() override {
     while (true) {
       check_stop(given_);
-      ssize_t r = ::read(fd_, buf_.get(), kChunk);
+      ssize_t r = ::read(fd_, buf_.get(), cap_);
       // Ctrl-C reaches the whole pipeline: the writer's end closes as the
       // signal comes, and an end of input then is no end of the capture
       if (r == 0) check_stop(given_);
@@ -87,6 +95,7 @@ class FileSource : public ByteSource {
 
  private:
   std::string file_;
+  std::size_t cap_ = kChunk;
   std::unique_ptr<char[]> buf_;
   int fd_ = -1;
   bool owned_ = true;
@@ -97,7 +106,7 @@ class FileSource : public ByteSource {
 class LiveSource final : public FileSource {
  public:
   LiveSource(const std::string& file, LiveOptions o)
-      : FileSource(file), o_(std::move(o)), start_(std::chrono::steady_clock::now()), last_tick_(start_) {
+      : FileSource(file, true), o_(std::move(o)), start_(std::chrono::steady_clock::now()), last_tick_(start_) {
     struct stat st {};
     regular_ = ::fstat(fd(), &st) == 0 && S_ISREG(st.st_mode);
   }
