@@ -21,6 +21,11 @@ function(servoscope_test stage name)
   target_compile_definitions(${name} PRIVATE
     SERVOSCOPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SERVOSCOPE_BINARY="$<TARGET_FILE:servoscope>")
+  # The suites' own code at -O1 where the build is optimised: the library
+  # they test keeps its -O2, and a suite compiles in two thirds of the time
+  # (test_channels.cpp: 17.2 s at -O2, 11.0 s at -O1), a third of the
+  # suite's build
+  target_compile_options(${name} PRIVATE $<$<CONFIG:RelWithDebInfo,Release>:-O1>)
   # GCC 12's false alarms on std::string concatenation (GCC bugs 105329,
   # 105651), which the precompiled header's inlining brings out in the tests
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
