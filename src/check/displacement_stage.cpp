@@ -68,9 +68,13 @@ class Track final : public CaptureSink {
     (probe ? have_y_ : have_x_) = true;
   }
   void on_start(Tick) override {}
-  void on_end(Tick, Tick) override {
+  void on_end(Tick, Tick end) override {
     if (have_value_) flush();
+    end_ = end;
   }
+  // The capture's last instant: the last pose holds until then (a VCD
+  // writes a pose only when it changes; a robot standing still writes none).
+  Tick end() const { return end_; }
 
   DisplacementFigures figures() const { return f_; }
   bool any() const { return f_.poses > 0; }
@@ -190,7 +194,7 @@ class Track final : public CaptureSink {
   TrackPoint last_;
   bool last_kept_ = true;
   DisplacementFigures f_;
-  Tick now_ = 0, prev_t_ = 0;
+  Tick now_ = 0, prev_t_ = 0, end_ = 0;
   std::uint32_t line_ = 0;
   bool have_value_ = false, have_x_ = false, have_y_ = false, touching_ = false;
   double x_ = 0, y_ = 0;
@@ -243,6 +247,7 @@ void judge_displacement(FileResult& r, const std::string& file, const AnalysisOp
   }
 
   const Tick timeout = ts.floor_ticks(f.timeout);
+  f.last = std::max(f.last, track.end());
   if (f.goal_at && *f.goal_at - f.first <= timeout) {
     r.checked[idx(Rule::progress)] = true;
   } else if (f.goal_at || f.last - f.first >= timeout) {

@@ -186,8 +186,9 @@ std::string violation_line(const FileResult& r, const Violation& v) {
     what = fmt::format("{:.3f} m < {:g} m from the footprint to the wall of {}:{} at ({:.3f}, {:.3f}) m", v.metres,
                        v.metres_limit, r.displacement ? r.displacement->world_file : "the world", v.world_line, v.x_m, v.y_m);
   else if (v.rule == Rule::progress && v.relation == '!')
-    what = fmt::format("the goal x = {:g} m not passed in the timeout of {} (the track's {} end at ({:.3f}, {:.3f}) m)", v.metres,
-                       format_duration(seconds_from_femtos(v.limit), res), measured, v.x_m, v.y_m);
+    what = fmt::format("the goal x = {:g} m not passed in the timeout of {} (the robot at ({:.3f}, {:.3f}) m when the track "
+                       "ends, {} after its start)",
+                       v.metres, format_duration(seconds_from_femtos(v.limit), res), v.x_m, v.y_m, measured);
   else if (v.rule == Rule::progress)
     what = fmt::format("the goal x = {:g} m passed only after {} > the timeout of {}", v.metres, measured,
                        format_duration(seconds_from_femtos(v.limit), res));

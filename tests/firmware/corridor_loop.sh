@@ -228,6 +228,17 @@ assert t['poses'] == 1001 and abs(t['travelled_m'] - 10.0) < 1e-9 and abs(t['goa
 assert t['contacts'] == 1 and abs(t['touching_s'] - 0.24) < 0.011, t
 PY
 
+# a robot that stops: its pose is written once more, then never again, and
+# the capture runs on past the timeout; the last pose holds until the end,
+# so progress fails at the timeout, not "cannot tell"
+printf '$timescale 1 ms $end\n$scope module robot $end\n$var real 64 x x_m $end\n$var real 64 y y_m $end\n$var wire 1 p pin $end\n$upscope $end\n$enddefinitions $end\n#0\nr0 x\nr0 y\n0p\n#1000\nr1 x\n#70000\n' >"$tmp/still.vcd"
+printf '[pulse]\nmin_ms = 1\nmax_ms = 2\n' >"$tmp/still-spec.toml"
+set +e
+"$bin" check "$tmp/still.vcd" --spec "$tmp/still-spec.toml" --signal pin --world "$tmp/track.toml" >"$tmp/still.txt" 2>&1
+set -e
+grep -q "violation: progress the goal x = 9 m not passed in the timeout of 8.000 s (the robot at (1.000, 0.000) m" "$tmp/still.txt" ||
+  { cat "$tmp/still.txt" >&2; fail "a robot standing still past the timeout does not fail progress"; }
+
 # bad input: located errors, exit 2
 printf '[robot]\nradius = 0.1\n' >"$tmp/bad.toml"
 set +e
