@@ -80,6 +80,12 @@ class TimerTraceReader final : public Reader {
   // is refused where the model got to, not rebuilt for hours.
   void check_budget() const {
     if (!pin_.exhausted()) return;
+    if (pin_.at_ceiling())
+      throw InputError({file_, line_, 0},
+                       fmt::format("the registers toggle the pin more than {} times by cycle {} ({:.6f} s; 62 days of a "
+                                   "50 Hz servo): more than servoscope rebuilds",
+                                   TimerPin::most_changes(), pin_.exhausted_at(),
+                                   static_cast<double>(pin_.exhausted_at()) / static_cast<double>(clock_)));
     throw InputError({file_, line_, 0},
                      fmt::format("the registers toggle the pin more than {} times, and more often than once per "
                                  "{} cycles, by cycle {} ({:.6f} s): no servo signal, and more than servoscope rebuilds",

@@ -52,6 +52,8 @@ class TimerPin {
   void reset(std::uint64_t cycle) { set_pin(cycle, 0); }
   // The budget ran out at cycle exhausted_at(): the model has stopped.
   bool exhausted() const { return exhausted_; }
+  // … at the ceiling of most_changes() in all, not by changing too often
+  bool at_ceiling() const { return changes_ >= most_changes_; }
   std::uint64_t exhausted_at() const { return exhausted_at_; }
   const TimerRegs& regs() const { return regs_; }
   CompareOutput output() const { return out_; }
