@@ -53,12 +53,13 @@ class Track final : public CaptureSink {
   }
 
   void on_value(std::size_t probe, Tick t, Value v, std::uint32_t line) override {
-    if (have_value_ && t != now_) flush();
-    if (probe >= 2) {  // a part of the state signal
+    if (probe >= 2) {  // a part of the state signal: it colours the poses from here on
+      if (have_value_ && t != now_) flush();
       const std::uint64_t st = bits_.set(probe - 2, v);
       state_ = st > 12 ? 0 : static_cast<int>(st);
       return;
     }
+    if (have_value_ && t != now_) flush();
     now_ = t;
     line_ = line;
     have_value_ = true;
@@ -81,7 +82,10 @@ class Track final : public CaptureSink {
   Timescale timescale() const { return ts_; }
 
  private:
+  // The pose of the instant now_, once its values are all in: each pose
+  // once, however many other values (the state) come between.
   void flush() {
+    have_value_ = false;
     if (!have_x_ || !have_y_) return;  // the pose is whole once both are known
     pose(now_, {x_, y_}, line_);
   }

@@ -38,6 +38,12 @@ expect bend 1 reach
 expect obstacle 1 collision
 expect narrow 1 collision
 grep -q "passed the goal x = 9.5 m" "$tmp/straight.txt" || fail "straight: the goal is not reported"
+# one pose a 1 ms physics step, from 0 to where the loop stopped: each once,
+# however the state's changes fall among them
+/usr/bin/python3 -c "
+import json, sys
+t = json.load(open(sys.argv[1]))['track']
+assert t['poses'] == round(t['to_s'] * 1000) + 1, (t['poses'], t['to_s'])" "$tmp/straight.json" || fail "straight: not one pose a step"
 grep -q "the robot passed the goal" "$tmp/straight.loop" || fail "straight: the loop did not stop at the goal"
 grep -q "the bicycle model's prediction, not a measurement" "$tmp/straight.txt" || fail "the track is not said to be predicted"
 # a collision stops the run short of the goal: progress cannot be told
