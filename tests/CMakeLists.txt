@@ -148,6 +148,11 @@ if(TARGET servoscope-corridor)
   add_dependencies(test_cli servoscope-corridor)
 endif()
 
+# RP2040 firmware in the loop: the corridor controller under rp2040js.
+add_test(NAME rp2040.corridor_under_rp2040js
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/rp2040_corridor.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
+set_tests_properties(rp2040.corridor_under_rp2040js PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS firmware)
+
 # servoscope diff on two builds of the corridor firmware.
 add_test(NAME simavr.diff_finds_a_moved_table_entry
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/simavr_diff.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)

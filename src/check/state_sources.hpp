@@ -53,24 +53,45 @@ class StateSources {
     bits_ = StateBits(parts.size());
   }
 
-  // A change of the state signal's part `part`.
+  // A change of the state signal's part `part`. The parts that change at
+  // one instant are one change: the state is taken once the instant's
+  // values are all in (four GPIOs written by one store reach a VCD as four
+  // changes at one time stamp; taken one by one they showed states that
+  // never were).
   void value(std::size_t part, Tick t, Value v, std::uint32_t line, Timescale ts) {
-    std::uint64_t state = bits_.set(part, v);
+    if (pending_ && t != pending_t_) commit(ts);
+    pending_state_ = bits_.set(part, v);
+    pending_t_ = t;
+    pending_line_ = line;
+    pending_ = true;
+  }
+
+  // The logs' changes up to capture tick t (and the state signal's, of the
+  // instants before and at t).
+  void advance(Tick t, Timescale ts) {
+    if (pending_ && t >= pending_t_) commit(ts);
+    advance_logs(t, ts);
+  }
+
+ private:
+  void commit(Timescale ts) {
+    pending_ = false;
+    std::uint64_t state = pending_state_;
     if (state > 12) {
       // not a Para-analyzer state (other pins of the port in use?): the
       // pulses under it are counted in state 0, no decision, and said so
-      if (bad_states_++ == 0) bad_state_ = {state, line};
+      if (bad_states_++ == 0) bad_state_ = {state, pending_line_};
       state = 0;
     }
-    advance(t, ts);
-    logged_.change(t, static_cast<int>(state));
+    advance_logs(pending_t_, ts);
+    logged_.change(pending_t_, static_cast<int>(state));
   }
-
-  // The logs' changes up to capture tick t.
-  void advance(Tick t, Timescale ts) {
+  void advance_logs(Tick t, Timescale ts) {
     if (logged_feed_) logged_feed_->advance(t, ts, logged_);
     if (expected_feed_) expected_feed_->advance(t, ts, expected_);
   }
+
+ public:
 
   // The state the capture or a log gives, and the one the Para-analyzer
   // expects; null where there is none.
@@ -100,6 +121,10 @@ class StateSources {
   std::unique_ptr<StateFeed> logged_feed_, expected_feed_;
   StateTracker logged_, expected_;
   StateBits bits_;
+  bool pending_ = false;  // the state signal changed at pending_t_, not yet taken
+  Tick pending_t_ = 0;
+  std::uint64_t pending_state_ = 0;
+  std::uint32_t pending_line_ = 0;
   std::uint64_t bad_states_ = 0;                       // state values above 12
   std::pair<std::uint64_t, std::uint32_t> bad_state_;  // the first: value, line
 };

@@ -194,3 +194,31 @@ TEST(States, BadStateInputIsRejected) {
   cols.sensors_log = test::write_file("cols.csv", "time_s,s1,s2,s3\n0,1,2,3\n");
   EXPECT_THROW(check(f, cols), InputError);
 }
+
+// A state on four 1-bit signals, as four GPIOs written by one store reach a
+// VCD: four changes at one time stamp. The state is the instant's, once all
+// of them are in: 3 → 12 passes through no 15 or 0 (the RP2040 corridor had
+// shown a state 15 that never was, and its verdict UNCERTAIN).
+TEST(States, StateBitsChangingAtOneInstantAreOneChange) {
+  std::string v = "$timescale 1 us $end\n$scope module logic $end\n$var wire 1 ! OC1A $end\n"
+                  "$var wire 1 a S0 $end\n$var wire 1 b S1 $end\n$var wire 1 c S2 $end\n$var wire 1 d S3 $end\n"
+                  "$upscope $end\n$enddefinitions $end\n#0\n0!\n1a\n1b\n0c\n0d\n";
+  long t = 1000;
+  auto frames = [&](int n, long width) {
+    for (int f = 0; f < n; ++f, t += 20000) v += fmt::format("#{}\n1!\n#{}\n0!\n", t, t + width);
+  };
+  frames(10, width_of(3));
+  // 3 (0011) to 12 (1100), bit by bit at one instant, the set bits first: 1111 on the way
+  v += fmt::format("#{}\n1c\n1d\n0a\n0b\n", t - 500);
+  frames(10, width_of(12));
+  const std::string file = test::write_file("bits-one-instant.vcd", v);
+  AnalysisOptions o;
+  o.state_signal = "S0,S1,S2,S3";
+  const FileResult r = check(file, o);
+  EXPECT_TRUE(r.doubts.empty()) << (r.doubts.empty() ? "" : r.doubts[0].reason);
+  EXPECT_TRUE(r.warnings.list().empty());
+  EXPECT_EQ(r.violations.total(), 0u);
+  EXPECT_EQ(r.state_widths[3].count() + r.state_settling[3].count(), 10u);
+  EXPECT_EQ(r.state_widths[12].count() + r.state_settling[12].count(), 10u);
+  EXPECT_EQ(r.state_widths[15 % 13].count() + r.state_widths[0].count(), 0u);
+}
