@@ -153,6 +153,11 @@ add_test(NAME rp2040.corridor_under_rp2040js
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/rp2040_corridor.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
 set_tests_properties(rp2040.corridor_under_rp2040js PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS firmware)
 
+# avr8js as a second AVR simulator: its artefact named, the chip's pin judged.
+add_test(NAME avr8js.corridor_artefact_named
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/avr8js_corridor.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
+set_tests_properties(avr8js.corridor_artefact_named PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS firmware)
+
 # servoscope diff on two builds of the corridor firmware.
 add_test(NAME simavr.diff_finds_a_moved_table_entry
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/simavr_diff.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)

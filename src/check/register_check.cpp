@@ -125,11 +125,23 @@ void RegisterCheck::on_pulse(const Pulse& p, int state) {
   }
   pin_rise_ = p.rise;
   if (!mismatch) return;
+  if (expected_width > 0 && !restarted) {
+    // a pin one timer tick short, give or take a CPU cycle: high for OCR1A
+    // ticks where the datasheet says OCR1A + 1, its edges on instruction
+    // boundaries (avr8js)
+    const Femtos d = p.width() * ts_.fs_per_tick - expected_width, tick = n * chip_.fs_per_cycle();
+    ++mismatched_;
+    if (d <= -(tick - chip_.fs_per_cycle()) && d >= -(tick + chip_.fs_per_cycle() + ts_.fs_per_tick)) ++one_tick_short_;
+  }
   if (restarted) ++artefacts_;
   else log_.add({Rule::register_mismatch, p.rise, p.width(), expected_width, '~', p.line, state});
 }
 
 std::string RegisterCheck::diagnosis() const {
+  if (mismatched_ > 0 && one_tick_short_ == mismatched_)
+    return "every pulse that differs is one timer tick shorter than the registers give (give or take a CPU cycle): "
+           "the pin is high for OCR" + pin().name().substr(2) + " ticks where the datasheet says OCR" + pin().name().substr(2) +
+           " + 1, its edges on instruction boundaries — as avr8js 0.21.1 draws fast PWM (docs/avr8js.md), not the chip";
   if (phase_correct_mode_ >= 0)
     return "Timer1 runs in phase-correct mode " + std::to_string(phase_correct_mode_) +
            ", which simavr 1.6 does not draw on OC1A, whatever the order of the writes; simulate in fast PWM "
