@@ -8,7 +8,8 @@
 # the tool: the widths are the state table's ticks × 0.5 µs (DIV 62 + 8/16
 # at 125 MHz), the period (TOP + 1) × 0.5 µs = 20 ms. The fault fails as
 # the AVR one does; the phase-correct build's empty pin never passes; the
-# emulator's artefacts are pinned (docs/rp2040js.md).
+# emulator's artefacts are pinned (docs/rp2040js.md); the CI job users copy
+# (ci/rp2040-check) passes.
 # Exit 77 (skipped) without the Arm toolchain, node, or the npm packages.
 . "$(dirname "$0")/../lib.sh"
 need arm-none-eabi-gcc node
@@ -95,7 +96,10 @@ gaps = [b - a for a, b in zip(intr, intr[1:])]
 assert len(intr) > 100 and all(abs(g - 10_000_000) < 2_000 for g in gaps), (len(intr), min(gaps), max(gaps))
 print(f"first rise {(first_rise - enable) / 1e6:.3f} ms after the enable; phase-correct wraps every {sum(gaps) / len(gaps) / 1e6:.3f} ms")
 PY
-# deterministic
-node "$src/emulators/rp2040.mjs" "$tmp/corridor.elf" -o "$tmp/again.vcd" --duration 10s --gpio 0,2,3,4,5 2>/dev/null
-cmp "$tmp/corridor.vcd" "$tmp/again.vcd" || fail "two runs of one image differ"
+# the CI job users copy (ci/rp2040-check) passes, with its JUnit; its run of
+# the same image is the same VCD, byte for byte, but for the image's name
+# in the $comment: deterministic
+(cd "$src" && SERVOSCOPE=$bin ci/rp2040-check "$tmp/ci" >"$tmp/ci.log" 2>&1) || { cat "$tmp/ci.log" >&2; fail "ci/rp2040-check fails"; }
+grep -q 'failures="0"' "$tmp/ci/corridor_rp2040.xml" || fail "ci/rp2040-check's JUnit reports failures"
+cmp <(tail -n +2 "$tmp/corridor.vcd") <(tail -n +2 "$tmp/ci/corridor_rp2040.vcd") || fail "two runs of one image differ"
 echo "rp2040: the corridor passes with its 12 states at the table's widths, the fault fails in state 5, the phase-correct pin is refused"
