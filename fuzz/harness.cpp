@@ -13,13 +13,14 @@
 namespace fuzz {
 namespace {
 
-// The timer pin model's ceiling, a quarter of its free budget (256 Ki
+// The timer pin model's ceiling, an eighth of its free budget (128 Ki
 // changes): a month of servo frames is seconds of honest work, which
 // libFuzzer's 2 s time-out would report as a hang (avr/timer_pin.hpp).
 // 1 Mi was enough until the corridor spec's [servo] table put the horn model
 // and its rules on every pulse: a 576-byte trace jumping 3.7e16 cycles ahead
-// then took 4 s under the sanitizers (tests/regress/timer_trace-jump-horn.txt).
-const bool kPinLimited = (servoscope::TimerPin::limit_changes(servoscope::TimerPin::kMaxChanges / 4), true);
+// then took 4 s under the sanitizers (tests/regress/timer_trace-jump-horn.txt);
+// at 256 Ki such traces took 0.6–1.0 s alone, past 2 s beside a build.
+const bool kPinLimited = (servoscope::TimerPin::limit_changes(servoscope::TimerPin::kMaxChanges / 8), true);
 
 std::uint64_t splitmix(std::uint64_t& s) {
   std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
