@@ -21,7 +21,6 @@ class Track final : public CaptureSink {
       : r_(r), w_(w), log_(log), state_signal_(state_signal) {}
 
   std::vector<Probe> on_header(const CaptureHeader& h) override {
-    ts_ = h.timescale;
     // robot.x_m and robot.y_m (scripts/corridor's names); x_m and y_m in
     // any scope when no scope is named robot
     const VarInfo *x = nullptr, *y = nullptr;
@@ -79,7 +78,6 @@ class Track final : public CaptureSink {
 
   DisplacementFigures figures() const { return f_; }
   bool any() const { return f_.poses > 0; }
-  Timescale timescale() const { return ts_; }
 
  private:
   // The pose of the instant now_, once its values are all in: each pose
@@ -96,7 +94,7 @@ class Track final : public CaptureSink {
       f_.first = t;
       f_.start = p;
       const Nearest n = nearest_wall(p, w_.walls);
-      step(t, t, 0, n.distance - radius, p, n.wall, line);
+      step(t, 0, n.distance - radius, p, n.wall, line);
       if (p.x >= w_.goal.x_m) f_.goal_at = t;
     } else {
       SweptNearest s = nearest_wall_swept(prev_, p, w_.walls);
@@ -115,7 +113,7 @@ class Track final : public CaptureSink {
       }
       const Tick at = prev_t_ + static_cast<Tick>(std::llround(s.along * static_cast<double>(t - prev_t_)));
       const Vec2 where = along(s.along);
-      step(at, t, t - prev_t_, s.distance - radius, where, s.wall, line);
+      step(at, t - prev_t_, s.distance - radius, where, s.wall, line);
       f_.travelled_m += std::hypot(p.x - prev_.x, p.y - prev_.y);
       if (!f_.goal_at && prev_.x < w_.goal.x_m && p.x >= w_.goal.x_m) {
         const double k = (w_.goal.x_m - prev_.x) / (p.x - prev_.x);
@@ -162,7 +160,7 @@ class Track final : public CaptureSink {
 
   // One step of the track, nearest a wall at `at` (`where`), `clearance`
   // from the footprint's edge.
-  void step(Tick at, Tick /*to*/, Tick length, double clearance, Vec2 where, std::size_t wall, std::uint32_t line) {
+  void step(Tick at, Tick length, double clearance, Vec2 where, std::size_t wall, std::uint32_t line) {
     if (clearance < f_.least_clearance_m) {
       f_.least_clearance_m = clearance;
       f_.least_at = at;
@@ -191,7 +189,6 @@ class Track final : public CaptureSink {
   FileResult& r_;
   const World& w_;
   ViolationLog& log_;
-  Timescale ts_;
   std::string state_signal_;
   StateBits bits_;
   int state_ = 0;
