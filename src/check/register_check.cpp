@@ -125,13 +125,14 @@ void RegisterCheck::on_pulse(const Pulse& p, int state) {
   }
   pin_rise_ = p.rise;
   if (!mismatch) return;
-  if (expected_width > 0 && !restarted) {
+  if (!restarted) {
     // a pin one timer tick short, give or take a CPU cycle: high for OCR1A
     // ticks where the datasheet says OCR1A + 1, its edges on instruction
-    // boundaries (avr8js)
-    const Femtos d = p.width() * ts_.fs_per_tick - expected_width, tick = n * chip_.fs_per_cycle();
+    // boundaries (avr8js); a mismatch with no rebuilt pulse beside it is not
     ++mismatched_;
-    if (d <= -(tick - chip_.fs_per_cycle()) && d >= -(tick + chip_.fs_per_cycle() + ts_.fs_per_tick)) ++one_tick_short_;
+    const Femtos d = p.width() * ts_.fs_per_tick - expected_width, tick = n * chip_.fs_per_cycle();
+    if (expected_width > 0 && d <= -(tick - chip_.fs_per_cycle()) && d >= -(tick + chip_.fs_per_cycle() + ts_.fs_per_tick))
+      ++one_tick_short_;
   }
   if (restarted) ++artefacts_;
   else log_.add({Rule::register_mismatch, p.rise, p.width(), expected_width, '~', p.line, state});

@@ -88,7 +88,8 @@ class RegisterCheck {
   bool icr_traced_, ocra_traced_;
   std::deque<Tick> restarts_;  // where the work-around stopped the clock to restart it
   Tick stopped_at_ = -1;
-  std::uint64_t mismatched_ = 0, one_tick_short_ = 0;  // mismatches matched to a rebuilt pulse; of them, one tick short
+  // the pin's pulses that mismatch (a pulse the pin lacks, as at a run's cut-off end, is not one); of them, one tick short of its rebuilt pulse
+  std::uint64_t mismatched_ = 0, one_tick_short_ = 0;
   bool icr_late_ = false;
   int phase_correct_mode_ = -1;              // a phase-correct mode the clock ran in
   std::uint64_t ocr_while_running_ = 0;      // OCR1A writes in mode 14 with the clock running
