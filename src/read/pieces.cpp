@@ -47,7 +47,11 @@ class Window {
   void start(std::uint64_t base, std::size_t want) {
     base_ = base;
     buf_.len = 0;
-    buf_.reserve(want + 2 * kBlock);  // once: a slot's buffer is reused from piece to piece
+    // once: a slot's buffer is reused from piece to piece. No more than the
+    // file holds from `base`: a small file takes a small buffer (under ASan
+    // each MiB taken and freed is a MiB of shadow written: the suite's fuzz
+    // replays spent half their time there)
+    buf_.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(want + 2 * kBlock, in_.size() - base)));
     grow(want);
   }
   std::uint64_t end() const { return base_ + buf_.len; }
@@ -64,7 +68,12 @@ class Window {
 
  private:
   void grow(std::size_t n) {
-    if (buf_.len + n > buf_.cap) buf_.reserve(std::max(buf_.len + n, buf_.cap + buf_.cap / 2));
+    const std::uint64_t left = in_.size() > end() ? in_.size() - end() : 0;  // never past the file's end
+    n = static_cast<std::size_t>(std::min<std::uint64_t>(n, left));
+    if (n == 0) return;
+    if (buf_.len + n > buf_.cap)
+      buf_.reserve(std::max(buf_.len + n, static_cast<std::size_t>(std::min<std::uint64_t>(
+                                              buf_.cap + buf_.cap / 2, in_.size() - base_))));
     buf_.len += in_.read_at(buf_.data.get() + buf_.len, n, base_ + buf_.len);
   }
   const RandomAccess& in_;
@@ -263,7 +272,7 @@ void read_in_pieces(const RandomAccess& input, std::uint64_t from, Reader& reade
   // Their buffer is taken once, with the window's room: fresh pages cost a
   // fault each.
   std::size_t want = may_split ? std::min<std::size_t>(block_bytes, 16u << 10) : block_bytes;
-  if (may_split) block.reserve(block_bytes + 2 * kBlock);
+  if (may_split) block.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(block_bytes + 2 * kBlock, size)));
   std::uint64_t pos = from;
   while (pos < size) {
     check_read_stop(pos);
@@ -287,8 +296,9 @@ void read_in_pieces(const RandomAccess& input, std::uint64_t from, Reader& reade
       if (reader.done()) return;
       continue;
     }
-    block.reserve(want);
-    const std::size_t got = input.read_at(block.data.get(), want, pos);
+    const std::size_t ask = static_cast<std::size_t>(std::min<std::uint64_t>(want, size - pos));
+    block.reserve(ask);
+    const std::size_t got = input.read_at(block.data.get(), ask, pos);
     want = std::min(block_bytes, 2 * want);
     const char* bytes = block.data.get();
     if (got == 0) break;
