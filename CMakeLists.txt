@@ -75,10 +75,13 @@ function(servoscope_stage name)
   cmake_parse_arguments(PARSE_ARGV 1 S "" "" "SOURCES;LINKS")
   string(TOUPPER "${name}" upper)
   add_library(servoscope_${name} STATIC ${S_SOURCES})
-  # a stage's sources compiled a few at a time: the headers every file
-  # includes (fmt, the standard library) are parsed once per batch, which
-  # halves the build (SERVOSCOPE_UNITY=OFF for one file at a time)
-  set_target_properties(servoscope_${name} PROPERTIES UNITY_BUILD ${SERVOSCOPE_UNITY} UNITY_BUILD_BATCH_SIZE 8)
+  # a stage's sources compiled as one file: the headers every file includes
+  # (fmt, the standard library) are parsed, and their templates
+  # instantiated, once a stage, which halves the build (SERVOSCOPE_UNITY=OFF
+  # for one file at a time; names private to a file must then differ
+  # across its stage). Batches of 8 took 84 s of CPU for the library, one
+  # batch a stage 63 s; Ninja keeps both cores busy with the other stages.
+  set_target_properties(servoscope_${name} PROPERTIES UNITY_BUILD ${SERVOSCOPE_UNITY} UNITY_BUILD_BATCH_SIZE 64)
   target_include_directories(servoscope_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                                        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   set_target_properties(servoscope_${name} PROPERTIES EXPORT_NAME ${name})

@@ -7,8 +7,10 @@ target_compile_definitions(servoscope PRIVATE SERVOSCOPE_STAGE=SERVOSCOPE_STAGE_
                            SERVOSCOPE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(servoscope PRIVATE servoscope_core CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)
 set_target_properties(servoscope PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-# CLI11 is header-only and costs seconds a file: the commands compiled in batches
-set_target_properties(servoscope PROPERTIES UNITY_BUILD ${SERVOSCOPE_UNITY} UNITY_BUILD_BATCH_SIZE 7)
+# CLI11 is header-only and costs seconds a file: the commands compiled as
+# one batch, which instantiates CLI11, fmt and the JSON once (24 s, where
+# three batches of 7 took 57 s; Ninja starts it first, beside the library)
+set_target_properties(servoscope PROPERTIES UNITY_BUILD ${SERVOSCOPE_UNITY} UNITY_BUILD_BATCH_SIZE 16)
 
 # servoscope(1) and the bash completion, written by the binary from its own
 # option definitions, so that they say what --help says.

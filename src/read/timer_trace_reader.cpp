@@ -13,7 +13,7 @@
 
 namespace servoscope {
 namespace {
-constexpr std::size_t kMaxLine = 4096;  // `cycle,register,value` rows are short
+constexpr std::size_t kMaxTraceLine = 4096;  // `cycle,register,value` rows are short
 }  // namespace
 namespace {
 
@@ -39,7 +39,7 @@ class TimerTraceReader final : public Reader {
       auto nl = chunk.find('\n');
       if (nl == std::string_view::npos) {
         tail_.append(chunk);
-        if (tail_.size() > kMaxLine)
+        if (tail_.size() > kMaxTraceLine)
           throw InputError({file_, line_ + 1, 0}, "a line longer than 4 KiB: not a timer trace");
         return;
       }

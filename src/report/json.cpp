@@ -9,14 +9,12 @@
 #include "servoscope/para/para.hpp"
 #include "servoscope/report/report.hpp"
 #include "horn_json.hpp"
+#include "json_dump.hpp"
 #include "track_json.hpp"
 
 namespace servoscope {
 namespace {
 
-// File and signal names come from other people's files: bytes that are not
-// UTF-8 become U+FFFD rather than stop the report.
-constexpr auto kReplace = nlohmann::json::error_handler_t::replace;
 
 
 using nlohmann::json;
@@ -221,7 +219,7 @@ json horn_json(const HornFigures& h, Timescale ts, const std::string& from) {
           {"charge_c", h.stall_current_a > 0 ? json(pressing * h.stall_current_a) : json(nullptr)}};
 }
 
-std::string json_result(const FileResult& r, const Spec* spec) { return result_json(r, spec).dump(2, ' ', false, kReplace); }
+std::string json_result(const FileResult& r, const Spec* spec) { return result_json(r, spec).dump(2, ' ', false, kInvalidUtf8); }
 
 std::string json_results(const std::vector<FileOutcome>& outcomes, const Spec* spec) {
   json all = json::array();
@@ -229,7 +227,7 @@ std::string json_results(const std::vector<FileOutcome>& outcomes, const Spec* s
     if (o.result) all.push_back(result_json(*o.result, o.spec ? o.spec : spec));
     else all.push_back({{"file", o.file}, {"error", o.error}, {"verdict", "error"}});
   }
-  return (all.size() == 1 ? all[0] : all).dump(2, ' ', false, kReplace);
+  return (all.size() == 1 ? all[0] : all).dump(2, ' ', false, kInvalidUtf8);
 }
 
 void append_seconds(std::string& out, Tick ticks, Timescale ts) {
@@ -270,7 +268,7 @@ void JsonPulseWriter::flush() {
 
 void JsonPulseWriter::on_start(const std::string& signal, Timescale ts) {
   ts_ = ts;
-  fmt::print(out_, "{{\n  \"file\": {},\n  \"signal\": {},\n  \"pulses\": [", json(file_).dump(-1, ' ', false, kReplace), json(signal).dump(-1, ' ', false, kReplace));
+  fmt::print(out_, "{{\n  \"file\": {},\n  \"signal\": {},\n  \"pulses\": [", json(file_).dump(-1, ' ', false, kInvalidUtf8), json(signal).dump(-1, ' ', false, kInvalidUtf8));
 }
 
 void JsonPulseWriter::on_pulse(const Pulse& p) {
@@ -309,7 +307,7 @@ void JsonPulseWriter::finish(const FileResult& r) {
   json j = result_json(r, nullptr);
   j.erase("file");
   j.erase("signal");
-  std::string rest = j.dump(2, ' ', false, kReplace);  // "{\n  \"count\": …\n}"
+  std::string rest = j.dump(2, ' ', false, kInvalidUtf8);  // "{\n  \"count\": …\n}"
   fmt::print(out_, "\n  ],\n{}", std::string_view(rest).substr(2));
   std::fputc('\n', out_);
 }

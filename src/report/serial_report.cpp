@@ -10,6 +10,7 @@
 #include "servoscope/report/ci.hpp"
 #include "servoscope/report/report.hpp"
 #include "horn_json.hpp"
+#include "json_dump.hpp"
 #include "track_json.hpp"
 
 namespace servoscope {
@@ -17,7 +18,6 @@ namespace servoscope {
 namespace {
 
 using nlohmann::json;
-constexpr auto kReplace = nlohmann::json::error_handler_t::replace;
 
 double res_of(const SerialCapture& c) { return c.shown_resolution(); }
 std::string at_text(const SerialCapture& c, Tick t) { return format_instant(t, c.timescale, res_of(c)); }
@@ -129,7 +129,7 @@ std::string packet_json(const SerialCapture& c, const dxl::Packet& p, int state)
     o["expected_checksum"] = p.expected;
   }
   if (state >= 0) o["state"] = state;
-  return o.dump(-1, ' ', false, kReplace);
+  return o.dump(-1, ' ', false, kInvalidUtf8);
 }
 
 namespace {
@@ -166,7 +166,7 @@ json summary_object(const SerialCapture& c) {
 
 std::string decode_summary(const SerialCapture& c) { return c.file + ": " + summary_body(c); }
 
-std::string decode_summary_json(const SerialCapture& c) { return summary_object(c).dump(-1, ' ', false, kReplace); }
+std::string decode_summary_json(const SerialCapture& c) { return summary_object(c).dump(-1, ' ', false, kInvalidUtf8); }
 
 std::string serial_violation_line(const SerialResult& r, const SerialViolation& v) {
   const auto& c = r.capture;
@@ -330,7 +330,7 @@ std::string serial_json(const SerialResult& r, const Spec& spec) {
   if (r.track) o["track"] = track_rules_json(*r.track);
   o["state_source"] = r.state_source;
   o["doubts"] = r.doubts;
-  return o.dump(2, ' ', false, kReplace);
+  return o.dump(2, ' ', false, kInvalidUtf8);
 }
 
 JunitCounts write_serial_junit_suite(std::ostream& out, const SerialResult& r, const Spec& spec, double seconds) {

@@ -15,7 +15,7 @@ namespace servoscope {
 namespace {
 
 constexpr std::size_t kHeadLines = 64;     // a header is read from at most this many lines
-constexpr std::size_t kMaxLine = 1u << 20;
+constexpr std::size_t kMaxCsvLine = 1u << 20;
 constexpr std::size_t kMaxChannels = 4096;  // instruments have 1 to 64; a data logger a few hundred
 constexpr Femtos kFsPerTick = 1000;        // CSV times are picoseconds
 
@@ -83,7 +83,7 @@ class CsvReader final : public Reader, public Splittable {
       const char* nl = static_cast<const char*>(std::memchr(b, '\n', static_cast<std::size_t>(e - b)));
       if (!nl) {
         tail_.append(b, e);
-        if (tail_.size() > kMaxLine) throw InputError({file_, line_ + 1, 0}, "line longer than 1 MiB: not a CSV export");
+        if (tail_.size() > kMaxCsvLine) throw InputError({file_, line_ + 1, 0}, "line longer than 1 MiB: not a CSV export");
         return;
       }
       if (tail_.empty()) {

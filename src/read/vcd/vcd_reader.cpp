@@ -31,7 +31,7 @@ constexpr std::array<std::uint8_t, 256> make_bit_table() {
 }
 constexpr auto kBit = make_bit_table();
 
-constexpr std::size_t kMaxLine = 16u << 20;  // longer lines are not a VCD (a 16 Mi-bit vector fits)
+constexpr std::size_t kMaxVcdLine = 16u << 20;  // longer lines are not a VCD (a 16 Mi-bit vector fits)
 constexpr std::size_t kMaxVars = 1u << 20;   // declarations: 1 Mi, about 250 MB of header at most
 constexpr std::size_t kMaxName = 4096;       // an identifier code or a name
 constexpr std::size_t kMaxWords = 256;       // of one declaration: a name with spaces, a range
@@ -176,7 +176,7 @@ class VcdReader final : public Reader, public Splittable {
       const char* nl = static_cast<const char*>(std::memchr(b, '\n', static_cast<std::size_t>(e - b)));
       if (!nl) {
         tail_.append(b, e);
-        if (tail_.size() > kMaxLine) fail_line(line_, "line longer than 16 MiB: not a VCD file");
+        if (tail_.size() > kMaxVcdLine) fail_line(line_, "line longer than 16 MiB: not a VCD file");
         return;
       }
       tail_.append(b, nl + 1);
