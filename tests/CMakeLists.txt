@@ -7,37 +7,73 @@ include(GoogleTest)
 # precompiled header made with the first suite and reused by the others.
 # Regular expressions are compiled once, in text_match.cpp (each file that
 # instantiated <regex> itself was among the slowest of the build).
-add_library(servoscope_test_support STATIC text_match.cpp)
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  # GCC 12 with the sanitizers at -O1 sees std::regex's std::function members
-  # as maybe uninitialized (a false alarm inside libstdc++)
-  target_compile_options(servoscope_test_support PRIVATE -Wno-maybe-uninitialized)
+#
+# The suites' own code is compiled at -O0 and without the sanitizers: the
+# library under test keeps its build's flags (-O2 in the plain build, ASan,
+# UBSan and the fuzzer's coverage in the sanitizer build), and the suites,
+# half of every build's objects, compile in two thirds of the time
+# (test_serial.cpp: 8.6 s at -O0, 11.7 s at -O1).
+#
+# SERVOSCOPE_TEST_OBJECTS=DIR: link the suites from the objects a plain build
+# tree DIR compiled, instead of compiling them again. scripts/test's
+# sanitizer build does: the same test code runs against the sanitized
+# library and binary, and that build compiles only what it sanitizes (GCC's
+# objects link with clang's, as Debian's GoogleTest already does). The plain
+# tree lists each suite's objects in DIR/test-objects/; ctest then points
+# the suites at this tree's binary (SERVOSCOPE_BINARY, tests/support.hpp).
+set(SERVOSCOPE_TEST_OBJECTS "" CACHE PATH "a plain build tree whose compiled test suites this tree links")
+if(SERVOSCOPE_TEST_OBJECTS AND NOT EXISTS ${SERVOSCOPE_TEST_OBJECTS}/test-objects/servoscope_test_support.txt)
+  message(FATAL_ERROR "SERVOSCOPE_TEST_OBJECTS=${SERVOSCOPE_TEST_OBJECTS}: no test-objects/ there (configure and build that plain tree first)")
 endif()
+
+# servoscope_test_sources(TARGET SOURCE…): TARGET compiled from SOURCE, or
+# linked from the objects SERVOSCOPE_TEST_OBJECTS lists for it
+function(servoscope_test_sources target)
+  if(SERVOSCOPE_TEST_OBJECTS)
+    file(STRINGS ${SERVOSCOPE_TEST_OBJECTS}/test-objects/${target}.txt objects)
+    set_source_files_properties(${objects} PROPERTIES EXTERNAL_OBJECT TRUE GENERATED TRUE)
+    target_sources(${target} PRIVATE ${objects})
+    set_target_properties(${target} PROPERTIES LINKER_LANGUAGE CXX)
+  else()
+    target_sources(${target} PRIVATE ${ARGN})
+    target_compile_options(${target} PRIVATE -O0 -g0)
+    if(SERVOSCOPE_SANITIZE OR SERVOSCOPE_FUZZ)
+      # a sanitizer tree that compiles its own suites: uninstrumented, as
+      # scripts/test's, which links the plain tree's
+      target_compile_options(${target} PRIVATE -fno-sanitize=all)
+    endif()
+    # (the precompiled header is among the first suite's objects, and no object to link)
+    file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/test-objects/${target}.txt
+         CONTENT "$<JOIN:$<FILTER:$<TARGET_OBJECTS:${target}>,EXCLUDE,\.gch$>,\n>\n")
+  endif()
+endfunction()
+
+add_library(servoscope_test_support STATIC)
+servoscope_test_sources(servoscope_test_support text_match.cpp)
 set(servoscope_pch_owner "")
 function(servoscope_test stage name)
-  add_executable(${name} ${stage}/${name}.cpp)
+  add_executable(${name})
+  servoscope_test_sources(${name} ${stage}/${name}.cpp)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE servoscope_core servoscope_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE
     SERVOSCOPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SERVOSCOPE_BINARY="$<TARGET_FILE:servoscope>")
-  # The suites' own code at -O1 where the build is optimised: the library
-  # they test keeps its -O2, and a suite compiles in two thirds of the time
-  # (test_channels.cpp: 17.2 s at -O2, 11.0 s at -O1), a third of the
-  # suite's build
-  target_compile_options(${name} PRIVATE $<$<CONFIG:RelWithDebInfo,Release>:-O1>)
-  # GCC 12's false alarms on std::string concatenation (GCC bugs 105329,
-  # 105651), which the precompiled header's inlining brings out in the tests
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    target_compile_options(${name} PRIVATE -Wno-array-bounds -Wno-restrict -Wno-stringop-overflow)
+  if(NOT SERVOSCOPE_TEST_OBJECTS)
+    # GCC 12's false alarms on std::string concatenation (GCC bugs 105329,
+    # 105651), which the precompiled header's inlining brings out in the tests
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      target_compile_options(${name} PRIVATE -Wno-array-bounds -Wno-restrict -Wno-stringop-overflow)
+    endif()
+    if(servoscope_pch_owner STREQUAL "")
+      target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <fmt/format.h> <nlohmann/json.hpp> <filesystem> <string> <vector>)
+      set(servoscope_pch_owner ${name} PARENT_SCOPE)
+    else()
+      target_precompile_headers(${name} REUSE_FROM ${servoscope_pch_owner})
+    endif()
   endif()
-  if(servoscope_pch_owner STREQUAL "")
-    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <fmt/format.h> <nlohmann/json.hpp> <filesystem> <string> <vector>)
-    set(servoscope_pch_owner ${name} PARENT_SCOPE)
-  else()
-    target_precompile_headers(${name} REUSE_FROM ${servoscope_pch_owner})
-  endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "SERVOSCOPE_BINARY=${CMAKE_BINARY_DIR}/servoscope")
 endfunction()
 
 servoscope_test(base test_time)
@@ -166,3 +202,13 @@ set_tests_properties(avr8js.corridor_artefact_named PROPERTIES SKIP_RETURN_CODE 
 add_test(NAME simavr.diff_finds_a_moved_table_entry
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/simavr_diff.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:servoscope>)
 set_tests_properties(simavr.diff_finds_a_moved_table_entry PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS firmware)
+
+# The longest first: a fresh tree has no timings of its own yet, and ctest
+# then orders by COST (seconds, measured alone). Started last, the RP2040
+# runs would make the suite's tail on one core.
+set_tests_properties(rp2040.corridor_under_rp2040js PROPERTIES COST 40)
+set_tests_properties(simavr.diff_finds_a_moved_table_entry PROPERTIES COST 20)
+set_tests_properties(simavr.firmware_faults_are_caught PROPERTIES COST 20)
+set_tests_properties(ci.firmware_job simavr.captures_reproduce_and_pass install.cmake_package_links_a_rig
+                     corridor.worlds_give_their_expected_outcomes simavr.firmware_styles_judged_for_the_right_reason
+                     PROPERTIES COST 8)

@@ -41,6 +41,19 @@ inline std::filesystem::path temp_dir() {
   return scratch.dir;
 }
 
+// The servoscope binary under test. A suite's objects are compiled once, in
+// the plain build, and the sanitizer build of scripts/test links the same
+// objects against its own library: there ctest sets SERVOSCOPE_BINARY to
+// that tree's sanitized binary (tests/CMakeLists.txt), which the compiled-in
+// path would miss.
+inline const std::string& binary() {
+  static const std::string path = [] {
+    const char* env = std::getenv("SERVOSCOPE_BINARY");
+    return std::string(env && *env ? env : SERVOSCOPE_BINARY);
+  }();
+  return path;
+}
+
 inline std::string write_file(const std::string& name, const std::string& content) {
   auto p = temp_dir() / name;
   std::filesystem::create_directories(p.parent_path());
@@ -94,7 +107,7 @@ inline RunResult run_servoscope(const std::string& args, const std::string& cwd 
   static int n = 0;
   auto out = temp_dir() / ("run" + std::to_string(++n) + ".out");
   auto err = temp_dir() / ("run" + std::to_string(n) + ".err");
-  std::string cmd = "cd '" + cwd + "' && env -u GITHUB_ACTIONS " + env + " '" SERVOSCOPE_BINARY "' " + args + " >'" +
+  std::string cmd = "cd '" + cwd + "' && env -u GITHUB_ACTIONS " + env + " '" + binary() + "' " + args + " >'" +
                     out.string() + "' 2>'" + err.string() + "'" + (input.empty() ? std::string() : " <'" + input + "'");
   int rc = std::system(cmd.c_str());
   RunResult r;

@@ -137,7 +137,7 @@ TEST(Channels, SigrokCsvOfARealSessionThroughAPipe) {
   if (std::system("command -v sigrok-cli >/dev/null 2>&1") != 0) GTEST_SKIP() << "sigrok-cli is not installed";
   auto r = run_servoscope(fmt::format("--version >/dev/null && sigrok-cli -i '{}/saleae-pwm/lidarlite_5mhz.sr' -O csv "
                                       "</dev/null | '{}' measure - --json -",
-                                      real, SERVOSCOPE_BINARY),
+                                      real, binary()),
                           SERVOSCOPE_SOURCE_DIR, "");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -171,7 +171,7 @@ TEST(Channels, StandardInputGivesTheFilesResult) {
   auto from_file = run_servoscope(fmt::format("measure '{}' --json -", csv));
   // a real pipe, the generator writing as the reader reads
   auto from_pipe = run_servoscope(
-      fmt::format("{} -o - 2>/dev/null </dev/null | '{}' measure - --json -", gen, SERVOSCOPE_BINARY), SERVOSCOPE_SOURCE_DIR, "");
+      fmt::format("{} -o - 2>/dev/null </dev/null | '{}' measure - --json -", gen, binary()), SERVOSCOPE_SOURCE_DIR, "");
   ASSERT_EQ(from_pipe.status, 0) << from_pipe.err;
   auto a = nlohmann::json::parse(from_file.out), b = nlohmann::json::parse(from_pipe.out);
   EXPECT_EQ(b["format"], "keysight");
@@ -243,7 +243,7 @@ mount --bind /dev/null "$(readlink -f "$lib")"
 rc=0; "$BIN" measure "$1" >"$2.out" 2>"$2.err" || rc=$?; echo "$rc" >"$2.rc"
 rc=0; "$BIN" measure "$3" --signal OC1A >"$2.vcd.out" 2>&1 || rc=$?; echo "$rc" >"$2.vcd.rc"
 )sh";
-  const std::string cmd = fmt::format("BIN='{}' unshare -m sh '{}' '{}' '{}' '{}'", SERVOSCOPE_BINARY,
+  const std::string cmd = fmt::format("BIN='{}' unshare -m sh '{}' '{}' '{}' '{}'", binary(),
                                       (dir / "hide.sh").string(), sr, base, source_path("captures/simavr/sweep.vcd"));
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   ASSERT_EQ(read_file(base + ".rc"), "2\n") << read_file(base + ".err");

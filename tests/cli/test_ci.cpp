@@ -220,7 +220,7 @@ TEST(Progress, OnlyOnATerminalAndErased) {
   auto on_tty = [&](const std::string& env, const std::string& args) {
     const std::string cmd = fmt::format("cd '{}' && env -u CI -u GITHUB_ACTIONS -u GITLAB_CI SERVOSCOPE_PROGRESS_AFTER=0 {} "
                                         "script -qfec \"'{}' {}\" '{}' >/dev/null 2>&1",
-                                        SERVOSCOPE_SOURCE_DIR, env, SERVOSCOPE_BINARY, args, typescript);
+                                        SERVOSCOPE_SOURCE_DIR, env, binary(), args, typescript);
     EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
     return read_file(typescript);
   };

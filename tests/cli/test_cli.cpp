@@ -663,7 +663,7 @@ TEST_F(Cli, AMillionPulsesAreReducedBeforeGnuplot) {
 TEST_F(Cli, NoGnuplotExits2NamingThePackageAndKeepsTheReports) {
   const std::string cmd = fmt::format("cd '{}' && SERVOSCOPE_GNUPLOT=/nonexistent/gnuplot '{}' check sweep.vcd --spec hobby.toml "
                                       "--json ng.json --junit ng.xml --plot ng.svg --html ng.html >ng.out 2>ng.err",
-                                      dir, SERVOSCOPE_BINARY);
+                                      dir, test::binary());
   const int rc = std::system(cmd.c_str());
   EXPECT_EQ(WEXITSTATUS(rc), 2);
   EXPECT_NE(file("ng.err").find("gnuplot-nox"), std::string::npos) << file("ng.err");
@@ -672,7 +672,7 @@ TEST_F(Cli, NoGnuplotExits2NamingThePackageAndKeepsTheReports) {
   EXPECT_NE(file("ng.xml").find("failures=\"0\""), std::string::npos);
   EXPECT_FALSE(fs::exists(dir + "/ng.svg"));
   EXPECT_FALSE(fs::exists(dir + "/ng.html"));
-  const std::string plot = fmt::format("cd '{}' && PATH=/nonexistent '{}' plot sweep.vcd -o x.svg 2>pe.err", dir, SERVOSCOPE_BINARY);
+  const std::string plot = fmt::format("cd '{}' && PATH=/nonexistent '{}' plot sweep.vcd -o x.svg 2>pe.err", dir, test::binary());
   EXPECT_EQ(WEXITSTATUS(std::system(plot.c_str())), 2);
   EXPECT_NE(file("pe.err").find("gnuplot is not installed"), std::string::npos) << file("pe.err");
 }

@@ -82,7 +82,7 @@ TEST(Manual, EveryOptionOfHelpIsInTheManPage) {
 // The built page is the one `servoscope manual --man` prints now (the build
 // writes it after each link of the binary).
 TEST(Manual, TheBuiltPageIsCurrent) {
-  const std::string built = std::string(SERVOSCOPE_BINARY).substr(0, std::string(SERVOSCOPE_BINARY).rfind('/')) + "/servoscope.1";
+  const std::string built = binary().substr(0, binary().rfind('/')) + "/servoscope.1";
   auto page = run_servoscope("manual --man");
   EXPECT_EQ(read_file(built), page.out);
   auto bad = run_servoscope("manual");

@@ -161,7 +161,7 @@ TEST(Regress, OutputsToDevicesFifosAndLinksKeepThem) {
   fs::remove(fifo);
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   const std::string cmd = fmt::format("cd '{}' && (cat '{}' > '{}' &) && '{}' measure captures/simavr/sweep.vcd --json '{}'",
-                                      SERVOSCOPE_SOURCE_DIR, fifo.string(), got.string(), SERVOSCOPE_BINARY, fifo.string());
+                                      SERVOSCOPE_SOURCE_DIR, fifo.string(), got.string(), binary(), fifo.string());
   EXPECT_EQ(std::system(cmd.c_str()), 0);
   for (int i = 0; i < 100 && read_file(got.string()).find("\"width_s\"") == std::string::npos; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));

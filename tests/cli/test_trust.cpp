@@ -348,7 +348,7 @@ TEST(Trust, TruncationZeroWidthsAndClosedPipesAreHandledAsATool) {
   EXPECT_EQ(z.status, 0) << z.err;
   EXPECT_NE(z.out.find("1 pulse of 0 s, the first here: rise and fall at the same instant"), std::string::npos) << z.out;
   const std::string err = (temp_dir() / "trust/pipe.err").string();
-  const std::string cmd = fmt::format("'{}' measure '{}' --pulses 2>'{}' | head -1 >/dev/null", SERVOSCOPE_BINARY,
+  const std::string cmd = fmt::format("'{}' measure '{}' --pulses 2>'{}' | head -1 >/dev/null", binary(),
                                       source_path("captures/simavr/sweep.vcd"), err);
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   EXPECT_EQ(read_file(err), "");  // no "Broken pipe" message

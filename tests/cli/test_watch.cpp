@@ -51,7 +51,7 @@ struct Child {
       ::close(pin[1]);
       ::close(pout[0]);
       ::unsetenv("GITHUB_ACTIONS");
-      const std::string cmd = "exec '" SERVOSCOPE_BINARY "' " + args + " 2>'" + err_file + "'";
+      const std::string cmd = "exec '" + binary() + "' " + args + " 2>'" + err_file + "'";
       ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
       ::_exit(127);
     }
@@ -203,7 +203,7 @@ TEST(Watch, SigrokCliDemoStreamedUntilCtrlC) {
   const std::string script = write_file(
       "sigrok-watch.sh",
       "timeout -s INT 3 sh -c \"sigrok-cli -d demo --config samplerate=100k --samples 100000000 -O vcd -C D0 | "
-      "/usr/bin/time -f %M -o '" + rss + "' '" SERVOSCOPE_BINARY "' watch - --spec specs/hobby-servo-180.toml --json '" +
+      "/usr/bin/time -f %M -o '" + rss + "' '" + binary() + "' watch - --spec specs/hobby-servo-180.toml --json '" +
           json + "' --max-lines 1\"\n");
   const auto r = run_servoscope("--version >/dev/null; sh '" + script + "'", SERVOSCOPE_SOURCE_DIR, "/dev/null");
   EXPECT_NE(r.out.find("<stdin>: FAIL  signal libsigrok.D0, vcd, timescale 10 us"), std::string::npos) << r.out << r.err;

@@ -195,7 +195,7 @@ TEST(Plot, ZoomShowsLevelsReferenceAndCrossings) {
   const std::string csv = (test::temp_dir() / "tds.csv").string();
   const std::string gen = fmt::format("'{}' generate --spec '{}' --schedule '100ms width=2.04ms' --to tek-tds --rise-time 30us "
                                       "-o '{}' 2>/dev/null",
-                                      SERVOSCOPE_BINARY, test::source_path("specs/hobby-servo-180.toml"), csv);
+                                      test::binary(), test::source_path("specs/hobby-servo-180.toml"), csv);
   ASSERT_EQ(std::system(gen.c_str()), 0);
   Spec spec = load_spec(test::source_path("specs/hobby-servo-180.toml"));
   PlotRecorder rec(&spec);
