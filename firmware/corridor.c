@@ -22,7 +22,7 @@
  * the first width forever, which is the simulator's bug, not the firmware's.
  *
  * Faults for the tests, one at a time (-DFAULT_…):
- *   FAULT_PRESCALER   prescaler 64: 160 ms frames           → period, frame-gap
+ *   FAULT_PRESCALER   prescaler 64: 160 ms frames, 25 of them  → period, frame-gap
  *   FAULT_STATE_TABLE state 5 commands 2.2 ms                → state-width, pulse-width
  *   FAULT_END_DWELL   left turns (7–10) saturate at 0°       → end-dwell
  *   FAULT_TIMER_STOP  the timer stops for 100 ms mid-run     → frame-gap
@@ -110,6 +110,16 @@ ISR(TIMER1_COMPA_vect) {
 #else
 ISR(TIMER1_OVF_vect) {
   corridor_on_top(&ctl);
+#ifdef FAULT_PRESCALER
+  /* Its frames are 160 ms, and the fault shows in the first: 25 of them
+     (4 s, the corridor's length at 20 ms) end the run, where the whole
+     scenario would make it the suite's longest (34 s simulated, 26 s of
+     simavr). */
+  if (ctl.frames == 25) {
+    hal_stop_timer(); /* as the scenario's own end does */
+    ctl.done = 1;
+  }
+#endif
 #ifdef FAULT_TIMER_STOP
   if (ctl.frames == 100) stop_request = 1;
 #endif

@@ -26,22 +26,28 @@ set(regress_saleae "saleae-*")
 set(regress_run_json "run_json-*")
 set(regress_serial "serial-*")
 
+# the replay programs' main(), compiled once for all of them
+add_library(servoscope_fuzz_replay_main OBJECT replay_main.cpp)
+
 foreach(t IN LISTS SERVOSCOPE_FUZZ_TARGETS)
   # fuzz-TARGET: the libFuzzer fuzzer with SERVOSCOPE_FUZZ, else the replay
   # program; with both the fuzzers and the tests (the sanitizer build of
-  # scripts/test, whose objects the fuzzers share) the replay is fuzz-replay-TARGET
-  add_executable(fuzz-${t} fuzz_${t}.cpp)
-  target_link_libraries(fuzz-${t} PRIVATE servoscope_fuzz_support)
+  # scripts/test, whose objects the fuzzers share) the replay is
+  # fuzz-replay-TARGET, linked from the fuzzer's own harness object
+  add_library(fuzz-${t}-harness OBJECT fuzz_${t}.cpp)
+  target_link_libraries(fuzz-${t}-harness PUBLIC servoscope_fuzz_support)
+  add_executable(fuzz-${t})
+  target_link_libraries(fuzz-${t} PRIVATE fuzz-${t}-harness)
   if(SERVOSCOPE_FUZZ)
     target_link_options(fuzz-${t} PRIVATE -fsanitize=fuzzer)
     set(replay fuzz-replay-${t})
     if(SERVOSCOPE_TESTS)
-      add_executable(${replay} fuzz_${t}.cpp replay_main.cpp)
-      target_link_libraries(${replay} PRIVATE servoscope_fuzz_support)
+      add_executable(${replay})
+      target_link_libraries(${replay} PRIVATE fuzz-${t}-harness servoscope_fuzz_replay_main)
     endif()
   else()
     set(replay fuzz-${t})
-    target_sources(fuzz-${t} PRIVATE replay_main.cpp)
+    target_link_libraries(fuzz-${t} PRIVATE servoscope_fuzz_replay_main)
   endif()
   if(t STREQUAL "sr")
     # it writes the archives it reads (the tool itself loads libzip when needed)
@@ -67,3 +73,8 @@ foreach(t IN LISTS SERVOSCOPE_FUZZ_TARGETS)
     set_tests_properties(Fuzz.replay.${t} PROPERTIES TIMEOUT 300 LABELS fuzz)
   endif()
 endforeach()
+if(SERVOSCOPE_TESTS)
+  # the largest corpora first (ctest's order in a fresh tree: tests/CMakeLists.txt);
+  # under the sanitizers they are that suite's longest tests
+  set_tests_properties(Fuzz.replay.vcd Fuzz.replay.csv Fuzz.replay.timer_trace PROPERTIES COST 15)
+endif()
