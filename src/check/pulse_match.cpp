@@ -1,5 +1,7 @@
 #include "servoscope/check/pulse_match.hpp"
 
+#include "servoscope/check/checker.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -79,6 +81,12 @@ double PulseMatch::width_ratio() const {
   if (frame_ratios_ < 2 || frame_min_ <= 0 || std::fabs(frame_min_ / k - 1) > 0.01 || std::fabs(frame_max_ / k - 1) > 0.01)
     return 0;
   return k;
+}
+
+void PulseMatch::log_missing(const Rebuilt& e, ViolationLog& log) const {
+  Femtos w = 0;
+  if (__builtin_mul_overflow(e.fall - e.rise, ts_.fs_per_tick, &w)) w = INT64_MAX / 2;
+  log.add({Rule::register_mismatch, e.rise, 0, w, '!', 0, -1});
 }
 
 }  // namespace servoscope

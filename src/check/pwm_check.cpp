@@ -26,10 +26,7 @@ void PwmCheck::write(Tick t, PwmReg r, std::uint32_t v) {
   if (phase) phase_ran_ = true;
   if (phase && !was_phase) wraps_at_phase_ = pin.wraps();
   if (!phase && was_phase) phase_wraps_ += pin.wraps() - wraps_at_phase_;
-  if (r == PwmReg::intr && ((v >> channel().slice) & 1u)) {
-    ++intr_clears_;
-    if (phase) ++phase_intr_clears_;
-  }
+  if (phase && r == PwmReg::intr && ((v >> channel().slice) & 1u)) ++phase_intr_clears_;
 }
 
 // One count of the slice (rounded up to whole cycles) and the capture's tick.
@@ -46,9 +43,7 @@ void PwmCheck::missing(const PulseMatch::Rebuilt& e) {
   if (!starts_.empty() && starts_.front() <= e.rise + tol) ++first_period_missing_;
   else if (phase_ran_) ++phase_missing_;
   else ++other_missing_;
-  Femtos w = 0;
-  if (__builtin_mul_overflow(e.fall - e.rise, ts_.fs_per_tick, &w)) w = INT64_MAX / 2;
-  log_.add({Rule::register_mismatch, e.rise, 0, w, '!', 0, -1});
+  match_.log_missing(e, log_);
 }
 
 void PwmCheck::on_pulse(const Pulse& p, int state) {

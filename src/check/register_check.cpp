@@ -71,9 +71,7 @@ void RegisterCheck::missing(const PulseMatch::Rebuilt& e) {
   while (!starts_.empty() && starts_.front() < e.rise - tol) starts_.pop_front();
   if (!starts_.empty() && starts_.front() <= e.rise + tol) ++first_frame_missing_;
   else ++other_missing_;
-  Femtos w = 0;
-  if (__builtin_mul_overflow(e.fall - e.rise, ts_.fs_per_tick, &w)) w = INT64_MAX / 2;
-  log_.add({Rule::register_mismatch, e.rise, 0, w, '!', 0, -1});
+  match_.log_missing(e, log_);
 }
 
 void RegisterCheck::on_pulse(const Pulse& p, int state) {

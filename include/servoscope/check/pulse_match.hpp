@@ -18,6 +18,8 @@
 
 namespace servoscope {
 
+class ViolationLog;
+
 class PulseMatch {
  public:
   struct Rebuilt {
@@ -44,6 +46,10 @@ class PulseMatch {
   void count_mismatch(const Pulse& p, const Match& m, Femtos count_fs, Femtos cycle_fs);
   // The capture ends: rebuilt pulses that fall by `until` and were never seen go to `missing`.
   void finish(Tick until);
+  // A rebuilt pulse the pin lacked, which the chip's check does not excuse,
+  // as the register-mismatch violation it is: at its rise, its width the
+  // rebuilt one's, no pin width ('!').
+  void log_missing(const Rebuilt& e, ViolationLog& log) const;
 
   std::uint64_t mismatched() const { return mismatched_; }
   std::uint64_t missing() const { return missing_count_; }  // rebuilt pulses the pin lacked

@@ -62,7 +62,7 @@ class PwmCheck {
   // rebuilt pulses the pin lacks: at a start (the first period), in phase-correct mode, elsewhere
   std::uint64_t first_period_missing_ = 0, phase_missing_ = 0, other_missing_ = 0;
   std::uint64_t pin_mismatches_ = 0;  // pin pulses unlike the rebuilt ones
-  std::uint64_t intr_clears_ = 0, phase_intr_clears_ = 0;  // writes of 1 to the slice's PWM_INTR bit (in phase-correct mode)
+  std::uint64_t phase_intr_clears_ = 0;  // writes of 1 to the slice's PWM_INTR bit in phase-correct mode
   std::uint64_t phase_wraps_ = 0;  // the chip's wraps while in phase-correct mode
   std::uint64_t wraps_at_phase_ = 0;  // the wrap count when phase-correct mode last began
 };
