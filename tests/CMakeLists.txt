@@ -30,7 +30,10 @@ endif()
 # linked from the objects SERVOSCOPE_TEST_OBJECTS lists for it
 function(servoscope_test_sources target)
   if(SERVOSCOPE_TEST_OBJECTS)
-    file(STRINGS ${SERVOSCOPE_TEST_OBJECTS}/test-objects/${target}.txt objects)
+    set(list ${SERVOSCOPE_TEST_OBJECTS}/test-objects/${target}.txt)
+    file(STRINGS ${list} objects)
+    # the plain tree's suite gains or loses a file: this tree configures again
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${list})
     set_source_files_properties(${objects} PROPERTIES EXTERNAL_OBJECT TRUE GENERATED TRUE)
     target_sources(${target} PRIVATE ${objects})
     set_target_properties(${target} PROPERTIES LINKER_LANGUAGE CXX)
