@@ -71,7 +71,7 @@ int PwmPin::level() const {
 
 void PwmPin::set_pin(std::uint64_t cycle, int level) {
   if (level == pin_) return;
-  if (changes_ >= kMaxChanges && changes_ - kMaxChanges >= cycle / kCyclesPerChange) {
+  if (changes_ >= most_changes_ || (changes_ >= kMaxChanges && changes_ - kMaxChanges >= cycle / kCyclesPerChange)) {
     exhausted_ = true;
     exhausted_at_ = cycle;
     return;

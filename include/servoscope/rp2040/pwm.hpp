@@ -94,9 +94,14 @@ class PwmPin {
  public:
   // The budget of pin changes, as TimerPin's: the first kMaxChanges free,
   // then one per kCyclesPerChange cycles since cycle 0 (a 50 Hz servo
-  // changes its pin once per 10 ms, 1.25 M cycles of 125 MHz).
+  // changes its pin once per 10 ms, 1.25 M cycles of 125 MHz), up to
+  // most_changes() in all (2^29: 62 days of 50 Hz).
   static constexpr std::uint64_t kMaxChanges = 1u << 20;
   static constexpr std::uint64_t kCyclesPerChange = 1u << 16;
+  static std::uint64_t most_changes() { return most_changes_; }
+  // A lower ceiling, for the fuzz harnesses only (as TimerPin's): their 2 s
+  // time-out is for hangs, and a year of servo frames is work, not a hang.
+  static void limit_changes(std::uint64_t most) { most_changes_ = most; }
   using Edge = std::function<void(std::uint64_t cycle, int level)>;
   PwmPin(PwmChannel ch, Edge e) : ch_(ch), edge_(std::move(e)) {}
   // The pin's level out of reset (low: CC = 0), before any write.
@@ -111,6 +116,8 @@ class PwmPin {
   bool running() const { return regs_.enabled() && !gated_; }
   bool gated() const { return gated_; }  // DIVMODE not free-running: the model stopped
   bool exhausted() const { return exhausted_; }
+  // … at the ceiling of most_changes() in all, not by changing too often
+  bool at_ceiling() const { return changes_ >= most_changes_; }
   std::uint64_t exhausted_at() const { return exhausted_at_; }
   // clk_sys cycles per count now, rounded up (the tolerance of a comparison)
   std::uint32_t cycles_per_count() const { return (regs_.div16() + 15) / 16; }
@@ -155,6 +162,7 @@ class PwmPin {
   std::uint64_t changes_ = 0, wraps_ = 0;
   bool exhausted_ = false;
   std::uint64_t exhausted_at_ = 0;
+  static inline std::uint64_t most_changes_ = std::uint64_t{1} << 29;
 };
 
 }  // namespace servoscope
