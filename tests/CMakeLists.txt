@@ -11,8 +11,9 @@ include(GoogleTest)
 # The suites' own code is compiled at -O0 and without the sanitizers: the
 # library under test keeps its build's flags (-O2 in the plain build, ASan,
 # UBSan and the fuzzer's coverage in the sanitizer build), and the suites,
-# half of every build's objects, compile in two thirds of the time
-# (test_serial.cpp: 8.6 s at -O0, 11.7 s at -O1).
+# half of every build's objects, compile in about 70 % of the time
+# (test_serial.cpp: 6.5 s at -O0, 9.1 s at -O1, each with its precompiled
+# header).
 #
 # SERVOSCOPE_TEST_OBJECTS=DIR: link the suites from the objects a plain build
 # tree DIR compiled, instead of compiling them again. scripts/test's
