@@ -210,7 +210,7 @@ set_tests_properties(simavr.diff_finds_a_moved_table_entry PROPERTIES SKIP_RETUR
 # The longest first: a fresh tree has no timings of its own yet, and ctest
 # then orders by COST (seconds, measured alone). Started last, the RP2040
 # runs would make the suite's tail on one core.
-set_tests_properties(rp2040.corridor_under_rp2040js PROPERTIES COST 40)
+set_tests_properties(rp2040.corridor_under_rp2040js PROPERTIES COST 25)
 set_tests_properties(simavr.diff_finds_a_moved_table_entry PROPERTIES COST 20)
 set_tests_properties(simavr.firmware_faults_are_caught PROPERTIES COST 20)
 set_tests_properties(ci.firmware_job simavr.captures_reproduce_and_pass install.cmake_package_links_a_rig

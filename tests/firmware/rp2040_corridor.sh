@@ -36,14 +36,26 @@ check() {  # name [flags…]: exit status in $tmp/name.rc, JSON in $tmp/name.jso
   echo $? >"$tmp/$name.rc"
   set -e
 }
-build_run corridor 10s
-build_run fault-state-table 2s -DFAULT_STATE_TABLE  # (state 5 comes at 0.9 s)
-build_run phase-correct 10s -DPH_CORRECT
-build_run from-zero 2s -DFROM_ZERO
-build_run first-frame 1s -DFROM_ZERO -DFAULT_FIRST_FRAME
-build_run stopped 1s -DFAULT_STOPPED_SLICE
-build_run divider 1s -DFAULT_DIVIDER
-build_run midframe 2s -DMIDFRAME_CC
+# name, duration, flags: as many runs at a time as there are cores (each is
+# one node process; one after another they made this the suite's longest test)
+runs=(
+  "corridor 10s"
+  "fault-state-table 2s -DFAULT_STATE_TABLE"  # (state 5 comes at 0.9 s)
+  "phase-correct 10s -DPH_CORRECT"
+  "from-zero 2s -DFROM_ZERO"
+  "first-frame 1s -DFROM_ZERO -DFAULT_FIRST_FRAME"
+  "stopped 1s -DFAULT_STOPPED_SLICE"
+  "divider 1s -DFAULT_DIVIDER"
+  "midframe 2s -DMIDFRAME_CC"
+)
+pids=()
+for run in "${runs[@]}"; do
+  # shellcheck disable=SC2086  # the words of a run are its arguments
+  build_run $run &
+  pids+=($!)
+  if [ "${#pids[@]}" -ge "$(nproc)" ]; then wait "${pids[0]}" || fail "an emulator run failed (above)"; pids=("${pids[@]:1}"); fi
+done
+for p in "${pids[@]}"; do wait "$p" || fail "an emulator run failed (above)"; done
 for n in corridor fault-state-table phase-correct from-zero first-frame stopped divider midframe; do check "$n"; done
 cp "$tmp/corridor.vcd" "$tmp/corridor-chip.vcd" && check corridor-chip --chip-pin  # the same VCD, judged on the chip's pin
 
