@@ -36,13 +36,13 @@ class Bins {
     out_.bin_s = ts.seconds(bin_);
   }
   // a sample `raw` (the channel's units; its range is kept) that is `deg`
-  void add(Tick t, double raw, double deg) {
+  void add(Tick t, double raw, double deg, std::uint32_t line = 0) {
     if (!out_.samples++) out_.lowest = out_.highest = raw;
     out_.lowest = std::min(out_.lowest, raw);
     out_.highest = std::max(out_.highest, raw);
     last_deg_ = deg;
     const Tick b = index(t);
-    if (n_ && b != bin_index_) flush();
+    if (n_ && b != bin_index_) flush(line);
     bin_index_ = b;
     sum_ += deg;
     t_sum_ += static_cast<double>(t - b * bin_);
@@ -50,23 +50,23 @@ class Bins {
   }
   // A variable's value holds until it changes (a VCD writes only changes):
   // the bins since the last one filled get its value, up to `t`'s bin.
-  void hold_to(Tick t) {
+  // A gap that would pass the ceiling is refused before any bin is filled
+  // (filling 16 Mi bins first took 5 s), at the capture's end too, where
+  // the fill was cut short without a word.
+  void hold_to(Tick t, std::uint32_t line = 0) {
     if (!n_) return;
     const Tick b = index(t);
     if (b <= bin_index_ + 1) return;
-    flush();
-    for (Tick k = bin_index_ + 1; k < b; ++k) {
-      if (out_.bins.size() >= kMaxFeedbackBins) break;  // flush() says so on the next bin
-      out_.bins.push_back({k * bin_ + bin_ / 2, last_deg_});
-    }
+    flush(line);
+    // exact in unsigned arithmetic: b > bin_index_ + 1, and both are int64
+    const std::uint64_t gap = static_cast<std::uint64_t>(b) - static_cast<std::uint64_t>(bin_index_) - 1;
+    if (gap > kMaxFeedbackBins - out_.bins.size()) refuse(line);
+    for (Tick k = bin_index_ + 1; k < b; ++k) out_.bins.push_back({k * bin_ + bin_ / 2, last_deg_});
     bin_index_ = b - 1;
   }
-  void flush() {
+  void flush(std::uint32_t line = 0) {
     if (!n_) return;
-    if (out_.bins.size() >= kMaxFeedbackBins)
-      throw InputError({file_, 0, 0}, fmt::format("the feedback runs past {} bins of {}: longer than a calibration "
-                                                  "run needs (cut the capture to its steps)",
-                                                  kMaxFeedbackBins, format_duration(out_.bin_s, 1e-6)));
+    if (out_.bins.size() >= kMaxFeedbackBins) refuse(line);
     // at the mean of its samples' times: one sample a bin stays where it was taken
     out_.bins.push_back({bin_index_ * bin_ + std::llround(t_sum_ / static_cast<double>(n_)), sum_ / static_cast<double>(n_)});
     sum_ = t_sum_ = 0;
@@ -74,7 +74,13 @@ class Bins {
   }
 
  private:
-  Tick index(Tick t) const { return t >= 0 ? t / bin_ : -((-t + bin_ - 1) / bin_); }
+  [[noreturn]] void refuse(std::uint32_t line) const {
+    throw InputError({file_, line, 0}, fmt::format("the feedback runs past {} bins of {}: longer than a calibration "
+                                                   "run needs (cut the capture to its steps)",
+                                                   kMaxFeedbackBins, format_duration(out_.bin_s, 1e-6)));
+  }
+  // floor(t / bin_), without negating t (INT64_MIN has no negation)
+  Tick index(Tick t) const { return t >= 0 ? t / bin_ : -(-(t + 1) / bin_) - 1; }
   const std::string& file_;
   FeedbackCapture& out_;
   Tick bin_ = 1, bin_index_ = 0;
@@ -119,8 +125,8 @@ class Feedback final : public CaptureSink, public AnalogTap {
     if (analog_ || !v.known) return;  // an analog channel's samples come through the tap
     const double x = real_ ? std::bit_cast<double>(v.bits) : static_cast<double>(v.bits);
     if (!std::isfinite(x)) throw InputError({file_, line, 0}, fmt::format("the feedback {} is not a number", out_.feedback));
-    bins_.hold_to(t);
-    bins_.add(t, x, degrees(x));
+    bins_.hold_to(t, line);
+    bins_.add(t, x, degrees(x), line);
   }
   void on_start(Tick) override {}
   void on_end(Tick, Tick end) override {

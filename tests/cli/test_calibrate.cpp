@@ -279,3 +279,23 @@ TEST(Calibrate, BadInputIsRefused) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("has no [servo] table"), std::string::npos) << r.err;
 }
+
+// A gap of 5 h holds the pot's value over 18 M bins of 1 ms, past the 16 Mi
+// calibrate keeps: refused at the line of the value after it, before any
+// bin is filled (filling them first took 5 s under the sanitizers), and at
+// the capture's end too, where the fill used to stop short without a word.
+TEST(Calibrate, AGapPastTheBinCeilingIsRefusedWhereItIs) {
+  const std::string head =
+      "$timescale 1us $end\n$scope module bench $end\n$var wire 1 ! servo $end\n$var real 64 \" pot $end\n"
+      "$upscope $end\n$enddefinitions $end\n#0\n1!\nr1.5 \"\n#1500\n0!\n#20000\n1!\n#21500\n0!\n";
+  const std::string args = " --signal servo --feedback pot --feedback-map 0.5V:0,2.5V:180";
+  const std::string mid = write_file("calibrate/gap.vcd", head + "#18000000000\nr1.6 \"\n#18000020000\n");
+  auto r = run_servoscope(fmt::format("calibrate '{}'", mid) + args);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.err.find("gap.vcd:17:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the feedback runs past 16777216 bins of 1.000 ms"), std::string::npos) << r.err;
+  const std::string end = write_file("calibrate/gap-end.vcd", head + "#18000000000\n");
+  r = run_servoscope(fmt::format("calibrate '{}'", end) + args);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.err.find("the feedback runs past 16777216 bins of 1.000 ms"), std::string::npos) << r.err;
+}

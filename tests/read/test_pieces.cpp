@@ -6,6 +6,9 @@
 // to make the pieces' assumptions fail.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
+#include <cmath>
 #include <filesystem>
 #include <random>
 
@@ -216,6 +219,39 @@ TEST(Pieces, WorkersParseCleanFilesAndFailuresAreReadAgain) {
   EXPECT_GT(k.worker_bytes, csv.size() * 9 / 10);
   EXPECT_EQ(fuzz::pieces_mismatch(csv, "", 2, 1 << 16), "");
   EXPECT_EQ(fuzz::pieces_mismatch(csv, "", 3, 777), "");
+}
+
+// A time column printed with six significant digits ({:.6g}, as a script's
+// default print does): from 1 s on it steps 10 µs while the samples are 1 µs
+// apart, so 9 rows in 10 repeat the stamp before them. The truth is the
+// printed text itself: the test counts the rows whose stamp is the string
+// before it. The count must come out whole in one pass — whose hot path had
+// counted none, so that a file whose first rows were fine got no doubt —
+// and in pieces, where the settled blocks the edge pass skips in one step
+// have to carry their rows' repeats (more than 2^18 samples, so that blocks
+// are skipped).
+TEST(Pieces, CoarseTimeIsCountedRowByRowInOnePassAndInPieces) {
+  std::string csv = "time,ch1\n";
+  std::string last;
+  std::uint64_t rows = 0, repeats = 0, first_repeat = 0;
+  for (long i = 0; i < 300000; ++i) {
+    const double t = 0.95 + static_cast<double>(i) * 1e-6;
+    const bool high = std::fmod(t, 0.020) < 0.0015;
+    const std::string stamp = fmt::format("{:.6g}", t);
+    ++rows;
+    if (stamp == last && repeats++ == 0) first_repeat = rows + 1;  // (the header is line 1)
+    last = stamp;
+    csv += fmt::format("{},{:.3f}\n", stamp, (high ? 5.0 : 0.0) + 0.01 * static_cast<double>(i % 7) / 7);
+  }
+  ASSERT_GT(repeats, 200000u);
+  ASSERT_GT(first_repeat, 50000u);  // the first 50 000 rows are fine: the doubt must come from the hot path
+  const std::string one = fuzz::read_log(csv, "", 1, 0, 65536);
+  const std::string doubt = fmt::format("doubt time {} {} of {} rows repeat the time stamp before them", first_repeat,
+                                        repeats, rows);
+  EXPECT_NE(one.find(doubt), std::string::npos) << one.substr(one.find("doubt"), 300);
+  EXPECT_EQ(fuzz::pieces_mismatch(csv, "", 2, 1 << 16), "");
+  EXPECT_EQ(fuzz::pieces_mismatch(csv, "", 3, 777), "");
+  EXPECT_EQ(fuzz::pieces_mismatch(csv, "", 2, 31), "");
 }
 
 // The command line: a file of the threshold's size cut into pieces by

@@ -43,6 +43,10 @@ struct CsvPiece final : ParsedPiece {
     std::size_t begin;  // its first row's offset in the piece
     std::size_t first;  // its first row in `rows`, or kNotKept
     std::uint32_t n;    // rows
+    // rows that repeat the time of the row before them in the piece (the
+    // piece's first row is compared on replay), and the first of them:
+    // what a skipped block tells the coarse-time doubt in place of its rows
+    std::uint32_t repeats, first_repeat;
   };
   // The kept rows, rows[0, kept): a plain buffer, which a block's rows are
   // written to before it is known whether they are kept (no size to keep
@@ -179,6 +183,7 @@ class CsvReader final : public Reader, public Splittable {
   // A fast-path row, its value scaled, counted and given to the edges.
   void fast_sample(AnalogEdges& edges, Tick t, double v) {
     ++line_;
+    if (t == last_t_ && repeats_++ == 0) first_repeat_ = line_;  // the coarse-time doubt, as the general path counts it
     last_t_ = t;
     ++rows_;
     edges.sample(t, v, line_);
@@ -227,17 +232,20 @@ class CsvReader final : public Reader, public Splittable {
     const char* p = piece.data();
     const char* const e = p + piece.size();
     Tick last = INT64_MIN;
+    bool any = false;  // a row before, in this piece
     while (true) {
       // a block's rows, written after the kept ones; its range as they go by
       CsvPiece::Row* r = out->at_end(CsvPiece::kBlock);
       const std::size_t begin = static_cast<std::size_t>(p - piece.data());
       double lo = INFINITY, hi = -INFINITY;
-      std::uint32_t n = 0;
+      std::uint32_t n = 0, repeats = 0, first_repeat = 0;
       while (n < CsvPiece::kBlock) {
         Tick t;
         double v;
         const char* q = fast_row(p, e, sep, exp10, t, v);
         if (!q || t < last) break;
+        if (any && t == last && repeats++ == 0) first_repeat = n;
+        any = true;
         v *= scale;
         r[n++] = {t, v};
         lo = v < lo ? v : lo;
@@ -249,7 +257,8 @@ class CsvReader final : public Reader, public Splittable {
       if (out->blocks.empty()) out->first_t = r[0].t;
       // a block wholly beyond one quiet bound will be skipped: its rows go
       const bool quiet = bounds && (lo > qhi || hi < qlo);
-      out->blocks.push_back({lo, hi, r[n - 1].t, r[n - 1].v, begin, quiet ? CsvPiece::kNotKept : out->kept, n});
+      out->blocks.push_back(
+          {lo, hi, r[n - 1].t, r[n - 1].v, begin, quiet ? CsvPiece::kNotKept : out->kept, n, repeats, first_repeat});
       if (!quiet) out->kept += n;
       if (n < CsvPiece::kBlock) break;
     }
@@ -267,6 +276,10 @@ class CsvReader final : public Reader, public Splittable {
     // in one step (what each of its samples would do, done once)
     for (const CsvPiece::Block& blk : p.blocks) {
       if (edges.skip_quiet(blk.lo, blk.hi, blk.t_last, blk.v_last)) {
+        std::uint32_t repeats = blk.repeats, first = blk.first_repeat;
+        if (&blk == &p.blocks.front() && p.first_t == last_t_) ++repeats, first = 0;
+        if (repeats && repeats_ == 0) first_repeat_ = line_ + 1 + first;
+        repeats_ += repeats;
         line_ += blk.n;
         rows_ += blk.n;
         last_t_ = blk.t_last;
