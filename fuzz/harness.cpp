@@ -23,8 +23,7 @@ namespace {
 // at 256 Ki such traces took 0.6–1.0 s alone, past 2 s beside a build.
 // The RP2040's PWM model the same (a 643-byte trace jumping 20 000 s ahead
 // drew 2 M changes, 5.5 s alone: tests/regress/timer_trace-rp2040-jump.txt).
-const bool kPinLimited = (servoscope::TimerPin::limit_changes(servoscope::TimerPin::kMaxChanges / 8),
-                          servoscope::PwmPin::limit_changes(servoscope::PwmPin::kMaxChanges / 8), true);
+const bool kPinLimited = (servoscope::ChangeBudget::limit(servoscope::ChangeBudget::kFree / 8), true);
 
 std::uint64_t splitmix(std::uint64_t& s) {
   std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);

@@ -15,14 +15,11 @@ std::uint32_t TimerPin::compare() const { return mode_.pwm() ? latched_[out_.uni
 
 void TimerPin::set_pin(std::uint64_t cycle, int level) {
   if (level == pin_) return;
-  if (changes_ >= most_changes_ || (changes_ >= kMaxChanges && changes_ - kMaxChanges >= cycle / kCyclesPerChange)) {
-    exhausted_ = true;
-    exhausted_at_ = cycle;
+  if (!budget_.spend(cycle)) {
     running_ = false;
     return;
   }
   pin_ = level;
-  ++changes_;
   edge_(cycle, level);
 }
 
@@ -55,12 +52,12 @@ void TimerPin::run_until(std::uint64_t until) {
     // skip to the last whole period before `until` instead of stepping
     // through billions of them.
     if (tcnt_ == 0) {
-      if (bottom_.valid && bottom_.changes == changes_ && bottom_.pin == pin_ && bottom_.ocr == o &&
+      if (bottom_.valid && bottom_.changes == budget_.changes() && bottom_.pin == pin_ && bottom_.ocr == o &&
           bottom_.top == t && bottom_.down == down_ && base_ > bottom_.cycle) {
         const std::uint64_t period = base_ - bottom_.cycle;
         if (until > base_) base_ += (until - base_) / period * period;
       }
-      bottom_ = {base_, changes_, pin_, o, t, down_, true};
+      bottom_ = {base_, budget_.changes(), pin_, o, t, down_, true};
     }
     const std::uint64_t n = static_cast<std::uint64_t>(regs_.prescaler());
     std::uint32_t k;  // ticks to the next event
@@ -110,7 +107,7 @@ void TimerPin::run_until(std::uint64_t until) {
 }
 
 void TimerPin::write(std::uint64_t cycle, TimerReg r, std::uint8_t v) {
-  if (exhausted_) return;
+  if (budget_.exhausted()) return;
   run_until(cycle);
   sync(cycle);
   const bool was = running_;

@@ -146,7 +146,7 @@ void PwmStage::draw_to(Tick end) {
   if (chip_->exhausted())
     r_.doubts.push_back({"chip", fmt::format("the chip's pin is rebuilt only part of the way: PWM slice {} toggles "
                                              "{} more than {} times, no servo signal",
-                                             ch_->slice, ch_->name(), PwmPin::kMaxChanges),
+                                             ch_->slice, ch_->name(), ChangeBudget::kFree),
                          0});
   if (chip_->pin().gated())
     r_.doubts.push_back({"chip", fmt::format("the chip's pin is rebuilt only part of the way: PWM slice {} counts on "
@@ -177,7 +177,7 @@ void PwmStage::end(Tick end) {
     const std::string why = fmt::format("past {} the {} registers toggle {} more than {} times: no servo signal, and "
                                         "more than servoscope models",
                                         format_instant(check_->exhausted_at(), ts_, ts_.tick_seconds()), slice,
-                                        ch_->name(), PwmPin::kMaxChanges);
+                                        ch_->name(), ChangeBudget::kFree);
     if (check_->judged() == 0) {
       r_.checked[rule] = false;
       r_.not_judged[rule] = why;

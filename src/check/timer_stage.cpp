@@ -126,7 +126,7 @@ void TimerStage::draw_to(Tick end) {
     if (chip_->exhausted())
       r_.doubts.push_back({"chip", fmt::format("the chip's pin is rebuilt only part of the way: the Timer{} registers "
                                                "toggle it more than {} times, no servo signal",
-                                               pin_->timer, TimerPin::kMaxChanges),
+                                               pin_->timer, ChangeBudget::kFree),
                            0});
   }
 }
@@ -155,7 +155,7 @@ void TimerStage::end(Tick end) {
       const std::string why = fmt::format(
           "past {} the {} registers toggle {} more than {} times: no servo signal, and more than servoscope "
           "models", format_instant(registers_->exhausted_at(), ts_, ts_.tick_seconds()), timer, pin,
-          TimerPin::kMaxChanges);
+          ChangeBudget::kFree);
       if (registers_->judged() == 0) {
         r_.checked[static_cast<std::size_t>(Rule::register_mismatch)] = false;
         r_.not_judged[static_cast<std::size_t>(Rule::register_mismatch)] = why;

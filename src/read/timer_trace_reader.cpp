@@ -79,31 +79,8 @@ class TimerTraceReader final : public Reader {
   // The pin model stops past its budget of changes: a trace that needs more
   // is refused where the model got to, not rebuilt for hours.
   void check_budget() const {
-    if (pwm_ && pwm_->exhausted() && pwm_->at_ceiling())
-      throw InputError({file_, line_, 0},
-                       fmt::format("the registers toggle {} more than {} times by cycle {} ({:.6f} s; 62 days of a "
-                                   "50 Hz servo): more than servoscope rebuilds",
-                                   pin_name_, PwmPin::most_changes(), pwm_->exhausted_at(),
-                                   static_cast<double>(pwm_->exhausted_at()) / static_cast<double>(clock_)));
-    if (pwm_ && pwm_->exhausted())
-      throw InputError({file_, line_, 0},
-                       fmt::format("the registers toggle {} more than {} times, and more often than once per {} cycles, "
-                                   "by cycle {} ({:.6f} s): no servo signal, and more than servoscope rebuilds",
-                                   pin_name_, PwmPin::kMaxChanges, PwmPin::kCyclesPerChange, pwm_->exhausted_at(),
-                                   static_cast<double>(pwm_->exhausted_at()) / static_cast<double>(clock_)));
-    if (!avr_ || !avr_->exhausted()) return;
-    const TimerPin& pin = *avr_;
-    if (pin.at_ceiling())
-      throw InputError({file_, line_, 0},
-                       fmt::format("the registers toggle the pin more than {} times by cycle {} ({:.6f} s; 62 days of a "
-                                   "50 Hz servo): more than servoscope rebuilds",
-                                   TimerPin::most_changes(), pin.exhausted_at(),
-                                   static_cast<double>(pin.exhausted_at()) / static_cast<double>(clock_)));
-    throw InputError({file_, line_, 0},
-                     fmt::format("the registers toggle the pin more than {} times, and more often than once per "
-                                 "{} cycles, by cycle {} ({:.6f} s): no servo signal, and more than servoscope rebuilds",
-                                 TimerPin::kMaxChanges, TimerPin::kCyclesPerChange, pin.exhausted_at(),
-                                 static_cast<double>(pin.exhausted_at()) / static_cast<double>(clock_)));
+    if (pwm_ && pwm_->exhausted()) throw InputError({file_, line_, 0}, pwm_->budget().refusal(pin_name_, clock_));
+    if (avr_ && avr_->exhausted()) throw InputError({file_, line_, 0}, avr_->budget().refusal("the pin", clock_));
   }
 
   void line(std::string_view raw) {

@@ -71,13 +71,8 @@ int PwmPin::level() const {
 
 void PwmPin::set_pin(std::uint64_t cycle, int level) {
   if (level == pin_) return;
-  if (changes_ >= most_changes_ || (changes_ >= kMaxChanges && changes_ - kMaxChanges >= cycle / kCyclesPerChange)) {
-    exhausted_ = true;
-    exhausted_at_ = cycle;
-    return;
-  }
+  if (!budget_.spend(cycle)) return;
   pin_ = level;
-  ++changes_;
   edge_(cycle, level);
 }
 
@@ -127,8 +122,8 @@ void PwmPin::count(std::uint64_t cycle) {
 void PwmPin::run_until(std::uint64_t cycle) {
   if (cycle < now_) return;
   now_ = cycle;
-  if (gated_ || exhausted_) return;
-  while (regs_.enabled() && !exhausted_) {
+  if (gated_ || budget_.exhausted()) return;
+  while (regs_.enabled() && !budget_.exhausted()) {
     // the last count at or before `cycle`: n·div16/16 ≤ cycle − origin
     const std::uint64_t last = ((cycle - origin_) * 16 + 15) / regs_.div16();
     if (last <= counted_) break;

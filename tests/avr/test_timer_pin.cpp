@@ -1,6 +1,8 @@
 // Compare output pins reconstructed from register writes, against the datasheets.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <vector>
 
@@ -126,7 +128,7 @@ TEST(TimerPin, CtcTogglesAndGlitchesWhenOcrDropsBelowTheCount) {
 }
 
 // Registers that toggle the pin every few cycles: the model stops once past
-// kMaxChanges pin changes they come faster than once per kCyclesPerChange
+// ChangeBudget::kFree pin changes they come faster than once per kCyclesPerChange
 // cycles, where it got to, instead of running for hours.
 TEST(TimerPin, StopsAfterItsBudgetOfChanges) {
   PinRun r;
@@ -138,13 +140,49 @@ TEST(TimerPin, StopsAfterItsBudgetOfChanges) {
   EXPECT_TRUE(r.pin.exhausted());
   // 1 Mi changes by cycle 5.77 M, whose 5.77 M / 8192 = 704 more are allowed
   const std::size_t n = r.edges.size();
-  EXPECT_GE(n, TimerPin::kMaxChanges + 700);
-  EXPECT_LE(n, TimerPin::kMaxChanges + 710);
+  EXPECT_GE(n, ChangeBudget::kFree + 700);
+  EXPECT_LE(n, ChangeBudget::kFree + 710);
   // the last change is where the budget ran out, about 5.5 cycles a change in
-  EXPECT_NEAR(static_cast<double>(r.pin.exhausted_at()), static_cast<double>(n) * 5.5, 11.0);
+  EXPECT_NEAR(static_cast<double>(r.pin.budget().exhausted_at()), static_cast<double>(n) * 5.5, 11.0);
+  EXPECT_FALSE(r.pin.budget().at_ceiling());
+  EXPECT_EQ(r.pin.budget().refusal("the pin", 16'000'000),
+            fmt::format("the registers toggle the pin more than 1048576 times, and more often than once per 8192 cycles, "
+                        "by cycle {} ({:.6f} s): no servo signal, and more than servoscope rebuilds",
+                        r.pin.budget().exhausted_at(), static_cast<double>(r.pin.budget().exhausted_at()) / 16e6));
   r.pin.write(70'000'000, TimerReg::ctrl_b, 0x1a);  // later writes are ignored
   r.pin.run_until(80'000'000);
   EXPECT_EQ(r.edges.size(), n);
+}
+
+// The fuzz harnesses' lower ceiling (fuzz/harness.cpp), which the PWM
+// model shares: a 50 Hz servo frame (Timer1 mode 14, ICR1 = 39999 at /8, a
+// 1.5 ms pulse: 100 changes a second) stops at that many changes in all,
+// though it changes far slower than the budget's rate, and says so.
+TEST(TimerPin, TheSharedCeilingOfChangesStopsTheModelWhereItIsReached) {
+  const std::uint64_t was = ChangeBudget::ceiling();
+  ChangeBudget::limit(101);  // the reset level and 50 pulses
+  PinRun r;
+  r.pin.reset(0);
+  r.pin.write16(0, TimerReg::icr_l, 39999);
+  r.pin.write16(0, TimerReg::ocr_a_l, 2999);
+  r.pin.write(0, TimerReg::ctrl_a, 0x82);
+  r.pin.write(0, TimerReg::ctrl_b, 0x1a);  // mode 14, clk/8
+  r.pin.run_until(100ull * 320'000);      // 100 frames of 20 ms at 16 MHz: 200 changes asked for
+  const bool at_ceiling = r.pin.budget().at_ceiling();
+  const std::string why = r.pin.budget().refusal("the pin", 16'000'000);
+  ChangeBudget::limit(was);
+  EXPECT_TRUE(at_ceiling);
+  EXPECT_TRUE(r.pin.exhausted());
+  EXPECT_EQ(r.edges.size(), 101u);  // the reset level, 50 rises and 50 falls
+  EXPECT_EQ(r.widths().size(), 50u);
+  EXPECT_EQ(r.widths().front(), 24'000u);  // (OCR1A + 1) × 8 cycles: 1.5 ms
+  // the 51st rise, at the 51st frame's start
+  EXPECT_EQ(r.pin.budget().exhausted_at(), r.edges[1].first + 50ull * 320'000);
+  EXPECT_EQ(why.substr(0, 45), "the registers toggle the pin more than 101 ti");
+  EXPECT_NE(why.find("s; 0 days of a 50 Hz servo)"), std::string::npos) << why;  // 101 changes: 1 s of frames
+  // the real ceiling: 2^29 changes, 62 days of 100 changes a second
+  EXPECT_EQ(ChangeBudget::ceiling(), std::uint64_t{1} << 29);
+  EXPECT_EQ(std::llround((1ull << 29) / 100.0 / 86400.0), 62);
 }
 
 // A servo frame for 9223 s (461 k frames, 922 k changes) stays inside the

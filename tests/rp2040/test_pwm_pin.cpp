@@ -211,21 +211,21 @@ TEST(PwmPin, AnHourOfFramesIsExactToTheCycle) {
 // The fuzz harnesses' lower ceiling (fuzz/harness.cpp): the model stops at
 // that many changes in all, however slowly the pin changes, and says so.
 TEST(PwmPin, TheCeilingOfChangesStopsTheModelWhereItIsReached) {
-  const std::uint64_t was = PwmPin::most_changes();
-  PwmPin::limit_changes(101);  // the reset level and 50 pulses
+  const std::uint64_t was = ChangeBudget::ceiling();
+  ChangeBudget::limit(101);  // the reset level and 50 pulses
   SliceRun r;
   servo(r, 3000, 0);
   r.pin.run_until(100ull * 2'500'000);  // 100 frames: 200 changes asked for
-  const bool at_ceiling = r.pin.at_ceiling();
-  PwmPin::limit_changes(was);
+  const bool at_ceiling = r.pin.budget().at_ceiling();
+  ChangeBudget::limit(was);
   EXPECT_TRUE(at_ceiling);
-  EXPECT_FALSE(r.pin.at_ceiling());  // (against the ceiling of now)
+  EXPECT_FALSE(r.pin.budget().at_ceiling());  // (against the ceiling of now)
   EXPECT_EQ(r.edges.size(), 101u);
   EXPECT_EQ(r.widths().size(), 50u);
   EXPECT_TRUE(r.pin.exhausted());
-  EXPECT_EQ(r.pin.exhausted_at(), 50ull * 2'500'000);  // the 51st rise, which was not drawn
+  EXPECT_EQ(r.pin.budget().exhausted_at(), 50ull * 2'500'000);  // the 51st rise, which was not drawn
   // the real ceiling, 2^29, is far beyond an hour (180 000 frames: above)
-  EXPECT_EQ(PwmPin::most_changes(), std::uint64_t{1} << 29);
+  EXPECT_EQ(ChangeBudget::ceiling(), std::uint64_t{1} << 29);
 }
 
 TEST(PwmNames, RegistersChannelsAndGpios) {

@@ -22,24 +22,16 @@
 #include <functional>
 
 #include "servoscope/avr/timer.hpp"
+#include "servoscope/base/change_budget.hpp"
 
 namespace servoscope {
 
 class TimerPin {
  public:
-  // The model's budget of pin changes. Registers that toggle the pin every
-  // few cycles over a long trace would otherwise take hours (4 Mi changes
-  // took seconds under the sanitizers), while a servo's month-long soak
-  // needs hundreds of millions. So the first kMaxChanges are free, and past
-  // them the pin may change once per kCyclesPerChange cycles since cycle 0
-  // (a 50 Hz servo changes it once per 10 ms: 160 000 cycles at 16 MHz,
-  // 10 000 at 1 MHz), up to most_changes() in all (2^29: 62 days of 50 Hz).
-  static constexpr std::uint64_t kMaxChanges = 1u << 20;
+  // The model's budget of pin changes (base/change_budget.hpp): past the
+  // free ones, one per 8192 cycles (a 50 Hz servo changes its pin once per
+  // 10 ms: 160 000 cycles at 16 MHz, 10 000 at 1 MHz).
   static constexpr std::uint64_t kCyclesPerChange = 1u << 13;
-  static std::uint64_t most_changes() { return most_changes_; }
-  // A lower ceiling, for the fuzz harnesses only: their 2 s time-out is for
-  // hangs, and a month of servo frames is work, not a hang.
-  static void limit_changes(std::uint64_t most) { most_changes_ = most; }
   using Edge = std::function<void(std::uint64_t cycle, int level)>;
   TimerPin(CompareOutput out, Edge e)
       : out_(out), edge_(std::move(e)), regs_(out.timer, out.layout), mode_(regs_.mode()) {}
@@ -50,11 +42,9 @@ class TimerPin {
   void run_until(std::uint64_t cycle);
   // The pin's level out of reset (low), before any write.
   void reset(std::uint64_t cycle) { set_pin(cycle, 0); }
-  // The budget ran out at cycle exhausted_at(): the model has stopped.
-  bool exhausted() const { return exhausted_; }
-  // … at the ceiling of most_changes() in all, not by changing too often
-  bool at_ceiling() const { return changes_ >= most_changes_; }
-  std::uint64_t exhausted_at() const { return exhausted_at_; }
+  // The budget ran out (at budget().exhausted_at()): the model has stopped.
+  bool exhausted() const { return budget_.exhausted(); }
+  const ChangeBudget& budget() const { return budget_; }
   const TimerRegs& regs() const { return regs_; }
   CompareOutput output() const { return out_; }
 
@@ -75,10 +65,7 @@ class TimerPin {
   std::uint32_t tcnt_ = 0;
   std::uint64_t base_ = 0;  // the cycle of tcnt_'s last tick
   int pin_ = -1;
-  std::uint64_t changes_ = 0;  // pin changes so far
-  static inline std::uint64_t most_changes_ = std::uint64_t{1} << 29;
-  bool exhausted_ = false;
-  std::uint64_t exhausted_at_ = 0;
+  ChangeBudget budget_{kCyclesPerChange};  // and the pin's changes so far
   // the last BOTTOM seen, to skip whole periods in which the pin cannot change
   struct Bottom {
     std::uint64_t cycle = 0, changes = 0;

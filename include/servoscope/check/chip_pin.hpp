@@ -52,7 +52,7 @@ class ClockedPin : public CycleClock {
   }
   void run_until(Tick t) { pin_.run_until(cycle_of(t)); }
   bool exhausted() const { return pin_.exhausted(); }
-  Tick exhausted_at() const { return tick_of(pin_.exhausted_at()); }
+  Tick exhausted_at() const { return tick_of(pin_.budget().exhausted_at()); }
   const Model& pin() const { return pin_; }
 
  private:

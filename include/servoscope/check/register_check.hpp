@@ -49,7 +49,7 @@ class RegisterCheck {
   // the mode of the writes (simavr 1.6's known artefacts, docs/simavr.md),
   // with the work-around; a plain statement when none of them applies.
   std::string diagnosis() const;
-  // The pin model stopped (TimerPin::kMaxChanges); later pulses are not judged.
+  // The pin model stopped (its ChangeBudget ran out); later pulses are not judged.
   bool exhausted() const { return chip_.exhausted(); }
   Tick exhausted_at() const { return chip_.exhausted_at(); }
   CompareOutput pin() const { return chip_.pin().output(); }

@@ -47,6 +47,8 @@
 #include <string>
 #include <string_view>
 
+#include "servoscope/base/change_budget.hpp"
+
 namespace servoscope {
 
 enum class PwmReg : std::uint8_t { csr, div, ctr, cc, top, en, intr, inte, intf, ints };
@@ -92,16 +94,10 @@ struct PwmSliceRegs {
 
 class PwmPin {
  public:
-  // The budget of pin changes, as TimerPin's: the first kMaxChanges free,
-  // then one per kCyclesPerChange cycles since cycle 0 (a 50 Hz servo
-  // changes its pin once per 10 ms, 1.25 M cycles of 125 MHz), up to
-  // most_changes() in all (2^29: 62 days of 50 Hz).
-  static constexpr std::uint64_t kMaxChanges = 1u << 20;
+  // The model's budget of pin changes (base/change_budget.hpp): past the
+  // free ones, one per 65 536 cycles (a 50 Hz servo changes its pin once per
+  // 10 ms, 1.25 M cycles of 125 MHz).
   static constexpr std::uint64_t kCyclesPerChange = 1u << 16;
-  static std::uint64_t most_changes() { return most_changes_; }
-  // A lower ceiling, for the fuzz harnesses only (as TimerPin's): their 2 s
-  // time-out is for hangs, and a year of servo frames is work, not a hang.
-  static void limit_changes(std::uint64_t most) { most_changes_ = most; }
   using Edge = std::function<void(std::uint64_t cycle, int level)>;
   PwmPin(PwmChannel ch, Edge e) : ch_(ch), edge_(std::move(e)) {}
   // The pin's level out of reset (low: CC = 0), before any write.
@@ -115,10 +111,8 @@ class PwmPin {
   PwmChannel channel() const { return ch_; }
   bool running() const { return regs_.enabled() && !gated_; }
   bool gated() const { return gated_; }  // DIVMODE not free-running: the model stopped
-  bool exhausted() const { return exhausted_; }
-  // … at the ceiling of most_changes() in all, not by changing too often
-  bool at_ceiling() const { return changes_ >= most_changes_; }
-  std::uint64_t exhausted_at() const { return exhausted_at_; }
+  bool exhausted() const { return budget_.exhausted(); }
+  const ChangeBudget& budget() const { return budget_; }
   // clk_sys cycles per count now, rounded up (the tolerance of a comparison)
   std::uint32_t cycles_per_count() const { return (regs_.div16() + 15) / 16; }
   // The counter's latched TOP and CC in force (for messages and tests).
@@ -159,10 +153,8 @@ class PwmPin {
   std::uint64_t now_ = 0;        // the model has been run to here
   bool gated_ = false, skip_ = false;  // DIVMODE ≠ 0; PH_RET's skipped count pending
   int pin_ = -1;
-  std::uint64_t changes_ = 0, wraps_ = 0;
-  bool exhausted_ = false;
-  std::uint64_t exhausted_at_ = 0;
-  static inline std::uint64_t most_changes_ = std::uint64_t{1} << 29;
+  std::uint64_t wraps_ = 0;
+  ChangeBudget budget_{kCyclesPerChange};  // and the pin's changes so far
 };
 
 }  // namespace servoscope
