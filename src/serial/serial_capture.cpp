@@ -50,7 +50,7 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
       if (bit_ == 0 && !o_.state_signal.empty())
         throw InputError({file_, 0, 0}, "give the baud (--baud, or the spec's [dynamixel].baud) to read states beside the "
                                         "line: each byte is matched to the state as it is read");
-      uart_.emplace(bit_, *this, 0);
+      uart_.emplace(bit_, *this, 0, longest_bit(h.timescale));
     }
     if (!o_.state_signal.empty()) state_ = 0;
     std::vector<Probe> probes{c.probe};
@@ -59,7 +59,7 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
       const SignalChoice rx = select_signal(h, file_, o_.rx);
       r_.rx_signal = rx.display;
       probes.push_back(rx.probe);
-      uart2_.emplace(bit_, *this, 1);
+      uart2_.emplace(bit_, *this, 1, longest_bit(h.timescale));
     }
     state_probe_ = probes.size();
     if (!o_.state_signal.empty()) probes.push_back(select_value(h, file_, o_.state_signal).probe);
@@ -220,6 +220,9 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
   }
 
  private:
+  // The longest bit a line's edges may teach: 300 bd's, the slowest --baud
+  // takes (a learnt bit of 10^17 ticks had overflowed the packet gap's 160).
+  static double longest_bit(Timescale ts) { return 1.0 / 300 / ts.tick_seconds(); }
   void start_listening() {
     started_ = true;
     l_.on_start(r_);

@@ -12,8 +12,12 @@ void BitTiming::add(double bit) {
   ++bytes;
 }
 
-UartDecoder::UartDecoder(double bit_ticks, ByteSink& sink, int lane)
-    : bit_(bit_ticks > 0 ? bit_ticks : 0), sink_(sink), lane_(lane), learn_(bit_ticks <= 0) {}
+UartDecoder::UartDecoder(double bit_ticks, ByteSink& sink, int lane, double longest_bit)
+    : bit_(bit_ticks > 0 ? std::min(bit_ticks, kLongestBit) : 0),
+      longest_(std::min(longest_bit, kLongestBit)),
+      sink_(sink),
+      lane_(lane),
+      learn_(bit_ticks <= 0) {}
 
 void UartDecoder::level(Tick t, Value v, std::uint32_t line) {
   if (learn_ && bit_ == 0) {
@@ -73,6 +77,9 @@ void UartDecoder::learn() {
       }
     }
     bit_ = bits > 0 ? ticks / bits : static_cast<double>(shortest);
+    // runs of minutes are no UART's bits (and 160 of them would pass a Tick):
+    // not learnt, so the line stays undecoded and the summary says so
+    if (bit_ > longest_) bit_ = 0;
   }
   std::vector<Change> held;
   held.swap(held_);

@@ -95,6 +95,39 @@ TEST(Uart, DecodesBitsLaidOutByHand) {
   }
 }
 
+// A measured bit longer than the decoder's longest is no UART's: the same
+// bytes laid out at 100 bd (10 ms bits at 1 ns ticks) decode when the bound
+// allows them and stay undecoded below 300 bd, the slowest --baud takes. A
+// bit of 2^60 ticks (a fuzzed CSV's: 160 of them passed a Tick, UB in the
+// packet gap) is refused at any bound, given or learnt.
+TEST(Uart, ABitLongerThanTheLongestIsNotLearnt) {
+  const std::vector<std::uint8_t> sent = {0x55, 0x00, 0xFF, 0xA3, 0x01, 0x80};
+  Line slow;  // the line of DecodesBitsLaidOutByHand, 10^5 times slower
+  slow.bit = 10'000'000;
+  slow.t = 100'000'000;
+  for (auto v : sent) slow.byte(v, true, 3'700'000);  // 0.37 bit between bytes, as above
+  Bytes all;
+  UartDecoder free(0, all);
+  slow.feed(free);
+  ASSERT_EQ(all.got.size(), sent.size());
+  EXPECT_NEAR(free.bit_ticks(), 1e7, 1e-3);
+  Bytes none;
+  UartDecoder bounded(0, none, 0, 1.0 / 300 / 1e-9);
+  slow.feed(bounded);
+  EXPECT_TRUE(none.got.empty());
+  EXPECT_EQ(bounded.bit_ticks(), 0);
+  Line huge;
+  huge.bit = Tick{1} << 60;
+  huge.t = 0;
+  huge.byte(0x55);
+  Bytes n2;
+  UartDecoder d(0, n2);
+  huge.feed(d);
+  EXPECT_TRUE(n2.got.empty());
+  EXPECT_EQ(d.bit_ticks(), 0);
+  EXPECT_LE(UartDecoder::kLongestBit * 160 + static_cast<double>(kMaxTick), 9.2e18);
+}
+
 TEST(Uart, ALowStopBitIsAFramingErrorAndAShortDipNoByte) {
   Line line;
   line.byte(0x42);

@@ -47,8 +47,13 @@ class UartDecoder {
  public:
   // `bit_ticks` > 0: the bit time in ticks (from the baud); 0: measured from
   // the first edges (the shortest run, refined by the runs that are a few
-  // bits long), which holds back at most kLearnEdges edges.
-  UartDecoder(double bit_ticks, ByteSink& sink, int lane = 0);
+  // bits long), which holds back at most kLearnEdges edges. A measured bit
+  // longer than `longest_bit` ticks is no UART's (the serial stage gives
+  // 300 bd's, the slowest --baud takes): the line then stays undecoded.
+  UartDecoder(double bit_ticks, ByteSink& sink, int lane = 0, double longest_bit = kLongestBit);
+  // The longest bit at any timescale: 10 bits after any instant, or 160 (the
+  // packet gap), still fit a Tick (an hour a bit at 1 fs, 5 h at 1 ps).
+  static constexpr double kLongestBit = static_cast<double>(kMaxTick) / 256;
   void level(Tick t, Value v, std::uint32_t line);
   void finish(Tick end);
   // Time has reached t on another signal: every bit centre before it is
@@ -84,6 +89,7 @@ class UartDecoder {
   void learn();
 
   double bit_ = 0;
+  double longest_;  // the longest bit it learns
   ByteSink& sink_;
   int lane_;
   bool learn_ = false;
