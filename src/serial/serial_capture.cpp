@@ -122,7 +122,14 @@ class SerialPipeline final : public CaptureSink, public ByteSink, public dxl::Pa
     // has left the shift register: its wire time rebuilt from the baud
     UartByte b;
     b.start = std::max(t, wire_free_);
-    b.end = b.start + static_cast<Tick>(std::llround(10 * bit_));
+    const Tick frame = static_cast<Tick>(std::llround(10 * bit_));
+    // bytes written faster than the line carries them queue up: past the
+    // latest instant a capture holds, their wire times would overflow
+    if (b.start > kMaxTick - frame)
+      throw InputError({file_, line, 0}, fmt::format("the data register is written faster than {:.0f} bd carries "
+                                                     "it: its bytes queue past the latest time servoscope holds",
+                                                     r_.baud));
+    b.end = b.start + frame;
     wire_free_ = b.end;
     b.value = static_cast<std::uint8_t>(v.bits);
     b.line = line;

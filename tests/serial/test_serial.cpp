@@ -277,6 +277,22 @@ dxl::Packet instruction(std::uint8_t id, std::uint8_t code, std::vector<std::uin
   return p;
 }
 
+// A data register written where its byte would leave past the latest
+// instant a capture holds (2^62 ticks): refused at its line, where the
+// byte's end had overflowed a Tick. Two bytes written at once, 15 µs (in
+// femtoseconds) before it, each 10 µs on the line at the default 1 Mbd: the
+// second starts when the first has left, and would end past it.
+TEST(Dynamixel, BytesQueuedPastTheLatestInstantAreRefused) {
+  const Tick near_end = kMaxTick - 15'000'000'000;  // room for one byte of 10^10 fs, not two
+  const std::string vcd = write_file("serial/udr-late.vcd",
+      fmt::format("$timescale 1fs $end\n$scope module avr $end\n$var reg 8 u UDR0 $end\n$upscope $end\n"
+                  "$enddefinitions $end\n#0\nb0 u\n#{}\nb11111111 u\nb11111111 u\n#{}\n", near_end, near_end + 1));
+  auto r = run_servoscope(fmt::format("decode '{}' --signal UDR0", vcd));
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.err.find("udr-late.vcd:10: error: the data register is written faster than 1000000 bd carries it"),
+            std::string::npos) << r.err;
+}
+
 TEST(Dynamixel, GoalsFromWriteSyncWriteAndRegisteredWrites) {
   dxl::ServoModel m;
   std::vector<dxl::GoalWrite> g;
