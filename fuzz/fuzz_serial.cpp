@@ -2,7 +2,11 @@
 // fuzz the files): level changes to UART bytes, with the bit time given and
 // learnt; bytes to Protocol 1.0 packets; packets to goal positions and to
 // the decode's text and JSON. The input is read twice: as run lengths of a
-// line (0xFF: an unknown level), and as the bytes on a bus.
+// line (0xFF: an unknown level), and as the bytes on a bus. A byte 0xFE is
+// a jump of 2^40 … 2^61 ticks, and one input in eight has a bit time of
+// 2^30 … 2^61 ticks: times near the latest a reader hands on (kMaxTick),
+// where a csv input found the packet gap overflowing a Tick.
+#include <cmath>
 #include <cstdlib>
 #include <vector>
 
@@ -14,6 +18,12 @@
 namespace {
 
 using namespace servoscope;
+
+// the time after `t` by the input's byte `d`, or -1 past what a reader hands on
+Tick step(Tick t, std::uint8_t d, std::uint8_t shift, Tick usual) {
+  const Tick dt = d == 0xFE ? Tick{1} << (40 + shift % 22) : usual;
+  return t > kMaxTick - dt ? -1 : t + dt;
+}
 
 struct Sink final : ByteSink, dxl::PacketSink {
   explicit Sink(dxl::ParserOptions o) : parser(*this, o) {}
@@ -39,7 +49,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   dxl::ParserOptions o;
   o.gap = 10 * (1 + data[0] % 64);
   o.response_window = 500;
-  for (const double bit : {0.0, 4.0 + data[0] % 29}) {
+  const double given = (data[0] & 7) == 7 ? std::ldexp(1.0, 30 + data[0] % 32) : 4.0 + data[0] % 29;
+  for (const double bit : {0.0, given}) {
     Sink s(o);
     UartDecoder d(bit, s);
     Tick t = 0;
@@ -51,8 +62,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         high = !high;
         d.level(t, {high ? 1u : 0u, true}, static_cast<std::uint32_t>(i));
       }
-      t += 1 + data[i];
+      if ((t = step(t, data[i], data[i - 1], 1 + data[i])) < 0) break;
     }
+    if (t < 0) t = kMaxTick;
     d.finish(t);
     s.parser.finish();
     (void)decode_summary(s.capture);
@@ -67,7 +79,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     b.framing_error = (data[i - 1] & 0x81) == 0x81;
     b.line = static_cast<std::uint32_t>(i);
     s.on_byte(b);
-    t += 10 + (i % 7 == 0 ? data[i] : 0);
+    if ((t = step(t, i % 7 == 0 ? data[i] : 0, data[i - 1], 10 + (i % 7 == 0 ? data[i] : 0))) < 0) break;
   }
   s.parser.finish();
   return 0;
