@@ -1,7 +1,6 @@
 #include "harness.hpp"
 
-#include "servoscope/avr/timer_pin.hpp"
-#include "servoscope/rp2040/pwm.hpp"
+#include "servoscope/base/change_budget.hpp"
 
 #include <unistd.h>
 
@@ -14,9 +13,9 @@
 namespace fuzz {
 namespace {
 
-// The timer pin model's ceiling, an eighth of its free budget (128 Ki
+// The pin models' shared ceiling, an eighth of the free budget (128 Ki
 // changes): a month of servo frames is seconds of honest work, which
-// libFuzzer's 2 s time-out would report as a hang (avr/timer_pin.hpp).
+// libFuzzer's 2 s time-out would report as a hang (base/change_budget.hpp).
 // 1 Mi was enough until the corridor spec's [servo] table put the horn model
 // and its rules on every pulse: a 576-byte trace jumping 3.7e16 cycles ahead
 // then took 4 s under the sanitizers (tests/regress/timer_trace-jump-horn.txt);
